@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(adaptune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ADAPTUNE_WERROR "Treat warnings as errors" OFF)
+option(ADAPTUNE_BUILD_TESTS "Build the tests" ON)
+option(ADAPTUNE_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(ADAPTUNE_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+
+# Where tests and benchmarks look for the shared measured data (skipped when absent).
+set(ADAPTUNE_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder holding the measured data sets (emps/, ...)")
+
+add_subdirectory(models)
+add_subdirectory(data)
+add_subdirectory(identify)
+add_subdirectory(design)
+add_subdirectory(cli)
+
+if(ADAPTUNE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(ADAPTUNE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,57 @@
+#include "cli/app.h"
+
+#include <CLI/CLI.hpp>
+#include <exception>
+
+#include "cli/simulate.h"
+#include "data/yaml_reader.h"
+
+#ifndef ADAPTUNE_VERSION
+#define ADAPTUNE_VERSION "0.0.0"
+#endif
+
+namespace adaptune::cli {
+
+int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{
+      "adaptune: identify plant parameters, design and check adaptive/PD controllers for servo "
+      "axes and robots.",
+      "adaptune"};
+  app.set_version_flag("--version", std::string("adaptune ") + ADAPTUNE_VERSION);
+  app.require_subcommand(1);
+  app.footer(
+      "Run `adaptune <subcommand> --help` for a worked example.\n"
+      "Exit codes: 0 ok, 1 solver/simulation failure, 2 bad input or usage, 3 regression check "
+      "failed.");
+
+  SimulateOptions sim;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "closed-loop simulation of a plant under PD or Slotine-Li adaptive control");
+  SetupSimulate(*simulate, sim);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    out << app.help(e.what() == std::string() ? "" : "", CLI::AppFormatMode::Normal);
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    // --help on a subcommand, --version and real usage errors all arrive here.
+    std::ostringstream o, er;
+    const int code = app.exit(e, o, er);
+    out << o.str();
+    err << er.str();
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    if (simulate->parsed()) return RunSimulate(sim, out, err);
+  } catch (const std::invalid_argument& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return kExitBadInput;
+}
+
+}  // namespace adaptune::cli

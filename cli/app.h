@@ -1,0 +1,18 @@
+// The adaptune command line: parses argv, runs the subcommand, returns the exit code.
+#pragma once
+
+#include <ostream>
+
+namespace adaptune::cli {
+
+// Exit codes shared by every subcommand.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,     // solver or simulation failure (e.g. a diverged closed loop)
+  kExitBadInput = 2,    // bad input or usage
+  kExitRegression = 3,  // an --expect regression check failed
+};
+
+int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+
+}  // namespace adaptune::cli

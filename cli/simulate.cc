@@ -1,0 +1,171 @@
+#include "cli/simulate.h"
+
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/app.h"
+#include "data/logged_run.h"
+#include "data/sim_config.h"
+
+namespace adaptune::cli {
+namespace {
+
+LoggedRun ToLoggedRun(const SimulationLog& log) {
+  LoggedRun run;
+  for (std::size_t i = 0; i < log.names.size(); ++i)
+    run.Add(log.names[i], log.units[i], log.columns[i]);
+  return run;
+}
+
+nlohmann::json MetricsJson(const ErrorMetrics& m) {
+  return {{"max_abs_error", m.max_abs}, {"mean_abs_error", m.mean_abs}, {"rms_error", m.rms},
+          {"samples", m.samples}};
+}
+
+nlohmann::json ToJson(const SimulationConfig& c, const SimulationSummary& s) {
+  nlohmann::json j;
+  j["config"] = c.source;
+  j["status"] = s.status == SimulationStatus::kOk ? "ok" : "diverged";
+  j["message"] = s.message;
+  j["diverged_at_s"] = std::isnan(s.diverged_at_s) ? nlohmann::json(nullptr)
+                                                    : nlohmann::json(s.diverged_at_s);
+  j["simulated_s"] = s.simulated_s;
+  j["plant"] = c.plant->Name();
+  j["controller"] = {{"type", c.controller_type}, {"model", c.controller_options.model}};
+  for (const auto& m : s.metrics) {
+    nlohmann::json mj = MetricsJson(m.whole);
+    mj["unit"] = m.unit;
+    if (m.window.samples > 0) mj["window"] = MetricsJson(m.window);
+    j["metrics"][m.name] = mj;
+  }
+  const auto& info = c.controller->StateInfo();
+  j["final_estimates"] = nlohmann::json::object();
+  for (std::size_t i = 0; i < s.final_estimates.size(); ++i)
+    j["final_estimates"][info[i].name] = s.final_estimates[i];
+  j["peak_command"] = nlohmann::json::object();
+  for (std::size_t i = 0; i < s.peak_command.size(); ++i)
+    j["peak_command"][c.plant->Inputs()[i].name] = s.peak_command[i];
+  j["derivative_evaluations"] = s.derivative_evaluations;
+  return j;
+}
+
+std::string Num(double v, int prec = 4) {
+  std::ostringstream os;
+  os << std::setprecision(prec) << v;
+  return os.str();
+}
+
+void PrintOne(const SimulationConfig& c, const SimulationSummary& s, std::ostream& out) {
+  const auto& o = c.options;
+  out << c.source << "\n";
+  if (!c.description.empty()) out << "  " << c.description << "\n";
+  out << "  plant " << c.plant->Name() << ", controller " << c.controller_type << " on model "
+      << c.controller_options.model << ", " << c.trajectory->Describe() << "\n";
+  if (o.mode == ControlMode::kSampled)
+    out << "  sampled at " << Num(1.0 / o.sample_period_s) << " Hz, "
+        << (o.integrator == IntegratorKind::kRk4 ? "RK4 x" + std::to_string(o.substeps)
+                                                 : std::string("Dormand-Prince 5(4)"))
+        << ", " << Num(o.duration_s) << " s\n";
+  else
+    out << "  continuous, "
+        << (o.integrator == IntegratorKind::kRk4 ? "RK4 step " + Num(o.step_s) + " s"
+                                                 : std::string("Dormand-Prince 5(4)"))
+        << ", " << Num(o.duration_s) << " s\n";
+  out << "  status: " << (s.IsUsable() ? "ok" : "DIVERGED") << " — " << s.message << "\n";
+  out << "  " << std::left << std::setw(10) << "output" << std::setw(7) << "unit" << std::right
+      << std::setw(13) << "max|e|" << std::setw(13) << "mean|e|" << std::setw(13) << "rms e";
+  const bool window = o.window_end_s > o.window_start_s;
+  if (window) out << std::setw(22) << "max|e| in window";
+  out << "\n";
+  for (const auto& m : s.metrics) {
+    out << "  " << std::left << std::setw(10) << m.name << std::setw(7) << m.unit << std::right
+        << std::setw(13) << Num(m.whole.max_abs) << std::setw(13) << Num(m.whole.mean_abs)
+        << std::setw(13) << Num(m.whole.rms);
+    if (window) out << std::setw(22) << Num(m.window.max_abs);
+    out << "\n";
+  }
+  if (!s.final_estimates.empty() && c.controller->Adapts()) {
+    out << "  final estimates:";
+    const auto& info = c.controller->StateInfo();
+    for (std::size_t i = 0; i < s.final_estimates.size(); ++i)
+      out << " " << info[i].name << " = " << Num(s.final_estimates[i]) << " " << info[i].unit
+          << (i + 1 < s.final_estimates.size() ? ";" : "");
+    out << "\n";
+  }
+}
+
+// Side-by-side max|e| of several runs (the thesis's PD-vs-adaptive tables).
+void PrintComparison(const std::vector<SimulationConfig>& cs,
+                     const std::vector<SimulationSummary>& ss, std::ostream& out) {
+  out << "comparison (max|e| over the run; 'unstable' = diverged):\n";
+  out << "  " << std::left << std::setw(44) << "config";
+  for (const auto& m : ss[0].metrics) out << std::right << std::setw(16) << (m.name + " [" + m.unit + "]");
+  out << "\n";
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    std::string name = cs[k].source;
+    if (name.size() > 43) name = "..." + name.substr(name.size() - 40);
+    out << "  " << std::left << std::setw(44) << name << std::right;
+    for (const auto& m : ss[k].metrics)
+      out << std::setw(16) << (ss[k].IsUsable() ? Num(m.whole.max_abs) : std::string("unstable"));
+    out << "\n";
+  }
+}
+
+}  // namespace
+
+void SetupSimulate(CLI::App& app, SimulateOptions& o) {
+  app.add_option("configs", o.configs, "simulation config(s) (YAML); several are compared")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", o.overrides,
+                 "override a config field, KEY=VALUE with a dotted KEY and a YAML VALUE "
+                 "(repeatable), e.g. --set controller.gains.beta=0.7");
+  app.add_option("-o,--output", o.output, "write the run's log (.csv or .mat; one config only)");
+  app.add_flag("--json", o.json, "print the results as JSON (keys in docs/cli.md)");
+  app.footer(
+      "Example:\n"
+      "  adaptune simulate data/examples/rt_robot_ch3_case2_adaptive_0pct.yaml \\\n"
+      "      --set plant.actuators.M.omega_rad_s=10 -o run.csv\n"
+      "Exit codes: 0 ok, 1 closed loop diverged (unstable), 2 bad input.");
+}
+
+int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) {
+  if (!o.output.empty() && o.configs.size() != 1) {
+    err << "adaptune simulate: -o/--output takes one config, got " << o.configs.size() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<SimulationConfig> configs;
+  for (const auto& path : o.configs) configs.push_back(LoadSimulationConfig(path, o.overrides));
+  std::vector<SimulationSummary> results;
+  for (const auto& c : configs) results.push_back(Simulate(c.Problem(), c.options));
+
+  if (!o.output.empty()) WriteLoggedRun(ToLoggedRun(results[0].log), o.output);
+
+  bool all_ok = true;
+  for (const auto& r : results) all_ok = all_ok && r.IsUsable();
+  if (o.json) {
+    nlohmann::json j;
+    if (configs.size() == 1) {
+      j = ToJson(configs[0], results[0]);
+    } else {
+      j["runs"] = nlohmann::json::array();
+      for (std::size_t k = 0; k < configs.size(); ++k) j["runs"].push_back(ToJson(configs[k], results[k]));
+      j["status"] = all_ok ? "ok" : "diverged";
+    }
+    out << j.dump(2) << "\n";
+  } else {
+    for (std::size_t k = 0; k < configs.size(); ++k) {
+      PrintOne(configs[k], results[k], out);
+      out << "\n";
+    }
+    if (configs.size() > 1) PrintComparison(configs, results, out);
+    if (!o.output.empty()) out << "log written to " << o.output << "\n";
+  }
+  for (std::size_t k = 0; k < results.size(); ++k)
+    if (!results[k].IsUsable()) err << configs[k].source << ": " << results[k].message << "\n";
+  return all_ok ? kExitOk : kExitFailure;
+}
+
+}  // namespace adaptune::cli

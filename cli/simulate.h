@@ -1,0 +1,21 @@
+// `adaptune simulate CONFIG.yaml... [--set key=value]... [-o run.csv|run.mat] [--json]`
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace adaptune::cli {
+
+struct SimulateOptions {
+  std::vector<std::string> configs;
+  std::vector<std::string> overrides;  // --set key=value
+  std::string output;                  // -o: log file (.csv or .mat)
+  bool json = false;
+};
+
+void SetupSimulate(CLI::App& app, SimulateOptions& options);
+int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace adaptune::cli

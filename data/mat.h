@@ -1,0 +1,62 @@
+// Logged runs as MATLAB .mat files (via matio).
+//
+// Reading (MAT 4, MAT 5/7 and, with matio's HDF5 support, MAT 7.3):
+// - every real numeric variable (double, single, int8..int64, uint8..uint64, logical; all
+//   converted to double) of shape N×1 or 1×N with N > 1 becomes a channel, in file order;
+// - every real numeric 1×1 variable becomes a scalar;
+// - a char row variable named `units` (kMatUnitsVariable) holding `name=unit;name=unit;...` gives
+//   the channels' units (blanks around names and units are trimmed; entries for names that are
+//   not channels are ignored). Channels listed there come first, in the listed order, then the
+//   others in file order (MAT 7.3 files do not keep the write order by themselves);
+// - everything else (complex, sparse, char, cell, struct, empty, N-d or M×N matrices) is skipped.
+// int64/uint64 values beyond 2^53 lose precision in the conversion to double.
+//
+// Writing: MAT 5 by default (uncompressed), every channel as an N×1 double column vector, every
+// scalar as a 1×1 double, plus the `units` char variable (UTF-16, as MATLAB stores chars) listing
+// every channel in order, `name=unit;` with an empty unit allowed, e.g. `t=s;qm=m;vir=V;`.
+// Since a 1×1 variable reads back as a scalar, a run with channels must have at least 2 samples.
+//
+// All matio calls are serialized by a process-wide mutex (matio and serial HDF5 keep global
+// state), so ReadMat/WriteMat may be called from several threads. matio's log output is captured
+// into the exception messages instead of being printed.
+#ifndef ADAPTUNE_DATA_MAT_H_
+#define ADAPTUNE_DATA_MAT_H_
+
+#include <string>
+
+#include "data/logged_run.h"
+
+namespace adaptune {
+
+// Name of the char variable holding the channel units.
+inline constexpr char kMatUnitsVariable[] = "units";
+
+// MAT file version to write.
+enum class MatVersion {
+  kMat5,   // MATLAB 5 / 7 format (MAT_FT_MAT5); MATLAB `-v7` when compressed.
+  kMat73,  // MATLAB 7.3 (HDF5) format (MAT_FT_MAT73).
+};
+
+// Options for WriteMat.
+struct MatWriteOptions {
+  MatVersion version = MatVersion::kMat5;
+  bool compress = false;  // zlib compression of every variable.
+};
+
+// Reads the .mat file at `path` (rules above); the result has `source` = `path`. Throws
+// std::runtime_error if the file cannot be opened, std::invalid_argument naming the file and the
+// variable if it is not a MAT file, a variable cannot be read, channel vectors differ in length,
+// or the `units` variable is malformed. Does not call Validate().
+LoggedRun ReadMat(const std::string& path);
+
+// Writes `run` atomically to `path` (data/atomic_write.h). Throws std::invalid_argument if a
+// channel or scalar name is not a valid MATLAB variable name (letter first, then letters, digits,
+// `_`, at most 63 characters), is `units`, or is used twice; if a unit contains `=` or `;`, has
+// leading/trailing blanks or is not UTF-8; if the channels differ in length or have fewer than 2
+// samples. Throws std::runtime_error naming `path` and the errno/matio error text on I/O failure;
+// no file is left behind then.
+void WriteMat(const LoggedRun& run, const std::string& path, const MatWriteOptions& options = {});
+
+}  // namespace adaptune
+
+#endif  // ADAPTUNE_DATA_MAT_H_

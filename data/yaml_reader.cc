@@ -1,0 +1,239 @@
+#include "data/yaml_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace adaptune {
+
+void ApplyOverride(YAML::Node root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set '" + assignment + "': expected KEY=VALUE, e.g. controller.beta=0.7");
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + key + ": value '" + value + "' is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError("--set '" + assignment + "': empty path component");
+    parts.push_back(part);
+  }
+  // Walk with fresh Node handles: yaml-cpp assignment to a handle rebinds it, so go through
+  // a stack of nodes.
+  std::vector<YAML::Node> stack{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node cur = stack.back();
+    const std::string& p = parts[i];
+    if (cur.IsSequence()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(p);
+      } catch (...) {
+        throw ConfigError("--set " + key + ": '" + p + "' is not a list index");
+      }
+      if (idx >= cur.size())
+        throw ConfigError("--set " + key + ": index " + p + " out of range (size " +
+                          std::to_string(cur.size()) + ")");
+      stack.push_back(cur[idx]);
+    } else {
+      if (!cur[p] || cur[p].IsNull()) cur[p] = YAML::Node(YAML::NodeType::Map);
+      stack.push_back(cur[p]);
+    }
+  }
+  YAML::Node parent = stack.back();
+  const std::string& last = parts.back();
+  if (parent.IsSequence()) {
+    std::size_t idx = 0;
+    try {
+      idx = std::stoul(last);
+    } catch (...) {
+      throw ConfigError("--set " + key + ": '" + last + "' is not a list index");
+    }
+    if (idx >= parent.size())
+      throw ConfigError("--set " + key + ": index " + last + " out of range (size " +
+                        std::to_string(parent.size()) + ")");
+    parent[idx] = parsed;
+  } else {
+    parent[last] = parsed;
+  }
+}
+
+Field::Field(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
+             YAML::Mark fallback_mark)
+    : path_(std::move(path)), file_(std::move(file)) {
+  if (node.IsDefined() && !node.IsNull()) {
+    node_ = node;
+    mark_ = node.Mark();
+  } else {
+    mark_ = fallback_mark;
+  }
+  if (!file_) file_ = std::make_shared<const std::string>("<config>");
+}
+
+Field Field::operator[](const std::string& key) const {
+  const std::string path = path_.empty() ? key : path_ + "." + key;
+  if (!node_.IsMap()) return Field(YAML::Node(), path, file_, mark_);
+  const YAML::Node& self = node_;
+  return Field(self[key], path, file_, mark_);
+}
+
+Field Field::At(std::size_t index) const {
+  const std::string path = path_ + "[" + std::to_string(index) + "]";
+  if (!node_.IsSequence() || index >= node_.size()) return Field(YAML::Node(), path, file_, mark_);
+  const YAML::Node& self = node_;
+  return Field(self[index], path, file_, mark_);
+}
+
+std::vector<std::string> Field::Keys() const {
+  std::vector<std::string> keys;
+  if (!node_.IsMap()) return keys;
+  for (const auto& kv : node_) keys.push_back(kv.first.as<std::string>());
+  return keys;
+}
+
+std::string Field::Where() const {
+  std::ostringstream os;
+  os << *file_;
+  const YAML::Mark& m = mark_;
+  if (m.line >= 0) os << ":" << m.line + 1 << ":" << m.column + 1;
+  return os.str();
+}
+
+std::string Field::ValueText() const {
+  if (node_.IsNull()) return "(missing)";
+  if (node_.IsScalar()) return node_.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << node_;
+  return e.c_str();
+}
+
+void Field::Fail(const std::string& rule) const {
+  throw ConfigError(Where() + ": " + path_ + " = " + ValueText() + "; expected " + rule);
+}
+
+void Field::FailMessage(const std::string& message) const {
+  throw ConfigError(Where() + ": " + path_ + ": " + message);
+}
+
+void Field::CheckKeys(const std::set<std::string>& known) const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (known.count(k)) continue;
+    std::string list;
+    for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+    Field child((*this)[k]);
+    throw ConfigError(child.Where() + ": unknown field " + child.Path() + "; known fields of " +
+                      (path_.empty() ? std::string("the top level") : path_) + ": " + list);
+  }
+}
+
+double Field::AsDouble() const {
+  if (!node_.IsScalar()) Fail("a number");
+  const std::string& s = node_.Scalar();
+  // YAML spellings of special values are accepted, plain C spellings too.
+  if (s == ".inf" || s == "inf" || s == "+.inf") return INFINITY;
+  if (s == "-.inf" || s == "-inf") return -INFINITY;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (...) {
+    Fail("a number");
+  }
+  if (used != s.size()) Fail("a number");
+  if (std::isnan(v)) Fail("a number (not NaN)");
+  return v;
+}
+
+int Field::AsInt() const {
+  const double v = AsDouble();
+  if (v != std::floor(v) || std::abs(v) > 2e9) Fail("a whole number");
+  return static_cast<int>(v);
+}
+
+bool Field::AsBool() const {
+  if (!node_.IsScalar()) Fail("true or false");
+  const std::string& s = node_.Scalar();
+  if (s == "true" || s == "on" || s == "yes") return true;
+  if (s == "false" || s == "off" || s == "no") return false;
+  Fail("true or false");
+}
+
+std::string Field::AsString() const {
+  if (!node_.IsScalar()) Fail("a text value");
+  return node_.Scalar();
+}
+
+std::vector<double> Field::AsDoubles() const {
+  std::vector<double> v;
+  if (node_.IsScalar()) return {AsDouble()};
+  if (!node_.IsSequence()) Fail("a list of numbers");
+  for (std::size_t i = 0; i < node_.size(); ++i) v.push_back(At(i).AsDouble());
+  return v;
+}
+
+std::vector<std::string> Field::AsStrings() const {
+  std::vector<std::string> v;
+  if (node_.IsScalar()) return {AsString()};
+  if (!node_.IsSequence()) Fail("a list of names");
+  for (std::size_t i = 0; i < node_.size(); ++i) v.push_back(At(i).AsString());
+  return v;
+}
+
+double Field::Double(const std::string& key, double fallback) const {
+  Field f = (*this)[key];
+  return f.IsDefined() ? f.AsDouble() : fallback;
+}
+int Field::Int(const std::string& key, int fallback) const {
+  Field f = (*this)[key];
+  return f.IsDefined() ? f.AsInt() : fallback;
+}
+bool Field::Bool(const std::string& key, bool fallback) const {
+  Field f = (*this)[key];
+  return f.IsDefined() ? f.AsBool() : fallback;
+}
+std::string Field::String(const std::string& key, const std::string& fallback) const {
+  Field f = (*this)[key];
+  return f.IsDefined() ? f.AsString() : fallback;
+}
+std::vector<double> Field::Doubles(const std::string& key,
+                                   const std::vector<double>& fallback) const {
+  Field f = (*this)[key];
+  return f.IsDefined() ? f.AsDoubles() : fallback;
+}
+
+Field LoadYamlText(const std::string& text, const std::string& source,
+                   const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream os;
+    os << source;
+    if (e.mark.line >= 0) os << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
+    os << ": YAML syntax error: " << e.msg;
+    throw ConfigError(os.str());
+  }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
+  for (const auto& o : overrides) ApplyOverride(root, o);
+  return Field(root, "", std::make_shared<const std::string>(source));
+}
+
+Field LoadYamlFile(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return LoadYamlText(ss.str(), path, overrides);
+}
+
+}  // namespace adaptune

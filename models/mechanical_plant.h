@@ -1,0 +1,193 @@
+// MechanicalPlant<Model>: a rigid/flexible multibody model  M(q) q'' + h(q, q') = B u_a - F_f
+// assembled with per-DOF friction, per-input second-order actuator lags and LuGre states.
+//
+// State  x = [q (n), q' (n), (y_i, y_i') per lagged input, z_j per LuGre DOF].
+// Params p = [model parameters, friction block per DOF (DOF order), (omega_i, zeta_i) per lagged
+//             input].
+//
+// A Model provides (all static):
+//   kDof, kInputs, kOutputs, kDiagonalMass (M(q) always diagonal); Name(); Describe(); Coordinates(); Inputs(); Outputs();
+//   Parameters(); DefaultOptions();
+//   template <T> Dynamics(const T* q, const T* qd, const T* p, Matrix<T,n,n>* M, Matrix<T,n,1>* h)
+//   template <T> EvalOutputs(const T* q, const T* qd, const T* p, T* y)
+//   template <T> Feedback(const T* q, const T* qd, const FeedbackOptions&, T* qc, T* qcd)
+//   TaskScale(axis); RestPositions(task_q0, q0)
+#pragma once
+
+#include <Eigen/Dense>
+#include <sstream>
+#include <stdexcept>
+
+#include "models/plant.h"
+
+namespace adaptune {
+
+template <class Model>
+class MechanicalPlant final : public Plant {
+ public:
+  static constexpr int kDof = Model::kDof;
+  static constexpr int kInputs = Model::kInputs;
+  using ModelType = Model;
+
+  explicit MechanicalPlant(const PlantOptions& options) {
+    PlantOptions opt = options;
+    const PlantOptions defaults = Model::DefaultOptions();
+    if (opt.friction.empty()) opt.friction = defaults.friction;
+    if (opt.actuators.empty()) opt.actuators = defaults.actuators;
+    if (static_cast<int>(opt.friction.size()) != kDof) {
+      throw std::invalid_argument("plant.friction: " + std::to_string(opt.friction.size()) +
+                                  " entries for " + Model::Name() + ", expected one per DOF (" +
+                                  std::to_string(kDof) + ")");
+    }
+    if (static_cast<int>(opt.actuators.size()) != kInputs) {
+      throw std::invalid_argument("plant.actuators: " + std::to_string(opt.actuators.size()) +
+                                  " entries for " + Model::Name() + ", expected one per input (" +
+                                  std::to_string(kInputs) + ")");
+    }
+    for (const auto& c : Model::Coordinates()) coordinates_.push_back(c);
+    for (const auto& i : Model::Inputs()) inputs_.push_back(i);
+    for (const auto& o : Model::Outputs()) outputs_.push_back(o);
+    friction_ = opt.friction;
+    actuators_ = opt.actuators;
+
+    parameters_ = Model::Parameters();
+    num_model_params_ = static_cast<int>(parameters_.size());
+    for (int j = 0; j < kDof; ++j) {
+      const auto& c = coordinates_[j];
+      friction_[j].Validate("plant.friction." + c.name);
+      friction_offset_[j] = static_cast<int>(parameters_.size());
+      for (auto& p : friction_[j].Parameters(c.name, c.force_unit, c.velocity_unit))
+        parameters_.push_back(p);
+    }
+    for (int i = 0; i < kInputs; ++i) {
+      const auto& in = inputs_[i];
+      actuators_[i].Validate("plant.actuators." + in.name);
+      lag_param_offset_[i] = -1;
+      if (actuators_[i].lag) {
+        lag_param_offset_[i] = static_cast<int>(parameters_.size());
+        parameters_.push_back({"omega_" + in.name, "rad/s", actuators_[i].omega_rad_s, 1e-9,
+                               std::numeric_limits<double>::infinity(),
+                               "actuator lag natural frequency on " + in.name});
+        parameters_.push_back({"zeta_" + in.name, "1", actuators_[i].zeta, 1e-9,
+                               std::numeric_limits<double>::infinity(),
+                               "actuator lag damping ratio on " + in.name});
+      }
+    }
+
+    for (int i = 0; i < kInputs; ++i) input_dof_[i] = inputs_[i].dof;
+    for (int j = 0; j < kDof; ++j) {
+      if (friction_[j].kind != FrictionKind::kNone || friction_[j].harmonic)
+        active_friction_[num_active_friction_++] = j;
+    }
+    for (const auto& c : coordinates_) {
+      state_names_.push_back(c.name);
+      state_units_.push_back(c.unit);
+    }
+    for (const auto& c : coordinates_) {
+      state_names_.push_back(c.name + "_dot");
+      state_units_.push_back(c.velocity_unit);
+    }
+    for (int i = 0; i < kInputs; ++i) {
+      lag_state_offset_[i] = -1;
+      if (!actuators_[i].lag) continue;
+      lag_state_offset_[i] = static_cast<int>(state_names_.size());
+      state_names_.push_back(inputs_[i].name + "_applied");
+      state_units_.push_back(inputs_[i].unit);
+      state_names_.push_back(inputs_[i].name + "_applied_dot");
+      state_units_.push_back(inputs_[i].unit + "/s");
+    }
+    for (int j = 0; j < kDof; ++j) {
+      lugre_state_offset_[j] = -1;
+      if (!friction_[j].HasState()) continue;
+      lugre_state_offset_[j] = static_cast<int>(state_names_.size());
+      state_names_.push_back("z_" + coordinates_[j].name);
+      state_units_.push_back(coordinates_[j].unit);
+    }
+  }
+
+  std::string Name() const override { return Model::Name(); }
+  std::string Describe() const override { return Model::Describe(); }
+
+  // Offsets into p and x (for identification and linearisation code).
+  int NumModelParams() const { return num_model_params_; }
+  int FrictionParamOffset(int dof) const { return friction_offset_[dof]; }
+  int LagStateOffset(int input) const { return lag_state_offset_[input]; }
+  int LuGreStateOffset(int dof) const { return lugre_state_offset_[dof]; }
+
+  // xdot = f(t, x, u, p) for any scalar type T (double, ceres::Jet, ...).
+  template <typename T>
+  void DerivativesT(const T& /*t*/, const T* x, const T* u, const T* p, T* xdot) const {
+    const T* q = x;
+    const T* qd = x + kDof;
+    Eigen::Matrix<T, kDof, kDof> M;
+    Eigen::Matrix<T, kDof, 1> rhs;
+    Model::Dynamics(q, qd, p, &M, &rhs);  // rhs holds h here
+    rhs = -rhs;
+    for (int i = 0; i < kInputs; ++i) {
+      const int so = lag_state_offset_[i];
+      if (so >= 0) {
+        const T& w = p[lag_param_offset_[i]];
+        const T& zeta = p[lag_param_offset_[i] + 1];
+        xdot[so] = x[so + 1];
+        xdot[so + 1] = w * w * (u[i] - x[so]) - T(2.0) * zeta * w * x[so + 1];
+        rhs[input_dof_[i]] += x[so];
+      } else {
+        rhs[input_dof_[i]] += u[i];
+      }
+    }
+    for (int k = 0; k < num_active_friction_; ++k) {
+      const int j = active_friction_[k];
+      const int zo = lugre_state_offset_[j];
+      T z(0), zdot(0);
+      if (zo >= 0) z = x[zo];
+      rhs[j] -= FrictionForce(friction_[j], q[j], qd[j], z, p + friction_offset_[j], &zdot);
+      if (zo >= 0) xdot[zo] = zdot;
+    }
+    Eigen::Matrix<T, kDof, 1> qdd;
+    if constexpr (kDof == 1 || Model::kDiagonalMass) {
+      for (int j = 0; j < kDof; ++j) qdd[j] = rhs[j] / M(j, j);
+    } else if constexpr (kDof <= 4) {
+      qdd = M.inverse() * rhs;  // closed-form cofactor inverse for small fixed sizes
+    } else {
+      qdd = M.ldlt().solve(rhs);
+    }
+    for (int j = 0; j < kDof; ++j) {
+      xdot[j] = qd[j];
+      xdot[kDof + j] = qdd[j];
+    }
+  }
+
+  void Derivatives(double t, const double* x, const double* u, const double* p,
+                   double* xdot) const override {
+    DerivativesT<double>(t, x, u, p, xdot);
+  }
+  void EvalOutputs(const double* x, const double* p, double* y) const override {
+    Model::EvalOutputs(x, x + kDof, p, y);
+  }
+  void Feedback(const double* q, const double* qd, const FeedbackOptions& options, double* qc,
+                double* qcd) const override {
+    Model::Feedback(q, qd, options, qc, qcd);
+  }
+  double TaskScale(int axis) const override { return Model::TaskScale(axis); }
+  std::vector<double> RestState(const std::vector<double>& task_q0) const override {
+    if (static_cast<int>(task_q0.size()) != kInputs) {
+      throw std::invalid_argument("initial position: " + std::to_string(task_q0.size()) +
+                                  " values, expected " + std::to_string(kInputs));
+    }
+    std::vector<double> x(NumStates(), 0.0);
+    Model::RestPositions(task_q0.data(), x.data());
+    return x;
+  }
+
+ private:
+  int num_model_params_ = 0;
+  int num_active_friction_ = 0;
+  std::array<int, kDof> active_friction_{};  // DOFs with friction, in order
+  std::array<int, kInputs> input_dof_{};
+  std::array<int, kDof> friction_offset_{};
+  std::array<int, kDof> lugre_state_offset_{};
+  std::array<int, kInputs> lag_param_offset_{};
+  std::array<int, kInputs> lag_state_offset_{};
+};
+
+}  // namespace adaptune

@@ -1,0 +1,169 @@
+// Controller models: regressors Y(q, q', q_r', q_r'') with  Y a = H q_r'' + C q_r' + g + w
+// linear in the parameter vector a (slotine-li.md §0). Each is a struct with static members:
+//   kAxes, kParams, Name(), Parameters() (with which entries are friction), DesignInertia(),
+//   template <T> Compute(q, qd, qr_d, qr_dd, Y)   (Y row-major kAxes x kParams)
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "models/parameters.h"
+#include "models/scalar.h"
+
+namespace adaptune {
+
+// RT-robot, a = (P1..P5): (A.1)/(A.2) with Coulomb (P4) and viscous (P5) friction on r.
+struct RtRobotRegressor {
+  static constexpr int kAxes = 2, kParams = 5;
+  static const char* Name() { return "rt_robot"; }
+  static ParameterList Parameters() {
+    return {{"P1", "kg", 15.0, 0, 1e9, "m + m1"},
+            {"P2", "kg m", 5.0, -1e9, 1e9, "m l / 2"},
+            {"P3", "kg m^2", 25.0 / 3.0, 0, 1e9, "I + m l^2 / 3"},
+            {"P4", "N", 20.0, 0, 1e9, "Coulomb friction on r"},
+            {"P5", "N s/m", 5.0, 0, 1e9, "viscous friction on r"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {false, false, false, true, true}; }
+  // (3.3)-(3.7): linearised at rest at r0: P1 r'' = F, I1 phi'' = M, I1 = P3 - 2 P2 r0 + P1 r0^2.
+  static void DesignInertia(const double* a, const double* working_point, double* inertia) {
+    const double r0 = working_point[0];
+    inertia[0] = a[0];
+    inertia[1] = a[2] - 2.0 * a[1] * r0 + a[0] * r0 * r0;
+  }
+  template <typename T>
+  static void Compute(const T* q, const T* qd, const T* qr_d, const T* qr_dd, T* Y) {
+    const T& r = q[0];
+    const T& rd = qd[0];
+    const T& phid = qd[1];
+    Y[0] = qr_dd[0] - r * phid * qr_d[1];
+    Y[1] = phid * qr_d[1];
+    Y[2] = T(0);
+    Y[3] = Sign(rd);
+    Y[4] = rd;
+    Y[5] = r * r * qr_dd[1] + r * phid * qr_d[0] + r * rd * qr_d[1];
+    Y[6] = T(-2) * r * qr_dd[1] - phid * qr_d[0] - rd * qr_d[1];
+    Y[7] = qr_dd[1];
+    Y[8] = T(0);
+    Y[9] = T(0);
+  }
+};
+
+// RT-robot without friction, a = (P1, P2, P3): (A.1)/(A.2) with columns 4-5 dropped.
+struct RtRobotRigidRegressor {
+  static constexpr int kAxes = 2, kParams = 3;
+  static const char* Name() { return "rt_robot_rigid"; }
+  static ParameterList Parameters() {
+    auto p = RtRobotRegressor::Parameters();
+    p.resize(3);
+    return p;
+  }
+  static std::array<bool, kParams> IsFriction() { return {false, false, false}; }
+  static void DesignInertia(const double* a, const double* wp, double* inertia) {
+    RtRobotRegressor::DesignInertia(a, wp, inertia);
+  }
+  template <typename T>
+  static void Compute(const T* q, const T* qd, const T* qr_d, const T* qr_dd, T* Y) {
+    T full[10];
+    RtRobotRegressor::Compute(q, qd, qr_d, qr_dd, full);
+    for (int j = 0; j < 3; ++j) {
+      Y[j] = full[j];
+      Y[3 + j] = full[5 + j];
+    }
+  }
+};
+
+// N decoupled axes  m_i x_i'' + Fc_i sign(x_i') = F_i,  a = (m_1..m_N, Fc_1..Fc_N): the reduced
+// flexible XY-table model (4.1)/(D.1) and the actual XY-table (5.1)/(F.1) for N = 2.
+template <int N>
+struct MassCoulombRegressor {
+  static constexpr int kAxes = N, kParams = 2 * N;
+  static const char* Name() { return N == 1 ? "mass_coulomb_1" : N == 2 ? "mass_coulomb_2" : "mass_coulomb_3"; }
+  static ParameterList Parameters() {
+    ParameterList p;
+    for (int i = 0; i < N; ++i)
+      p.push_back({"P" + std::to_string(i + 1), "kg (or kg m^2)", 1.0, 0, 1e12,
+                   "inertia of axis " + std::to_string(i + 1)});
+    for (int i = 0; i < N; ++i)
+      p.push_back({"P" + std::to_string(N + i + 1), "N (or N m)", 0.0, 0, 1e12,
+                   "Coulomb friction of axis " + std::to_string(i + 1)});
+    return p;
+  }
+  static std::array<bool, kParams> IsFriction() {
+    std::array<bool, kParams> f{};
+    for (int i = 0; i < N; ++i) f[N + i] = true;
+    return f;
+  }
+  static void DesignInertia(const double* a, const double*, double* inertia) {
+    for (int i = 0; i < N; ++i) inertia[i] = a[i];
+  }
+  template <typename T>
+  static void Compute(const T*, const T* qd, const T*, const T* qr_dd, T* Y) {
+    for (int i = 0; i < N * kParams; ++i) Y[i] = T(0);
+    for (int i = 0; i < N; ++i) {
+      Y[i * kParams + i] = qr_dd[i];
+      Y[i * kParams + N + i] = Sign(qd[i]);
+    }
+  }
+};
+
+// One axis  M q'' + Fv q' + Fc sign(q') + offset = tau  (EMPS), a = (M, Fv, Fc, offset).
+struct EmpsRegressor {
+  static constexpr int kAxes = 1, kParams = 4;
+  static const char* Name() { return "emps"; }
+  static ParameterList Parameters() {
+    return {{"M", "kg", 95.1, 0, 1e9, "moving mass"},
+            {"Fv", "N s/m", 204.6, 0, 1e9, "viscous friction"},
+            {"Fc", "N", 20.3, 0, 1e9, "Coulomb friction"},
+            {"offset", "N", -3.17, -1e9, 1e9, "force offset"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {false, true, true, true}; }
+  static void DesignInertia(const double* a, const double*, double* inertia) { inertia[0] = a[0]; }
+  template <typename T>
+  static void Compute(const T*, const T* qd, const T*, const T* qr_dd, T* Y) {
+    Y[0] = qr_dd[0];
+    Y[1] = qd[0];
+    Y[2] = Sign(qd[0]);
+    Y[3] = T(1);
+  }
+};
+
+// Cart + two pendulums (rfpt.md §5.3), a = (m1 L1^2, m1 L1, m1 g L1, m2 L2^2, m2 L2, m2 g L2,
+// Mc + m1 + m2), with C chosen so that H' - 2C is skew (C31 = -m1 L1 cos q1 q1').
+struct CartTwoPendulumsRegressor {
+  static constexpr int kAxes = 3, kParams = 7;
+  static const char* Name() { return "cart_two_pendulums"; }
+  static ParameterList Parameters() {
+    return {{"m1L1sq", "kg m^2", 32.0, 0, 1e9, "m1 L1^2"},
+            {"m1L1", "kg m", 16.0, 0, 1e9, "m1 L1"},
+            {"m1gL1", "N m", 156.96, -1e9, 1e9, "m1 g L1"},
+            {"m2L2sq", "kg m^2", 32.0, 0, 1e9, "m2 L2^2"},
+            {"m2L2", "kg m", 16.0, 0, 1e9, "m2 L2"},
+            {"m2gL2", "N m", 156.96, -1e9, 1e9, "m2 g L2"},
+            {"Mtot", "kg", 36.0, 0, 1e9, "Mc + m1 + m2"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {}; }
+  static void DesignInertia(const double* a, const double*, double* inertia) {
+    inertia[0] = a[0];
+    inertia[1] = a[3];
+    inertia[2] = a[6];
+  }
+  template <typename T>
+  static void Compute(const T* q, const T* qd, const T* qr_d, const T* qr_dd, T* Y) {
+    using std::cos;
+    using std::sin;
+    const T s1 = sin(q[0]), c1 = cos(q[0]), s2 = sin(q[1]), c2 = cos(q[1]);
+    for (int i = 0; i < 21; ++i) Y[i] = T(0);
+    Y[0] = qr_dd[0];
+    Y[1] = -s1 * qr_dd[2];
+    Y[2] = c1;
+    Y[7 + 3] = qr_dd[1];
+    Y[7 + 4] = -s2 * qr_dd[2];
+    Y[7 + 5] = c2;
+    Y[14 + 1] = -s1 * qr_dd[0] - c1 * qd[0] * qr_d[0];
+    Y[14 + 4] = -s2 * qr_dd[1] - c2 * qd[1] * qr_d[1];
+    Y[14 + 6] = qr_dd[2];
+  }
+};
+
+}  // namespace adaptune

@@ -1,0 +1,105 @@
+// The closed-loop simulator: owns the plant state, the controller's estimates, the clock, the
+// zero-order hold and the log. Plant + controller + trajectory are const descriptions.
+//
+// Sampled mode (slotine-li.md §2, §4.6; benchmark W1): at t_k = k T_s the plant is measured
+// (sensors: quantisation, noise), the controller computes tau_k from the current estimates, the
+// estimates are updated by forward Euler  a_{k+1} = a_k + T_s a_dot(t_k)  (tau_k uses a_k), and the
+// plant is integrated over [t_k, t_k+1] with tau_k held (fixed-step RK4 with `substeps` steps, or
+// an adaptive error-controlled Dormand-Prince 5(4) step). Continuous mode: plant and estimates
+// form one ODE, the controller is evaluated inside every integrator stage.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "models/controller.h"
+#include "models/plant.h"
+#include "models/trajectory.h"
+
+namespace adaptune {
+
+enum class ControlMode { kSampled, kContinuous };
+enum class IntegratorKind { kRk4, kDopri5 };
+
+struct SimulationOptions {
+  double duration_s = 1.0;  // simulated time [s], > 0
+  ControlMode mode = ControlMode::kSampled;
+  double sample_period_s = 1e-3;  // sampled mode: control period T_s [s]
+  int substeps = 10;              // RK4 steps per control period (sampled mode), >= 1
+  double step_s = 1e-4;           // continuous mode: RK4 step / adaptive max step [s]
+  IntegratorKind integrator = IntegratorKind::kRk4;
+  double rel_tol = 1e-8;  // adaptive integrator relative tolerance
+  double abs_tol = 1e-10; // adaptive integrator absolute tolerance
+  // Log every `log_every`-th metric sample (sampled mode: control instants; continuous mode:
+  // integrator grid points t_j = j step_s). 1 = all.
+  int log_every = 1;
+  // Divergence: a tracking error whose magnitude exceeds this (output unit) or is non-finite,
+  // or a state entry whose magnitude exceeds `state_bound` or is non-finite, stops the run.
+  double error_bound = 1e3;
+  double state_bound = 1e9;
+  // Metrics are also reported over [window_start_s, window_end_s] when window_end_s > window_start_s.
+  double window_start_s = 0.0;
+  double window_end_s = 0.0;
+  std::uint64_t seed = 1;  // measurement-noise generator seed
+  FeedbackOptions feedback;
+  std::vector<SensorSpec> sensors;  // per plant DOF; empty = ideal
+  // Sampled mode: velocity measured as the backward difference of the measured positions
+  // instead of the true (noisy) velocity.
+  bool velocity_from_difference = false;
+  // Initial plant state; empty = at rest at the trajectory's start.
+  std::vector<double> initial_state;
+  void Validate() const;  // throws std::invalid_argument naming the field
+};
+
+struct ErrorMetrics {
+  double max_abs = 0.0;   // max |e| [output unit]
+  double mean_abs = 0.0;  // mean |e|
+  double rms = 0.0;       // sqrt(mean e^2)
+  int samples = 0;
+};
+
+struct OutputMetrics {
+  std::string name;
+  std::string unit;
+  ErrorMetrics whole;
+  ErrorMetrics window;  // samples == 0 when no window was set
+};
+
+// Column-oriented log: channel names/units and one vector per channel (first channel "t").
+struct SimulationLog {
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+  std::vector<std::vector<double>> columns;
+};
+
+enum class SimulationStatus { kOk, kDiverged };
+
+struct SimulationSummary {
+  SimulationStatus status = SimulationStatus::kOk;
+  std::string message;
+  double diverged_at_s = std::numeric_limits<double>::quiet_NaN();
+  double simulated_s = 0.0;
+  std::vector<OutputMetrics> metrics;  // per plant output
+  std::vector<double> final_estimates;
+  std::vector<double> final_state;
+  std::vector<double> peak_command;  // max |tau_i| per input over the run (input unit)
+  long derivative_evaluations = 0;
+  SimulationLog log;
+  double wall_time_s = 0.0;
+  bool IsUsable() const { return status == SimulationStatus::kOk; }
+  std::string BriefReport() const;
+};
+
+struct SimulationProblem {
+  const Plant* plant = nullptr;
+  std::vector<double> plant_parameters;  // empty = plant nominal
+  const Controller* controller = nullptr;
+  const Trajectory* trajectory = nullptr;
+};
+
+// Runs one closed-loop simulation. Bad input throws std::invalid_argument; divergence is a status.
+SimulationSummary Simulate(const SimulationProblem& problem, const SimulationOptions& options);
+
+}  // namespace adaptune

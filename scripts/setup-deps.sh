@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the Debian packages adaptune builds and tests with, skipping those already present.
+# Idempotent: a second run installs nothing. Needs root (or sudo) only when something is missing.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev        # models/: linear algebra
+  libceres-dev         # identify/: nonlinear least squares, covariance
+  libnlopt-cxx-dev     # design/: NLopt optimisers (C++ API)
+  coinor-libipopt-dev  # design/: Ipopt interior point
+  libcli11-dev         # cli/: argument parsing
+  libyaml-cpp-dev      # configs
+  nlohmann-json3-dev   # JSON reports
+  libmatio-dev         # MATLAB .mat I/O
+  libboost-dev         # Boost.Odeint adaptive integrators (header-only)
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+echo "setup-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,18 @@
+include(GoogleTest)
+# One test executable per module folder; each folder's *.cc files are globbed.
+function(adaptune_test_dir dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
+  if(srcs)
+    add_executable(test_${dir} ${srcs})
+    target_link_libraries(test_${dir} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(test_${dir} PRIVATE
+      ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}"
+      ADAPTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      ADAPTUNE_CLI_PATH="$<TARGET_FILE:adaptune>")
+    add_dependencies(test_${dir} adaptune)
+    gtest_discover_tests(test_${dir} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+adaptune_test_dir(models adaptune_models Ceres::ceres)
+adaptune_test_dir(data adaptune_data)
+adaptune_test_dir(cli adaptune_cli_lib)

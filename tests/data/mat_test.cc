@@ -1,0 +1,302 @@
+// Tests of the .mat reader/writer details (data/mat.h), with files made directly with matio.
+#include "data/mat.h"
+
+#include <gtest/gtest.h>
+#include <matio.h>
+#include <unistd.h>
+
+#include <complex>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace adaptune {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder under ::testing::TempDir() for the current test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ =
+        fs::path(::testing::TempDir()) / (std::string("adaptune_mat_") + info->test_suite_name() +
+                                          "_" + info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+::testing::AssertionResult Contains(const std::string& haystack, const std::string& needle) {
+  if (haystack.find(needle) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "`" << haystack << "` does not contain `" << needle << "`";
+}
+
+template <typename E, typename F>
+std::string MessageOf(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "unexpected exception type: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "no exception thrown";
+  return "";
+}
+
+// Writes variables to a MAT file with matio directly.
+class MatMaker {
+ public:
+  explicit MatMaker(const std::string& path, mat_ft version = MAT_FT_MAT5)
+      : mat_(Mat_CreateVer(path.c_str(), nullptr, version)) {
+    EXPECT_NE(mat_, nullptr) << path;
+  }
+  ~MatMaker() { Close(); }
+  void Close() {
+    if (mat_ != nullptr) Mat_Close(mat_);
+    mat_ = nullptr;
+  }
+  // Adds variable `name` of the given class/type and dims with `data`.
+  void Add(const char* name, matio_classes c, matio_types t, std::vector<std::size_t> dims,
+           void* data, int flags = 0) {
+    matvar_t* var = Mat_VarCreate(name, c, t, static_cast<int>(dims.size()), dims.data(), data,
+                                  flags | MAT_F_DONT_COPY_DATA);
+    ASSERT_NE(var, nullptr) << name;
+    EXPECT_EQ(Mat_VarWrite(mat_, var, MAT_COMPRESSION_NONE), 0) << name;
+    Mat_VarFree(var);
+  }
+  void AddText(const char* name, std::string text) {
+    texts_.push_back(text);
+    Add(name, MAT_C_CHAR, MAT_T_UINT8, {1, text.size()}, texts_.back().data());
+  }
+
+ private:
+  mat_t* mat_;
+  std::vector<std::string> texts_;
+};
+
+TEST(MatRead, ConvertsNumericTypesAndSkipsOthers) {
+  TempDir dir;
+  const std::string path = dir.File("types.mat");
+  {
+    MatMaker m(path);
+    double t[] = {0, 0.5, 1};
+    float f[] = {1.5f, 2.5f, -3.25f};
+    std::int16_t i16[] = {-7, 0, 32767};
+    std::uint8_t u8[] = {0, 5, 255};
+    std::int64_t i64[] = {-(std::int64_t{1} << 40), 1, 2};
+    std::uint8_t logical[] = {1, 0, 1};
+    double matrix[] = {1, 2, 3, 4, 5, 6};
+    double re[] = {1, 2, 3}, im[] = {4, 5, 6};
+    mat_complex_split_t complex{re, im};
+    double gain = 2.5;
+    std::int32_t count = 12;
+    m.Add("t", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, t);
+    m.Add("single_row", MAT_C_SINGLE, MAT_T_SINGLE, {1, 3}, f);
+    m.Add("i16", MAT_C_INT16, MAT_T_INT16, {3, 1}, i16);
+    m.Add("u8", MAT_C_UINT8, MAT_T_UINT8, {1, 3}, u8);
+    m.Add("i64", MAT_C_INT64, MAT_T_INT64, {3, 1}, i64);
+    m.Add("flag", MAT_C_UINT8, MAT_T_UINT8, {3, 1}, logical, MAT_F_LOGICAL);
+    m.Add("matrix", MAT_C_DOUBLE, MAT_T_DOUBLE, {2, 3}, matrix);
+    m.Add("z", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, &complex, MAT_F_COMPLEX);
+    m.Add("gain", MAT_C_DOUBLE, MAT_T_DOUBLE, {1, 1}, &gain);
+    m.Add("count", MAT_C_INT32, MAT_T_INT32, {1, 1}, &count);
+    m.Add("empty", MAT_C_DOUBLE, MAT_T_DOUBLE, {0, 0}, nullptr);
+    m.AddText("note", "hello");
+  }
+  const LoggedRun run = ReadMat(path);
+  EXPECT_EQ(run.ChannelNames(),
+            (std::vector<std::string>{"t", "single_row", "i16", "u8", "i64", "flag"}));
+  EXPECT_EQ(run.Get("single_row").values, (std::vector<double>{1.5, 2.5, -3.25}));
+  EXPECT_EQ(run.Get("i16").values, (std::vector<double>{-7, 0, 32767}));
+  EXPECT_EQ(run.Get("u8").values, (std::vector<double>{0, 5, 255}));
+  EXPECT_EQ(run.Get("i64").values, (std::vector<double>{-1099511627776.0, 1, 2}));
+  EXPECT_EQ(run.Get("flag").values, (std::vector<double>{1, 0, 1}));
+  EXPECT_EQ(run.scalars.size(), 2u);
+  EXPECT_EQ(run.scalars.at("gain"), 2.5);
+  EXPECT_EQ(run.scalars.at("count"), 12.0);
+  for (const Channel& c : run.channels) EXPECT_EQ(c.unit, "") << c.name;
+}
+
+TEST(MatRead, UnitsVariableSetsUnitsAndOrder) {
+  TempDir dir;
+  const std::string path = dir.File("units.mat");
+  {
+    MatMaker m(path);
+    double a[] = {1, 2}, b[] = {3, 4}, t[] = {0, 1};
+    m.Add("a", MAT_C_DOUBLE, MAT_T_DOUBLE, {2, 1}, a);
+    m.Add("b", MAT_C_DOUBLE, MAT_T_DOUBLE, {2, 1}, b);
+    m.Add("t", MAT_C_DOUBLE, MAT_T_DOUBLE, {2, 1}, t);
+    // Hand-written by a MATLAB user: blanks, a missing trailing `;`, an unknown name.
+    m.AddText("units", " t = s ; b=m/s;gain=N/V; a = ");
+  }
+  const LoggedRun run = ReadMat(path);
+  EXPECT_EQ(run.ChannelNames(), (std::vector<std::string>{"t", "b", "a"}));
+  EXPECT_EQ(run.Get("t").unit, "s");
+  EXPECT_EQ(run.Get("b").unit, "m/s");
+  EXPECT_EQ(run.Get("a").unit, "");
+}
+
+TEST(MatRead, Errors) {
+  TempDir dir;
+  {
+    MatMaker m(dir.File("ragged.mat"));
+    double t[] = {0, 1, 2}, y[] = {1, 2};
+    m.Add("t", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, t);
+    m.Add("y", MAT_C_DOUBLE, MAT_T_DOUBLE, {1, 2}, y);
+  }
+  EXPECT_EQ(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("ragged.mat")); }),
+            dir.File("ragged.mat") +
+                ": vector `y` has 2 elements; expected 3 like vector `t` (all channel vectors "
+                "must be equally long)");
+  {
+    MatMaker m(dir.File("badunits.mat"));
+    double t[] = {0, 1};
+    m.Add("t", MAT_C_DOUBLE, MAT_T_DOUBLE, {2, 1}, t);
+    m.AddText("units", "t=s;volts");
+  }
+  EXPECT_EQ(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("badunits.mat")); }),
+            dir.File("badunits.mat") +
+                ": variable `units`: entry `volts` is not NAME=UNIT; expected "
+                "`name=unit;name=unit;...`");
+
+  const std::string text = dir.File("text.mat");
+  std::ofstream(text) << "t,y\n0,1\n";
+  EXPECT_TRUE(Contains(MessageOf<std::invalid_argument>([&] { ReadMat(text); }),
+                       text + ": not a MATLAB .mat file"));
+  const std::string empty = dir.File("empty.mat");
+  std::ofstream(empty).close();
+  EXPECT_EQ(MessageOf<std::invalid_argument>([&] { ReadMat(empty); }),
+            empty + ": empty file; expected a MATLAB .mat file");
+  EXPECT_TRUE(
+      Contains(MessageOf<std::runtime_error>([&] { ReadMat(dir.File("")); }), "Is a directory"));
+}
+
+TEST(MatRead, TruncatedFileIsAnError) {
+  const std::string emps = ADAPTUNE_SHARED_DATA_DIR "/emps/DATA_EMPS.mat";
+  if (!fs::exists(emps)) GTEST_SKIP() << emps << " not present";
+  TempDir dir;
+  const std::string path = dir.File("truncated.mat");
+  fs::copy_file(emps, path);
+  fs::resize_file(path, fs::file_size(emps) / 2);
+  EXPECT_TRUE(Contains(MessageOf<std::invalid_argument>([&] { ReadMat(path); }),
+                       path + ": truncated MAT 5 file: variable "));
+}
+
+TEST(MatWrite, LayoutReadableByMatio) {
+  TempDir dir;
+  const std::string path = dir.File("layout.mat");
+  LoggedRun run;
+  run.Add("t", "s", {0, 1, 2});
+  run.Add("F", "µN", {1, 2, 3});
+  run.scalars["k"] = 4;
+  WriteMat(run, path);
+  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  ASSERT_NE(mat, nullptr);
+  EXPECT_EQ(Mat_GetVersion(mat), MAT_FT_MAT5);
+  matvar_t* t = Mat_VarRead(mat, "t");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->class_type, MAT_C_DOUBLE);
+  EXPECT_EQ(t->rank, 2);
+  EXPECT_EQ(t->dims[0], 3u);
+  EXPECT_EQ(t->dims[1], 1u);
+  Mat_VarFree(t);
+  matvar_t* k = Mat_VarRead(mat, "k");
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(k->dims[0] * k->dims[1], 1u);
+  EXPECT_EQ(*static_cast<double*>(k->data), 4.0);
+  Mat_VarFree(k);
+  matvar_t* units = Mat_VarRead(mat, "units");
+  ASSERT_NE(units, nullptr);
+  EXPECT_EQ(units->class_type, MAT_C_CHAR);
+  EXPECT_EQ(units->dims[0], 1u);
+  EXPECT_EQ(units->dims[1], std::u16string(u"t=s;F=µN;").size());
+  Mat_VarFree(units);
+  Mat_Close(mat);
+  EXPECT_EQ(ReadMat(path).Get("F").unit, "µN");
+}
+
+TEST(MatWrite, RejectsWhatCannotBeRepresented) {
+  TempDir dir;
+  const std::string path = dir.File("bad.mat");
+  auto error = [&](const LoggedRun& run) {
+    return MessageOf<std::invalid_argument>([&] { WriteMat(run, path); });
+  };
+  LoggedRun run;
+  run.Add("t", "s", {0, 1});
+  LoggedRun bad = run;
+  bad.Add("F [N]", "", {1, 2});
+  EXPECT_TRUE(Contains(error(bad),
+                       "cannot write channel `F [N]` to a .mat file: not a valid "
+                       "MATLAB variable name"));
+  bad = run;
+  bad.Add("units", "", {1, 2});
+  EXPECT_TRUE(Contains(error(bad), "reserved for the units variable"));
+  bad = run;
+  bad.scalars["t"] = 1;
+  EXPECT_TRUE(Contains(error(bad),
+                       "cannot write scalar `t` to a .mat file: the name is already "
+                       "used"));
+  bad = run;
+  bad.channels[0].unit = "m;s";
+  EXPECT_TRUE(Contains(error(bad), "cannot write unit `m;s` of channel `t`"));
+  bad = run;
+  bad.channels[0].unit = "\xff";
+  EXPECT_TRUE(Contains(error(bad), "not valid UTF-8"));
+  LoggedRun single;
+  single.Add("t", "s", {0});
+  EXPECT_TRUE(Contains(error(single), "cannot write a run with 1 sample(s) to a .mat file"));
+  EXPECT_FALSE(fs::exists(path));
+  // Scalars only is fine.
+  LoggedRun scalars;
+  scalars.scalars["kp"] = 160.18;
+  WriteMat(scalars, path);
+  EXPECT_EQ(ReadMat(path).scalars.at("kp"), 160.18);
+}
+
+TEST(MatWrite, ConcurrentWritesAndReads) {
+  TempDir dir;
+  std::vector<std::thread> threads;
+  std::vector<int> ok(8, 0);
+  for (int k = 0; k < 8; ++k) {
+    threads.emplace_back([&, k] {
+      LoggedRun run;
+      std::vector<double> t(1000), y(1000);
+      for (int i = 0; i < 1000; ++i) {
+        t[i] = i * 1e-3;
+        y[i] = k + i;
+      }
+      run.Add("t", "s", t);
+      run.Add("y", "m", y);
+      run.scalars["k"] = k;
+      const std::string path = dir.File("run" + std::to_string(k) + ".mat");
+      for (int rep = 0; rep < 5; ++rep) {
+        WriteMat(run, path, {k % 2 == 0 ? MatVersion::kMat5 : MatVersion::kMat73, rep % 2 == 0});
+        const LoggedRun back = ReadMat(path);
+        if (back.Get("y").values != y || back.scalars.at("k") != k) return;
+      }
+      ok[k] = 1;
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  EXPECT_EQ(ok, std::vector<int>(8, 1));
+}
+
+}  // namespace
+}  // namespace adaptune
