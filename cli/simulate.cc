@@ -73,7 +73,8 @@ void PrintOne(const SimulationConfig& c, const SimulationSummary& s, std::ostrea
         << (o.integrator == IntegratorKind::kRk4 ? "RK4 step " + Num(o.step_s) + " s"
                                                  : std::string("Dormand-Prince 5(4)"))
         << ", " << Num(o.duration_s) << " s\n";
-  out << "  status: " << (s.IsUsable() ? "ok" : "DIVERGED") << " — " << s.message << "\n";
+  if (s.IsUsable()) out << "  status: ok\n";
+  else out << "  status: DIVERGED (" << s.message << ")\n";
   out << "  " << std::left << std::setw(10) << "output" << std::setw(7) << "unit" << std::right
       << std::setw(13) << "max|e|" << std::setw(13) << "mean|e|" << std::setw(13) << "rms e";
   const bool window = o.window_end_s > o.window_start_s;
@@ -107,8 +108,14 @@ void PrintComparison(const std::vector<SimulationConfig>& cs,
     std::string name = cs[k].source;
     if (name.size() > 43) name = "..." + name.substr(name.size() - 40);
     out << "  " << std::left << std::setw(44) << name << std::right;
-    for (const auto& m : ss[k].metrics)
-      out << std::setw(16) << (ss[k].IsUsable() ? Num(m.whole.max_abs) : std::string("unstable"));
+    const bool same = ss[k].metrics.size() == ss[0].metrics.size() &&
+                      std::equal(ss[k].metrics.begin(), ss[k].metrics.end(), ss[0].metrics.begin(),
+                                 [](const auto& a, const auto& b) { return a.name == b.name; });
+    for (const auto& m : ss[k].metrics) {
+      const std::string v = ss[k].IsUsable() ? Num(m.whole.max_abs) : std::string("unstable");
+      if (same) out << std::setw(16) << v;
+      else out << "  " << m.name << "=" << v;
+    }
     out << "\n";
   }
 }

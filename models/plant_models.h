@@ -272,14 +272,14 @@ struct XyTableRigModel {
   }
   static ParameterList Parameters() {
     using model_detail::Param;
-    return {Param("m_mx", "kg", 10.0, "x motor-side (reflected rotor + carriage) mass"),
-            Param("m_sx", "kg", 36.5, "x slide mass"),
-            Param("m_my", "kg", 1.3, "y motor-side mass"),
-            Param("m_sy", "kg", 3.0, "y slide mass"),
+    return {Param("m_mx", "kg", 25.0, "x motor-side (reflected rotor + carriage) mass"),
+            Param("m_sx", "kg", 21.5, "x slide mass"),
+            Param("m_my", "kg", 2.3, "y motor-side mass"),
+            Param("m_sy", "kg", 2.0, "y slide mass"),
             Param("k_x", "N/m", 2e5, "x belt stiffness"),
             Param("c_x", "N s/m", 300.0, "x belt damping"),
-            Param("k_y", "N/m", 2e4, "y belt stiffness"),
-            Param("c_y", "N s/m", 30.0, "y belt damping"),
+            Param("k_y", "N/m", 5e4, "y belt stiffness"),
+            Param("c_y", "N s/m", 60.0, "y belt damping"),
             Param("backlash_x", "m", 0.0, "x backlash, total dead-zone width")};
   }
   static PlantOptions DefaultOptions() {
