@@ -1,6 +1,8 @@
 #include "cli/simulate.h"
 
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -143,12 +145,29 @@ int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) 
     err << "adaptune simulate: -o/--output takes one config, got " << o.configs.size() << "\n";
     return kExitBadInput;
   }
+  if (!o.output.empty()) {
+    // Checked before the (possibly long) run; WriteLoggedRun picks the format by extension.
+    std::string ext = std::filesystem::path(o.output).extension().string();
+    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".csv" && ext != ".mat") {
+      err << "adaptune simulate: -o " << o.output << ": expected a .csv or .mat file name\n";
+      return kExitBadInput;
+    }
+  }
   std::vector<SimulationConfig> configs;
   for (const auto& path : o.configs) configs.push_back(LoadSimulationConfig(path, o.overrides));
   std::vector<SimulationSummary> results;
   for (const auto& c : configs) results.push_back(Simulate(c.Problem(), c.options));
 
-  if (!o.output.empty()) WriteLoggedRun(ToLoggedRun(results[0].log), o.output);
+  if (!o.output.empty()) {
+    try {
+      WriteLoggedRun(ToLoggedRun(results[0].log), o.output);
+    } catch (const std::exception& e) {
+      // Not a simulation failure (exit 1 means "diverged"): the output path is bad.
+      err << "adaptune simulate: cannot write the log: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
 
   bool all_ok = true;
   for (const auto& r : results) all_ok = all_ok && r.IsUsable();

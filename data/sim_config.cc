@@ -1,7 +1,10 @@
 #include "data/sim_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
+#include <sstream>
 
 #include "data/logged_run.h"
 
@@ -113,7 +116,8 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
   }
   if (type == "xy_table_5_18") {
     f.CheckKeys({"type", "cycles"});
-    return wrap([&] { return XyTable518Trajectory(1); });  // cycles applied by the caller
+    // One 4 s cycle; ParseTrajectory repeats it `cycles` times.
+    return wrap([&] { return SineTrajectory(XyTable518SineOptions()); });
   }
   if (type == "circle" || type == "xy_table_4_12") {
     f.CheckKeys({"type", "center", "radius", "period_s", "phase_rad", "counterclockwise",
@@ -283,12 +287,18 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   for (std::size_t i = 0; i < c.plant_parameters.size(); ++i) {
     const auto& info = c.plant->Parameters()[i];
     if (!std::isfinite(c.plant_parameters[i]) || c.plant_parameters[i] < info.lower ||
-        c.plant_parameters[i] > info.upper)
-      pf["parameters"].Fail(info.name + " within [" + std::to_string(info.lower) + ", " +
-                            std::to_string(info.upper) + "] " + info.unit);
+        c.plant_parameters[i] > info.upper) {
+      const Field pv = pf["parameters"];
+      const Field entry = pv.IsMap() ? pv[info.name] : pv.IsSequence() ? pv.At(i) : pv;
+      std::ostringstream rule;
+      rule << info.name << " within [" << info.lower << ", " << info.upper << "] " << info.unit;
+      (entry.IsDefined() ? entry : pv).Fail(rule.str());
+    }
   }
   if (pf["sensors"].IsDefined()) {
     const Field sf = pf["sensors"];
+    if (!sf.IsMap())
+      sf.Fail("a map from coordinate name (" + NameList(c.plant->Coordinates()) + ")");
     c.options.sensors.assign(c.plant->NumDof(), SensorSpec{});
     for (const auto& key : sf.Keys()) {
       const int j = IndexByName(c.plant->Coordinates(), key);
@@ -347,16 +357,37 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const Field gf = cf["gains"];
   if (!gf.IsMap()) gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
   gf.CheckKeys({"omega0_rad_s", "beta", "working_point", "Kp", "Kd", "Lambda"});
+  // One gains form only (a field of another form would be ignored), entries checked here so that
+  // the message points at the field.
+  auto form = [&](const std::set<std::string>& fields) {
+    for (const auto& key : gf.Keys())
+      if (!fields.count(key))
+        gf[key].FailMessage(
+            "does not belong to this gains form; give one of {omega0_rad_s, beta[, "
+            "working_point]}, {Kd, Lambda} or {Kp, Kd}");
+  };
+  auto per_axis = [&](const std::string& key, bool strict) {
+    const Field f = gf[key];
+    const std::vector<double> v = PerAxis(f, axes);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (strict ? !(v[i] > 0) : !(v[i] >= 0))
+        (f.IsSequence() ? f.At(i) : f).Fail(strict ? "> 0" : ">= 0");
+    return v;
+  };
   try {
     if (gf["omega0_rad_s"].IsDefined()) {
+      form({"omega0_rad_s", "beta", "working_point"});
+      const auto w0 = per_axis("omega0_rad_s", true);
+      const auto beta = per_axis("beta", true);
       const auto inertia = DesignInertia(so.model, c.controller_model_parameters,
                                          gf.Doubles("working_point", {}));
-      so.gains = Gains::FromBandwidth(PerAxis(gf["omega0_rad_s"], axes),
-                                      PerAxis(gf["beta"], axes), inertia);
+      so.gains = Gains::FromBandwidth(w0, beta, inertia);
     } else if (gf["Lambda"].IsDefined()) {
-      so.gains = Gains::FromKdLambda(PerAxis(gf["Kd"], axes), PerAxis(gf["Lambda"], axes));
+      form({"Kd", "Lambda"});
+      so.gains = Gains::FromKdLambda(per_axis("Kd", true), per_axis("Lambda", false));
     } else if (gf["Kp"].IsDefined()) {
-      so.gains = Gains::FromKpKd(PerAxis(gf["Kp"], axes), PerAxis(gf["Kd"], axes));
+      form({"Kp", "Kd"});
+      so.gains = Gains::FromKpKd(per_axis("Kp", false), per_axis("Kd", true));
     } else {
       gf.Fail("omega0_rad_s + beta, or Kd + Lambda, or Kp + Kd");
     }
@@ -385,6 +416,9 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     so.gamma_inv = cf["gamma_inv"].AsDoubles();
     if (static_cast<int>(so.gamma_inv.size()) != m)
       cf["gamma_inv"].Fail(std::to_string(m) + " entries (" + ParameterNames(a_info) + ")");
+    for (int j = 0; j < m; ++j)
+      if (!(so.gamma_inv[j] >= 0))
+        cf["gamma_inv"].At(j).Fail(">= 0 (the adaptation value of " + a_info[j].name + ")");
     const Field ie = cf["initial_estimates"];
     so.a_hat0 = c.controller_model_parameters;  // default: 100 %
     if (ie.IsMap()) {
@@ -402,8 +436,13 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     }
     so.adapt = true;
   }
-  c.options.feedback.motor_weight = cf.Double("motor_weight", 1.0);
-  c.options.feedback.end_effector_weight = cf.Double("end_effector_weight", 0.0);
+  FeedbackOptions& fb = c.options.feedback;
+  fb.motor_weight = cf.Double("motor_weight", 1.0);
+  fb.end_effector_weight = cf.Double("end_effector_weight", 0.0);
+  if (!(fb.motor_weight >= 0)) cf["motor_weight"].Fail(">= 0");
+  if (!(fb.end_effector_weight >= 0)) cf["end_effector_weight"].Fail(">= 0");
+  if (!(fb.motor_weight + fb.end_effector_weight > 0))
+    cf["motor_weight"].Fail("motor_weight + end_effector_weight > 0");
   try {
     c.controller = MakeSlotineLi(so, "controller");
   } catch (const std::invalid_argument& e) {
@@ -413,7 +452,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   // --- run options -------------------------------------------------------------------------
   SimulationOptions& o = c.options;
   o.duration_s = root.Double("duration_s", c.trajectory->Duration());
-  if (!(o.duration_s > 0)) root["duration_s"].Fail("> 0 s");
+  if (!(o.duration_s > 0) || !std::isfinite(o.duration_s)) root["duration_s"].Fail("> 0 s, finite");
   const Field sf = root["sampling"];
   sf.CheckKeys({"mode", "period_s", "rate_hz", "velocity"});
   const std::string mode = sf.String("mode", "sampled");
@@ -422,6 +461,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   else sf["mode"].Fail("sampled or continuous");
   o.sample_period_s = sf.Double("period_s", o.sample_period_s);
   if (sf["rate_hz"].IsDefined()) {
+    if (sf["period_s"].IsDefined()) sf["rate_hz"].FailMessage("give period_s or rate_hz, not both");
     const double r = sf["rate_hz"].AsDouble();
     if (!(r > 0)) sf["rate_hz"].Fail("> 0 Hz");
     o.sample_period_s = 1.0 / r;
@@ -438,6 +478,17 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   else inf["method"].Fail("rk4 or dopri5");
   o.substeps = inf.Int("substeps", o.substeps);
   if (o.substeps < 1) inf["substeps"].Fail(">= 1");
+  if (o.mode == ControlMode::kSampled && o.integrator == IntegratorKind::kRk4 &&
+      inf["step_s"].IsDefined()) {
+    // Sampled RK4 steps `substeps` times per period: step_s asks for steps of at most step_s.
+    if (inf["substeps"].IsDefined())
+      inf["step_s"].FailMessage("sampled RK4 takes substeps or step_s, not both");
+    const double h = inf["step_s"].AsDouble();
+    if (!(h > 0)) inf["step_s"].Fail("> 0 s");
+    const double n = std::ceil(o.sample_period_s / h * (1 - 1e-12));
+    if (!(n <= 1e7)) inf["step_s"].Fail("> period_s / 1e7 (at most 1e7 RK4 steps per period)");
+    o.substeps = std::max(1, static_cast<int>(n));
+  }
   o.step_s = inf.Double("step_s", o.mode == ControlMode::kSampled
                                       ? o.sample_period_s / o.substeps
                                       : o.step_s);

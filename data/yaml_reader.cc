@@ -9,7 +9,8 @@ namespace adaptune {
 void ApplyOverride(YAML::Node root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ConfigError("--set '" + assignment + "': expected KEY=VALUE, e.g. controller.beta=0.7");
+    throw ConfigError("--set '" + assignment +
+                      "': expected KEY=VALUE, e.g. controller.gains.beta=0.7");
   }
   const std::string key = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
@@ -28,9 +29,19 @@ void ApplyOverride(YAML::Node root, const std::string& assignment) {
   // Walk with fresh Node handles: yaml-cpp assignment to a handle rebinds it, so go through
   // a stack of nodes.
   std::vector<YAML::Node> stack{root};
+  // yaml-cpp throws on operator[] of a scalar: report it as bad input instead.
+  auto require_container = [&](const YAML::Node& node, std::size_t depth) {
+    if (node.IsScalar()) {
+      std::string prefix;
+      for (std::size_t j = 0; j < depth; ++j) prefix += (j ? "." : "") + parts[j];
+      throw ConfigError("--set " + key + ": " + prefix + " is a value ('" + node.Scalar() +
+                        "'), not a map or list");
+    }
+  };
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node cur = stack.back();
     const std::string& p = parts[i];
+    require_container(cur, i);
     if (cur.IsSequence()) {
       std::size_t idx = 0;
       try {
@@ -49,6 +60,7 @@ void ApplyOverride(YAML::Node root, const std::string& assignment) {
   }
   YAML::Node parent = stack.back();
   const std::string& last = parts.back();
+  require_container(parent, parts.size() - 1);
   if (parent.IsSequence()) {
     std::size_t idx = 0;
     try {
@@ -66,8 +78,8 @@ void ApplyOverride(YAML::Node root, const std::string& assignment) {
 }
 
 Field::Field(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
-             YAML::Mark fallback_mark)
-    : path_(std::move(path)), file_(std::move(file)) {
+             YAML::Mark fallback_mark, std::shared_ptr<const std::vector<std::string>> overridden)
+    : path_(std::move(path)), file_(std::move(file)), overridden_(std::move(overridden)) {
   if (node.IsDefined() && !node.IsNull()) {
     node_ = node;
     mark_ = node.Mark();
@@ -79,16 +91,17 @@ Field::Field(const YAML::Node& node, std::string path, std::shared_ptr<const std
 
 Field Field::operator[](const std::string& key) const {
   const std::string path = path_.empty() ? key : path_ + "." + key;
-  if (!node_.IsMap()) return Field(YAML::Node(), path, file_, mark_);
+  if (!node_.IsMap()) return Field(YAML::Node(), path, file_, mark_, overridden_);
   const YAML::Node& self = node_;
-  return Field(self[key], path, file_, mark_);
+  return Field(self[key], path, file_, mark_, overridden_);
 }
 
 Field Field::At(std::size_t index) const {
   const std::string path = path_ + "[" + std::to_string(index) + "]";
-  if (!node_.IsSequence() || index >= node_.size()) return Field(YAML::Node(), path, file_, mark_);
+  if (!node_.IsSequence() || index >= node_.size())
+    return Field(YAML::Node(), path, file_, mark_, overridden_);
   const YAML::Node& self = node_;
-  return Field(self[index], path, file_, mark_);
+  return Field(self[index], path, file_, mark_, overridden_);
 }
 
 std::vector<std::string> Field::Keys() const {
@@ -101,6 +114,23 @@ std::vector<std::string> Field::Keys() const {
 std::string Field::Where() const {
   std::ostringstream os;
   os << *file_;
+  // A value that came from `--set KEY=VALUE` has no place in the file (yaml-cpp marks it 1:1):
+  // name the override instead. "a.b[1]" is spelt "a.b.1" on the command line.
+  if (overridden_) {
+    std::string dotted;
+    for (char ch : path_) {
+      if (ch != ']') dotted += ch == '[' ? '.' : ch;
+    }
+    for (auto it = overridden_->rbegin(); it != overridden_->rend(); ++it) {
+      const std::string& k = *it;
+      const bool at_or_below = dotted == k || dotted.rfind(k + ".", 0) == 0;
+      const bool created_above = mark_.line < 0 && k.rfind(dotted + ".", 0) == 0;
+      if (at_or_below || created_above) {
+        os << " (--set " << k << ")";
+        return os.str();
+      }
+    }
+  }
   const YAML::Mark& m = mark_;
   if (m.line >= 0) os << ":" << m.line + 1 << ":" << m.column + 1;
   return os.str();
@@ -123,14 +153,20 @@ void Field::FailMessage(const std::string& message) const {
 }
 
 void Field::CheckKeys(const std::set<std::string>& known) const {
-  if (!node_.IsMap()) return;
+  if (!IsDefined()) return;
+  if (!node_.IsMap()) {
+    std::string list;
+    for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+    Fail("a map with fields " + list);
+  }
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
     if (known.count(k)) continue;
     std::string list;
     for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
-    Field child((*this)[k]);
-    throw ConfigError(child.Where() + ": unknown field " + child.Path() + "; known fields of " +
+    // Point at the key itself (its value may start on the next line, or be empty).
+    const Field key(kv.first, path_.empty() ? k : path_ + "." + k, file_, mark_, overridden_);
+    throw ConfigError(key.Where() + ": unknown field " + key.Path() + "; known fields of " +
                       (path_.empty() ? std::string("the top level") : path_) + ": " + list);
   }
 }
@@ -224,8 +260,17 @@ Field LoadYamlText(const std::string& text, const std::string& source,
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
-  for (const auto& o : overrides) ApplyOverride(root, o);
-  return Field(root, "", std::make_shared<const std::string>(source));
+  auto keys = std::make_shared<std::vector<std::string>>();
+  for (const auto& o : overrides) {
+    try {
+      ApplyOverride(root, o);
+    } catch (const ConfigError& e) {
+      throw ConfigError(source + ": " + e.what());
+    }
+    keys->push_back(o.substr(0, o.find('=')));
+  }
+  return Field(root, "", std::make_shared<const std::string>(source), YAML::Mark::null_mark(),
+               std::move(keys));
 }
 
 Field LoadYamlFile(const std::string& path, const std::vector<std::string>& overrides) {

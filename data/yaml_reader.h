@@ -30,9 +30,12 @@ void ApplyOverride(YAML::Node root, const std::string& assignment);
 class Field {
  public:
   // A missing node (yaml-cpp "zombie") is replaced by a null node carrying `fallback_mark` (its
-  // parent's place in the file) for messages.
+  // parent's place in the file) for messages. `overridden`: the dotted KEYs of the `--set`
+  // overrides applied to the document; messages about those values name the override instead of
+  // a line.
   Field(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
-        YAML::Mark fallback_mark = YAML::Mark::null_mark());
+        YAML::Mark fallback_mark = YAML::Mark::null_mark(),
+        std::shared_ptr<const std::vector<std::string>> overridden = nullptr);
 
   const std::string& Path() const { return path_; }
   bool IsDefined() const { return !node_.IsNull(); }
@@ -66,10 +69,12 @@ class Field {
   [[noreturn]] void Fail(const std::string& rule) const;
   // Throws ConfigError "FILE:LINE:COL: PATH: MESSAGE".
   [[noreturn]] void FailMessage(const std::string& message) const;
-  // Throws for any key of this map not in `known` (typo protection), listing the known keys.
+  // Throws for any key of this map not in `known` (typo protection), listing the known keys, and
+  // for a defined value that is not a map.
   void CheckKeys(const std::set<std::string>& known) const;
+  // "FILE:LINE:COL", "FILE (--set KEY)" for a value given by an override, or "FILE".
   std::string Where() const;
-  const std::string& File() const { return *file_; }  // "FILE:LINE:COL" (or "FILE" when the node has no mark)
+  const std::string& File() const { return *file_; }  // the file (source) name
   std::string ValueText() const;
 
  private:
@@ -77,6 +82,7 @@ class Field {
   YAML::Mark mark_;
   std::string path_;
   std::shared_ptr<const std::string> file_;
+  std::shared_ptr<const std::vector<std::string>> overridden_;
 };
 
 // Loads a YAML file (or a string when `text` is set) and applies overrides. Throws ConfigError
