@@ -69,6 +69,43 @@ class Rk4 {
   std::vector<double> k1_, k2_, k3_, k4_, tmp_;
 };
 
+// `steps` RK4 steps of size h from t, with the state size N known at compile time (unrolled,
+// register-resident stages); the common plant sizes take this path.
+template <int N, class F>
+void Rk4StepsFixed(F& f, double t, double h, int steps, double* __restrict x) {
+  double k1[N], k2[N], k3[N], k4[N], tmp[N];
+  const double h2 = 0.5 * h, h6 = h / 6.0;
+  for (int s = 0; s < steps; ++s) {
+    const double ts = t + s * h;
+    f(ts, x, k1);
+    for (int i = 0; i < N; ++i) tmp[i] = x[i] + h2 * k1[i];
+    f(ts + h2, tmp, k2);
+    for (int i = 0; i < N; ++i) tmp[i] = x[i] + h2 * k2[i];
+    f(ts + h2, tmp, k3);
+    for (int i = 0; i < N; ++i) tmp[i] = x[i] + h * k3[i];
+    f(ts + h, tmp, k4);
+    for (int i = 0; i < N; ++i) x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+}
+
+template <class F>
+void Rk4Steps(F& f, double t, double h, int steps, std::vector<double>& x, Rk4& generic) {
+  switch (x.size()) {
+    case 2: return Rk4StepsFixed<2>(f, t, h, steps, x.data());
+    case 3: return Rk4StepsFixed<3>(f, t, h, steps, x.data());
+    case 4: return Rk4StepsFixed<4>(f, t, h, steps, x.data());
+    case 5: return Rk4StepsFixed<5>(f, t, h, steps, x.data());
+    case 6: return Rk4StepsFixed<6>(f, t, h, steps, x.data());
+    case 7: return Rk4StepsFixed<7>(f, t, h, steps, x.data());
+    case 8: return Rk4StepsFixed<8>(f, t, h, steps, x.data());
+    case 9: return Rk4StepsFixed<9>(f, t, h, steps, x.data());
+    case 10: return Rk4StepsFixed<10>(f, t, h, steps, x.data());
+    case 12: return Rk4StepsFixed<12>(f, t, h, steps, x.data());
+    default:
+      for (int s = 0; s < steps; ++s) generic.Step(f, t + s * h, h, x);
+  }
+}
+
 // Integrates x over [t0, t1] with the Dormand-Prince 5(4) controlled stepper.
 template <class F>
 void IntegrateAdaptive(F& f, double t0, double t1, double max_step, double abs_tol,
@@ -206,14 +243,21 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
     desired(t);
     plant.EvalOutputs(x.data(), p.data(), y.data());
     bool ok = state_ok(x);
+    bool finite = true;
     for (int j = 0; j < ny; ++j) {
       const double e = y[j] - qd_task[outs[j].axis];
-      if (!std::isfinite(e) || std::abs(e) > o.error_bound) ok = false;
+      if (!std::isfinite(e)) {
+        finite = ok = false;
+        continue;  // metrics and log hold finite samples only
+      }
+      if (std::abs(e) > o.error_bound) ok = false;
       acc_whole[j].Add(e);
       if (window && t >= o.window_start_s - 1e-12 && t <= o.window_end_s + 1e-12)
         acc_window[j].Add(e);
     }
-    if (sample_index++ % o.log_every == 0 || !ok) {
+    for (int i = 0; i < nu && finite; ++i) finite = std::isfinite(tau[i]);
+    for (int j = 0; j < ns && finite; ++j) finite = std::isfinite(a[j]);
+    if (finite && (sample_index++ % o.log_every == 0 || !ok)) {
       std::size_t c = 0;
       log.columns[c++].push_back(t);
       for (int i = 0; i < na; ++i) log.columns[c++].push_back(qd_task[i]);
@@ -294,8 +338,7 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
         for (int j = 0; j < ns; ++j) a[j] += Ts * adot[j];
       const double t1 = time_at(k + 1);
       if (o.integrator == IntegratorKind::kRk4) {
-        const double h = (t1 - t) / o.substeps;
-        for (int s = 0; s < o.substeps; ++s) rk4.Step(f, t + s * h, h, x);
+        Rk4Steps(f, t, (t1 - t) / o.substeps, o.substeps, x, rk4);
       } else {
         IntegrateAdaptive(f, t, t1, std::min(o.step_s, t1 - t), o.abs_tol, o.rel_tol, x);
       }
