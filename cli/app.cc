@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "cli/poles.h"
 #include "cli/simulate.h"
 #include "data/yaml_reader.h"
 
@@ -29,6 +30,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "simulate", "closed-loop simulation of a plant under PD or Slotine-Li adaptive control");
   SetupSimulate(*simulate, sim);
 
+  PolesOptions poles;
+  CLI::App* poles_cmd = app.add_subcommand(
+      "poles", "frozen-time closed-loop poles at a point of the desired trajectory");
+  SetupPoles(*poles_cmd, poles);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -44,6 +50,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   }
   try {
     if (simulate->parsed()) return RunSimulate(sim, out, err);
+    if (poles_cmd->parsed()) return RunPoles(poles, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

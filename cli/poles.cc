@@ -1,0 +1,181 @@
+#include "cli/poles.h"
+
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "cli/app.h"
+#include "data/sim_config.h"
+#include "design/linearise.h"
+#include "design/poles.h"
+
+namespace adaptune::cli {
+namespace {
+
+std::string Num(double v, int prec = 4) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(prec) << v;
+  return os.str();
+}
+
+nlohmann::json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json ToJson(const PoleAnalysis& a) {
+  nlohmann::json j;
+  j["t_s"] = a.t_s;
+  j["mode"] = ModeName(a.mode);
+  j["poles"] = nlohmann::json::array();
+  for (const auto& p : a.poles) {
+    nlohmann::json pj = {{"re", p.re},
+                         {"im", p.im},
+                         {"natural_frequency_rad_s", p.natural_frequency_rad_s},
+                         {"natural_frequency_hz", p.natural_frequency_hz},
+                         {"damping_ratio", p.damping_ratio},
+                         {"time_constant_s", Finite(p.time_constant_s)},
+                         {"kind", StateKindName(p.kind)},
+                         {"share", p.share},
+                         {"dominant_coordinate", p.dominant_coordinate},
+                         {"structural_zero", p.structural_zero}};
+    if (!p.note.empty()) pj["note"] = p.note;
+    j["poles"].push_back(pj);
+  }
+  j["stable"] = a.stable;
+  j["num_structural_zeros"] = a.num_structural_zeros;
+  j["max_response_frequency_hz"] = a.max_response_frequency_hz;
+  j["max_pole_frequency_hz"] = a.max_pole_frequency_hz;
+  j["recommended_sampling_hz"] = {{"with_observer", a.recommended_sampling_hz_with_observer},
+                                  {"without_observer", a.recommended_sampling_hz_without_observer}};
+  return j;
+}
+
+std::string PoleText(const Pole& p) {
+  if (p.im == 0.0) return Num(p.re);
+  return Num(p.re) + (p.im < 0 ? " - " : " + ") + Num(std::abs(p.im)) + "j";
+}
+
+std::string TimeConstant(const Pole& p) {
+  return std::isfinite(p.time_constant_s) ? Num(p.time_constant_s) : std::string("inf");
+}
+
+void PrintTable(const SimulationConfig& c, const PoleAnalysis& a, bool markdown,
+                std::ostream& out) {
+  if (markdown) {
+    out << "| pole [rad/s] | f [Hz] | zeta | time constant [s] | kind |\n|---|---|---|---|---|\n";
+    for (const auto& p : a.poles)
+      out << "| " << PoleText(p) << " | " << Num(p.natural_frequency_hz) << " | "
+          << Num(p.damping_ratio, 3) << " | " << TimeConstant(p) << " | " << StateKindName(p.kind)
+          << (p.structural_zero ? " (structural zero)" : "") << " |\n";
+  } else {
+    out << c.source << ": " << a.BriefReport() << "\n";
+    out << "  " << std::left << std::setw(26) << "pole [rad/s]" << std::right << std::setw(10)
+        << "f [Hz]" << std::setw(9) << "zeta" << std::setw(12) << "tau [s]"
+        << "  kind\n";
+    for (const auto& p : a.poles)
+      out << "  " << std::left << std::setw(26) << PoleText(p) << std::right << std::setw(10)
+          << Num(p.natural_frequency_hz) << std::setw(9) << Num(p.damping_ratio, 3) << std::setw(12)
+          << TimeConstant(p) << "  " << StateKindName(p.kind) << " (" << p.dominant_coordinate
+          << ")" << (p.structural_zero ? ", structural zero" : "") << "\n";
+  }
+  out << (markdown ? "\n" : "  ") << "max response frequency (control poles) "
+      << Num(a.max_response_frequency_hz, 3) << " Hz; largest pole "
+      << Num(a.max_pole_frequency_hz, 3)
+      << " Hz; sampling >= " << Num(a.recommended_sampling_hz_with_observer, 1)
+      << " Hz with a one-step-ahead observer, >= "
+      << Num(a.recommended_sampling_hz_without_observer, 1) << " Hz without\n";
+}
+
+std::vector<double> SweepTimes(const std::string& spec) {
+  std::vector<std::string> parts;
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ':')) parts.push_back(item);
+  const std::string rule = "--sweep-time = '" + spec + "'; expected T0:T1:N with N >= 2";
+  if (parts.size() != 3) throw std::invalid_argument(rule);
+  double t0, t1;
+  int n;
+  try {
+    std::size_t k0, k1, k2;
+    t0 = std::stod(parts[0], &k0);
+    t1 = std::stod(parts[1], &k1);
+    n = std::stoi(parts[2], &k2);
+    if (k0 != parts[0].size() || k1 != parts[1].size() || k2 != parts[2].size())
+      throw std::invalid_argument(rule);
+  } catch (const std::logic_error&) {
+    throw std::invalid_argument(rule);
+  }
+  if (n < 2 || !std::isfinite(t0) || !std::isfinite(t1)) throw std::invalid_argument(rule);
+  std::vector<double> t;
+  for (int k = 0; k < n; ++k) t.push_back(t0 + (t1 - t0) * k / (n - 1));
+  return t;
+}
+
+}  // namespace
+
+void SetupPoles(CLI::App& app, PolesOptions& o) {
+  app.add_option("config", o.config,
+                 "simulation config (YAML) holding plant, controller, trajectory")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--at", o.at_s, "frozen time t [s] on the trajectory")->required();
+  app.add_option("--mode", o.mode, "pd, adaptation-off or adaptive (default)")
+      ->check(CLI::IsMember({"pd", "adaptation-off", "adaptive"}));
+  app.add_flag("--without-coulomb", o.without_coulomb,
+               "plant Jacobian without friction (controller keeps its friction columns)");
+  app.add_flag("--no-actuator-states", o.no_actuator_states,
+               "plant without actuator lags (the controller's own model)");
+  app.add_flag("--design-model", o.design_model,
+               "plant = the controller's decoupled design model I q'' = tau at q_d(t)");
+  app.add_option("--pd-friction-compensation", o.pd_friction_compensation,
+                 "pd mode: fraction of a*'s friction entries as frozen estimates (default: the "
+                 "config's PD compensation; 0 for a slotine_li config)");
+  app.add_option("--set", o.overrides, "override a config field, KEY=VALUE (repeatable)");
+  app.add_option("--sweep-time", o.sweep, "pole map over t: T0:T1:N (ignores --at)");
+  app.add_flag("--json", o.json, "print JSON (keys in docs/poles.md)");
+  app.add_flag("--markdown", o.markdown, "print the table as Markdown");
+  app.footer(
+      "Example (thesis App. F, x axis):\n"
+      "  adaptune poles data/examples/poles_app_f_x.yaml --at 0.01 --mode adaptive\n"
+      "Exit codes: 0 ok, 2 bad input.");
+}
+
+int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
+  (void)err;
+  const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
+  LinearisationOptions lo;
+  lo.t_s = o.at_s;
+  lo.mode = ParseMode(o.mode, "--mode");
+  lo.plant_without_coulomb = o.without_coulomb;
+  lo.include_actuator_states = !o.no_actuator_states;
+  lo.design_model_plant = o.design_model;
+  lo.pd_friction_compensation = o.pd_friction_compensation;
+  std::vector<double> times = {o.at_s};
+  if (!o.sweep.empty()) times = SweepTimes(o.sweep);
+  std::vector<PoleAnalysis> results;
+  for (double t : times) {
+    lo.t_s = t;
+    results.push_back(AnalysePoles(Linearise(c, lo)));
+  }
+  if (o.json) {
+    if (o.sweep.empty()) {
+      nlohmann::json j = ToJson(results[0]);
+      j["config"] = c.source;
+      out << j.dump(2) << "\n";
+    } else {
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& r : results) j.push_back(ToJson(r));
+      out << j.dump(2) << "\n";
+    }
+  } else {
+    for (const auto& r : results) {
+      if (results.size() > 1) out << (o.markdown ? "### t = " : "t = ") << r.t_s << " s\n";
+      PrintTable(c, r, o.markdown, out);
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace adaptune::cli

@@ -1,0 +1,67 @@
+// Poles of a frozen-time linearisation (slotine-li.md §0): eigenvalues of A with natural
+// frequency, damping, time constant and what each pole belongs to (control, adaptation or
+// unmodelled dynamics), plus the sampling-rate advice of thesis §4.6.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "design/linearise.h"
+
+namespace adaptune {
+
+struct PoleAnalysisOptions {
+  // A pole with |lambda| < zero_tol_rel * max(1, ||A||_inf) is a structural zero [-]; > 0.
+  double zero_tol_rel = 1e-9;
+  // Sampling advice: f_s >= with_observer_factor * f_max with a one-step-ahead observer, and
+  // f_s >= without_observer_factor * f_max without (thesis §4.6: 2-4x and 10x) [-]; > 0.
+  double with_observer_factor = 4.0;
+  double without_observer_factor = 10.0;
+  bool IsValid(std::string* why) const;
+};
+
+struct Pole {
+  double re = 0.0;                       // [rad/s]
+  double im = 0.0;                       // [rad/s]
+  double natural_frequency_rad_s = 0.0;  // |lambda|
+  double natural_frequency_hz = 0.0;     // |lambda| / 2 pi
+  // -re / |lambda| (1 for a real negative pole, -1 for a real positive one); 1 by definition for
+  // a zero pole (real, not oscillating).
+  double damping_ratio = 1.0;
+  // -1 / re [s]: the decay time of the envelope; negative for a growing mode; +inf for re = 0.
+  double time_constant_s = 0.0;
+  // The largest participation share (unit-invariant participation factors |w_k v_k| of the right
+  // and left eigenvectors in the Linearisation's basis) among control, adaptation and
+  // unmodelled coordinates.
+  StateKind kind = StateKind::kControl;
+  double share = 0.0;               // that share, in [0, 1]
+  std::string dominant_coordinate;  // the basis coordinate with the largest participation
+  bool structural_zero = false;     // |lambda| below the zero tolerance
+  std::string note;                 // explanation for structural zeros, else empty
+};
+
+struct PoleAnalysis {
+  double t_s = 0.0;
+  LinearisationOptions::Mode mode = LinearisationOptions::kAdaptive;
+  // Sorted by real part (most negative first), then by imaginary part (positive first); values
+  // within 1e-9 relative are treated as equal so the order is reproducible.
+  std::vector<Pole> poles;
+  // Every pole that is not a structural zero has re < 0 (structural zeros are parameter
+  // directions the regressor cannot see and do not grow).
+  bool stable = false;
+  int num_structural_zeros = 0;
+  // Largest |lambda| of the control poles / 2 pi [Hz] (thesis "maximum response frequency").
+  double max_response_frequency_hz = 0.0;
+  // Largest |lambda| of all poles / 2 pi [Hz] (App. D's "maximum response frequency" of about
+  // 3.4 Hz is this one: there the largest PD pole is the spring mode).
+  double max_pole_frequency_hz = 0.0;
+  double recommended_sampling_hz_with_observer = 0.0;     // with_observer_factor x the above
+  double recommended_sampling_hz_without_observer = 0.0;  // without_observer_factor x the above
+  std::string BriefReport() const;                        // one line
+};
+
+// Eigen-decomposition and classification of lin.A. Throws std::invalid_argument for invalid
+// options or a non-finite A.
+PoleAnalysis AnalysePoles(const Linearisation& lin, const PoleAnalysisOptions& options = {});
+
+}  // namespace adaptune

@@ -1,0 +1,71 @@
+// `adaptune poles` end to end: the built binary on the App. F example, JSON keys, exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result RunBinary(const std::string& args) {
+  const std::string cmd = std::string(ADAPTUNE_CLI_PATH) + " " + args + " 2>/dev/null";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Example(const std::string& name) {
+  return std::string(ADAPTUNE_SOURCE_DIR) + "/data/examples/" + name;
+}
+
+TEST(PolesCli, JsonHasDocumentedKeys) {
+  const auto r = RunBinary("poles " + Example("poles_app_f_x.yaml") + " --at 0.01 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key :
+       {"\"poles\"", "\"re\"", "\"im\"", "\"natural_frequency_rad_s\"", "\"natural_frequency_hz\"",
+        "\"damping_ratio\"", "\"time_constant_s\"", "\"kind\"", "\"stable\"",
+        "\"max_response_frequency_hz\"", "\"recommended_sampling_hz\"", "\"with_observer\"",
+        "\"without_observer\"", "\"t_s\"", "\"mode\": \"adaptive\""})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
+  EXPECT_NE(r.out.find("-33.11"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("-2.07"), std::string::npos) << r.out;
+}
+
+TEST(PolesCli, TableMarkdownAndSweep) {
+  auto r = RunBinary("poles " + Example("poles_app_b.yaml") +
+                     " --at 0.27 --mode adaptation-off --no-actuator-states");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("-20.0007"), std::string::npos) << r.out;
+  r = RunBinary("poles " + Example("poles_app_f_y.yaml") + " --at 0.01 --mode pd --markdown");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("| pole [rad/s] |"), std::string::npos) << r.out;
+  r = RunBinary("poles " + Example("poles_app_f_x.yaml") + " --at 0 --sweep-time 0:1:3 --json");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.front(), '[') << r.out;
+}
+
+TEST(PolesCli, BadInputExitsTwo) {
+  EXPECT_EQ(RunBinary("poles " + Example("poles_app_f_x.yaml") + " --at 0.01 --mode fast").code, 2);
+  EXPECT_EQ(RunBinary("poles " + Example("poles_app_f_x.yaml")).code, 2);  // --at missing
+  EXPECT_EQ(RunBinary("poles " + Example("poles_app_f_x.yaml") +
+                      " --at 0.01 --set controller.gamma_inv=[1,2]")
+                .code,
+            2);
+  EXPECT_EQ(RunBinary("poles " + Example("poles_app_f_x.yaml") + " --at 0 --sweep-time 0:1").code,
+            2);
+}
+
+}  // namespace
