@@ -436,6 +436,17 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     }
     so.adapt = true;
   }
+  if (so.model.rfind("mass_coulomb_", 0) == 0) {
+    // Generic per-axis models: units follow the plant's driven coordinates (kg or kg m^2;
+    // N or N m).
+    std::vector<std::string> force_units;
+    for (const auto& in : c.plant->Inputs()) {
+      const auto& coord = c.plant->Coordinates()[in.dof];
+      so.parameter_units.push_back(coord.unit == "rad" ? "kg m^2" : "kg");
+      force_units.push_back(coord.force_unit);
+    }
+    so.parameter_units.insert(so.parameter_units.end(), force_units.begin(), force_units.end());
+  }
   FeedbackOptions& fb = c.options.feedback;
   fb.motor_weight = cf.Double("motor_weight", 1.0);
   fb.end_effector_weight = cf.Double("end_effector_weight", 0.0);

@@ -25,6 +25,12 @@ class SlotineLiController final : public Controller {
   SlotineLiController(const SlotineLiOptions& o, const std::string& field) : options_(o) {
     constexpr int n = Regressor::kAxes, m = Regressor::kParams;
     info_ = Regressor::Parameters();
+    if (!o.parameter_units.empty()) {
+      if (o.parameter_units.size() != info_.size())
+        Fail(field + ".parameter_units: " + std::to_string(o.parameter_units.size()) +
+             " entries; expected " + std::to_string(info_.size()));
+      for (std::size_t j = 0; j < info_.size(); ++j) info_[j].unit = o.parameter_units[j];
+    }
     auto check = [&](const std::vector<double>& v, int size, const std::string& name) {
       if (static_cast<int>(v.size()) != size) {
         Fail(field + "." + name + " = " + Vec(v) + " has " + std::to_string(v.size()) +

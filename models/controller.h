@@ -30,6 +30,9 @@ struct SlotineLiOptions {
   std::vector<double> gamma_inv;  // diagonal of Gamma^-1 per parameter (>= 0)
   std::vector<double> a_hat0;     // initial estimates
   bool adapt = true;              // false: estimates frozen (PD, "adaptation off")
+  // Units of the parameters for reports (empty = the regressor's own, which for the generic
+  // mass_coulomb_N models cannot know whether an axis is linear or rotary).
+  std::vector<std::string> parameter_units;
 };
 
 // Signals of one controller evaluation, all in controller coordinates.
