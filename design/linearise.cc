@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "design/regressor_dispatch.h"
 #include "models/plant_registry.h"
+#include "models/regressor_registry.h"
 
 namespace adaptune {
 namespace {
@@ -174,7 +174,7 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
   if (!c.plant || !c.trajectory) Fail("linearisation: config without plant or trajectory");
   const std::string& model = c.controller_options.model;
 
-  return VisitRegressorType(model, "controller.model", [&](auto regressor) -> Linearisation {
+  return VisitRegressor(model, "controller.model", [&](auto regressor) -> Linearisation {
     using R = decltype(regressor);
     constexpr int na = R::kAxes, m = R::kParams;
     Setup s;

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "models/regressors.h"
+#include "models/regressor_registry.h"
 
 namespace adaptune {
 namespace {
@@ -68,21 +68,6 @@ class SlotineLiController final : public Controller {
   SlotineLiOptions options_;
   ParameterList info_;
 };
-
-// Calls f(Regressor{}) for the regressor named `model`.
-template <class F>
-decltype(auto) VisitRegressor(const std::string& model, const std::string& field, F&& f) {
-  if (model == RtRobotRegressor::Name()) return f(RtRobotRegressor{});
-  if (model == RtRobotRigidRegressor::Name()) return f(RtRobotRigidRegressor{});
-  if (model == MassCoulombRegressor<1>::Name()) return f(MassCoulombRegressor<1>{});
-  if (model == MassCoulombRegressor<2>::Name()) return f(MassCoulombRegressor<2>{});
-  if (model == MassCoulombRegressor<3>::Name()) return f(MassCoulombRegressor<3>{});
-  if (model == EmpsRegressor::Name()) return f(EmpsRegressor{});
-  if (model == CartTwoPendulumsRegressor::Name()) return f(CartTwoPendulumsRegressor{});
-  std::string known;
-  for (const auto& n : RegressorNames()) known += (known.empty() ? "" : ", ") + n;
-  Fail(field + " = '" + model + "'; expected one of " + known);
-}
 
 }  // namespace
 
@@ -155,8 +140,8 @@ std::vector<double> DesignInertia(const std::string& model, const std::vector<do
   return VisitRegressor(model, "controller.model", [&](auto r) {
     using R = decltype(r);
     if (static_cast<int>(a.size()) != R::kParams)
-      Fail("controller.model_parameters = " + Vec(a) + "; expected " +
-           std::to_string(R::kParams) + " entries for model " + R::Name());
+      Fail("controller.model_parameters = " + Vec(a) + "; expected " + std::to_string(R::kParams) +
+           " entries for model " + R::Name());
     std::vector<double> wp = working_point;
     wp.resize(R::kAxes, 0.0);
     std::vector<double> inertia(R::kAxes);
@@ -169,8 +154,7 @@ std::unique_ptr<Controller> MakeSlotineLi(const SlotineLiOptions& options,
                                           const std::string& field) {
   return VisitRegressor(options.model, field + ".model",
                         [&](auto r) -> std::unique_ptr<Controller> {
-                          return std::make_unique<SlotineLiController<decltype(r)>>(options,
-                                                                                     field);
+                          return std::make_unique<SlotineLiController<decltype(r)>>(options, field);
                         });
 }
 

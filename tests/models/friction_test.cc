@@ -13,6 +13,7 @@
 
 #include "models/actuator.h"
 #include "models/scalar.h"
+#include "tests/models/test_util.h"
 
 namespace adaptune {
 namespace {
@@ -20,22 +21,7 @@ namespace {
 constexpr double kForceTolN = 1e-12;       // closed-form friction values [N]
 constexpr double kSteadyStateTolN = 1e-9;  // LuGre force after settling [N]
 
-testing::AssertionResult ThrowsInvalid(const std::function<void()>& fn,
-                                       const std::vector<std::string>& expected) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    for (const auto& s : expected) {
-      if (msg.find(s) == std::string::npos)
-        return testing::AssertionFailure() << "message \"" << msg << "\" lacks \"" << s << "\"";
-    }
-    return testing::AssertionSuccess();
-  } catch (...) {
-    return testing::AssertionFailure() << "threw something other than std::invalid_argument";
-  }
-  return testing::AssertionFailure() << "did not throw";
-}
+using test::ThrowsInvalid;
 
 // A parameter block padded with zeros to the largest block (6 + ripple), so that the compiler's
 // bounds analysis of the inlined switch over all kinds sees no out-of-range read.

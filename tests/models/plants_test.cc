@@ -19,28 +19,12 @@
 #include "models/plant.h"
 #include "models/plant_models.h"
 #include "models/plant_registry.h"
+#include "tests/models/test_util.h"
 
 namespace adaptune {
 namespace {
 
-// Succeeds when fn throws std::invalid_argument whose message contains every string of
-// `expected`.
-testing::AssertionResult ThrowsInvalid(const std::function<void()>& fn,
-                                       const std::vector<std::string>& expected) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    for (const auto& s : expected) {
-      if (msg.find(s) == std::string::npos)
-        return testing::AssertionFailure() << "message \"" << msg << "\" lacks \"" << s << "\"";
-    }
-    return testing::AssertionSuccess();
-  } catch (...) {
-    return testing::AssertionFailure() << "threw something other than std::invalid_argument";
-  }
-  return testing::AssertionFailure() << "did not throw";
-}
+using test::ThrowsInvalid;
 
 std::vector<std::string> Names(const ParameterList& list) {
   std::vector<std::string> v;

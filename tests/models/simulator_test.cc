@@ -16,26 +16,12 @@
 #include "models/controller.h"
 #include "models/plant.h"
 #include "models/trajectory.h"
+#include "tests/models/test_util.h"
 
 namespace adaptune {
 namespace {
 
-testing::AssertionResult ThrowsInvalid(const std::function<void()>& fn,
-                                       const std::vector<std::string>& expected) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    for (const auto& s : expected) {
-      if (msg.find(s) == std::string::npos)
-        return testing::AssertionFailure() << "message \"" << msg << "\" lacks \"" << s << "\"";
-    }
-    return testing::AssertionSuccess();
-  } catch (...) {
-    return testing::AssertionFailure() << "threw something other than std::invalid_argument";
-  }
-  return testing::AssertionFailure() << "did not throw";
-}
+using test::ThrowsInvalid;
 
 std::vector<double> Column(const SimulationLog& log, const std::string& name) {
   for (std::size_t c = 0; c < log.names.size(); ++c)

@@ -14,7 +14,7 @@ namespace adaptune {
 // Calls f(Regressor{}) for the regressor named `model` (RegressorNames()); throws
 // std::invalid_argument naming `field` for an unknown name.
 template <class F>
-decltype(auto) VisitRegressorType(const std::string& model, const std::string& field, F&& f) {
+decltype(auto) VisitRegressor(const std::string& model, const std::string& field, F&& f) {
   if (model == RtRobotRegressor::Name()) return f(RtRobotRegressor{});
   if (model == RtRobotRigidRegressor::Name()) return f(RtRobotRigidRegressor{});
   if (model == MassCoulombRegressor<1>::Name()) return f(MassCoulombRegressor<1>{});
