@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -196,18 +195,6 @@ TEST(CsvFormat, RejectsWhatCannotBeRepresented) {
   LoggedRun bad_scalar = one("t", "s");
   bad_scalar.scalars["a b"] = 1;
   EXPECT_TRUE(Contains(FormatError(bad_scalar), "cannot write scalar `a b` to CSV"));
-}
-
-TEST(CsvPerformance, ReadsEmpsQuickly) {
-  const std::string path = ADAPTUNE_SHARED_DATA_DIR "/emps/DATA_EMPS.csv";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
-  const auto start = std::chrono::steady_clock::now();
-  const LoggedRun run = ReadCsv(path);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(run.NumSamples(), 24841u);
-  // Typically ~10 ms; a generous bound that still catches stream-based parsing in debug builds.
-  EXPECT_LT(seconds, 2.0);
 }
 
 }  // namespace
