@@ -76,8 +76,14 @@ class MechanicalPlant final : public Plant {
 
     for (int i = 0; i < kInputs; ++i) input_dof_[i] = inputs_[i].dof;
     for (int j = 0; j < kDof; ++j) {
-      if (friction_[j].kind != FrictionKind::kNone || friction_[j].harmonic)
-        active_friction_[num_active_friction_++] = j;
+      const FrictionSpec& f = friction_[j];
+      if (f.kind == FrictionKind::kNone && !f.harmonic) continue;
+      const bool plain = !f.harmonic && f.smooth_sign_width <= 0.0;
+      simple_friction_[num_active_friction_] =
+          plain && f.kind == FrictionKind::kCoulomb          ? 1
+          : plain && f.kind == FrictionKind::kCoulombViscous ? 2
+                                                             : 0;
+      active_friction_[num_active_friction_++] = j;
     }
     for (const auto& c : coordinates_) {
       state_names_.push_back(c.name);
@@ -115,8 +121,10 @@ class MechanicalPlant final : public Plant {
   int LuGreStateOffset(int dof) const { return lugre_state_offset_[dof]; }
 
   // xdot = f(t, x, u, p) for any scalar type T (double, ceres::Jet, ...).
+  // The arrays must not overlap (xdot is written while x, u, p are read).
   template <typename T>
-  void DerivativesT(const T& /*t*/, const T* x, const T* u, const T* p, T* xdot) const {
+  void DerivativesT(const T& /*t*/, const T* __restrict x, const T* __restrict u,
+                    const T* __restrict p, T* __restrict xdot) const {
     const T* q = x;
     const T* qd = x + kDof;
     Eigen::Matrix<T, kDof, kDof> M;
@@ -138,9 +146,18 @@ class MechanicalPlant final : public Plant {
     for (int k = 0; k < num_active_friction_; ++k) {
       const int j = active_friction_[k];
       const int zo = lugre_state_offset_[j];
+      const T* fp = p + friction_offset_[j];
+      if (simple_friction_[k] == 1) {  // plain Coulomb: skip the general model's dispatch
+        rhs[j] -= fp[0] * Sign(qd[j]);
+        continue;
+      }
+      if (simple_friction_[k] == 2) {  // plain Coulomb + viscous
+        rhs[j] -= fp[0] * Sign(qd[j]) + fp[1] * qd[j];
+        continue;
+      }
       T z(0), zdot(0);
       if (zo >= 0) z = x[zo];
-      rhs[j] -= FrictionForce(friction_[j], q[j], qd[j], z, p + friction_offset_[j], &zdot);
+      rhs[j] -= FrictionForce(friction_[j], q[j], qd[j], z, fp, &zdot);
       if (zo >= 0) xdot[zo] = zdot;
     }
     Eigen::Matrix<T, kDof, 1> qdd;
@@ -183,6 +200,7 @@ class MechanicalPlant final : public Plant {
   int num_model_params_ = 0;
   int num_active_friction_ = 0;
   std::array<int, kDof> active_friction_{};  // DOFs with friction, in order
+  std::array<int, kDof> simple_friction_{};  // per active entry: 1 Coulomb, 2 + viscous, 0 other
   std::array<int, kInputs> input_dof_{};
   std::array<int, kDof> friction_offset_{};
   std::array<int, kDof> lugre_state_offset_{};

@@ -224,6 +224,11 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
     for (const auto& c : plant.Coordinates()) add_channel(c.name + "_measured", c.unit);
   for (const auto& info : ctrl.StateInfo()) add_channel(info.name + "_hat", info.unit);
   log.columns.resize(log.names.size());
+  {
+    const double step = o.mode == ControlMode::kSampled ? o.sample_period_s : o.step_s;
+    const auto expected = static_cast<std::size_t>(o.duration_s / step / o.log_every) + 2;
+    for (auto& col : log.columns) col.reserve(expected);
+  }
 
   std::vector<Accumulator> acc_whole(ny), acc_window(ny);
   const bool window = o.window_end_s > o.window_start_s;
@@ -239,8 +244,8 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
   // Records a metric sample at time t (x, a current; tau = command held from t). Returns false
   // when the run has diverged.
   int sample_index = 0;
+  // The caller has evaluated the trajectory at t (qd_task holds q_d(t)).
   auto record = [&](double t) -> bool {
-    desired(t);
     plant.EvalOutputs(x.data(), p.data(), y.data());
     bool ok = state_ok(x);
     bool finite = true;
@@ -332,6 +337,7 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
         saturate(tau.data());
         track_peak();
       }
+      if (k == N) desired(t);
       if (!record(t)) break;
       if (k == N) break;
       if (ctrl.Adapts())
@@ -369,10 +375,10 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       saturate(ltau.data());
       plant.template DerivativesT<double>(t, zz, ltau.data(), p.data(), dz);
     };
+    std::vector<double> dz_sample(nx + ns);
     auto refresh_tau = [&](double t) {
-      // The command at the sample, for the log and the peak.
-      std::vector<double> dz(nx + ns);
-      f(t, z.data(), dz.data());
+      // The command at the sample, for the log and the peak (also leaves q_d(t) in qd_task).
+      f(t, z.data(), dz_sample.data());
       tau = ltau;
       track_peak();
     };
