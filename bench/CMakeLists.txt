@@ -1,1 +1,8 @@
-file(GLOB ADAPTUNE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# bench/: the shared benchmark workloads (adaptune-bench, ../shared/spec/benchmarks.md) and the
+# Google Benchmark suite of the simulator (bench_simulate). Included from the top level only when
+# ADAPTUNE_BUILD_BENCH=ON and the benchmark package is found. See docs/benchmarks.md.
+add_executable(adaptune-bench adaptune_bench.cc)
+target_link_libraries(adaptune-bench PRIVATE adaptune_models)
+
+add_executable(bench_simulate simulate_bench.cc)
+target_link_libraries(bench_simulate PRIVATE adaptune_models benchmark::benchmark)

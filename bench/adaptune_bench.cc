@@ -1,0 +1,137 @@
+// adaptune-bench: the shared benchmark workloads (../shared/spec/benchmarks.md), one RESULT line
+// per run on stdout.
+//
+//   adaptune-bench w1 [--repeat N]   W1 'rt-sim': adaptive + PD RT-robot simulations
+//   adaptune-bench w2                W2 'rt-design' (not implemented yet)
+//   adaptune-bench w3 [DATA_DIR]     W3 'emps-idim' (not implemented yet)
+//
+// Times are std::chrono::steady_clock seconds of the work only (the problem is built once before
+// timing): t_adapt_s is the median of N adaptive runs, in_script_s the median of N (adaptive + PD)
+// pairs. Exit codes: 0 ok, 1 the closed loop blew up, 2 bad usage / workload not implemented.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "bench/w1_problem.h"
+
+namespace adaptune::bench {
+namespace {
+
+constexpr int kExitOk = 0, kExitBlownUp = 1, kExitUsage = 2;
+
+void PrintUsage() {
+  std::fprintf(stderr,
+               "usage: adaptune-bench <workload> [options]\n"
+               "  w1 [--repeat N]   W1 'rt-sim' (RT-robot, Slotine-Li vs PD); the pair is run N\n"
+               "                    times (default 20) and the median times are reported\n"
+               "  w2                W2 'rt-design' (not implemented yet)\n"
+               "  w3 [DATA_DIR]     W3 'emps-idim' (not implemented yet)\n"
+               "Prints one line: RESULT tool=cpp workload=<name> key=value ... in_script_s=<s>\n");
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// W1 is blown up when the simulator stopped on a tracking error non-finite or above 1e3, or the
+// final state is non-finite (SimulationStatus::kDiverged).
+bool BlownUp(const SimulationSummary& s, const char* which) {
+  if (s.IsUsable()) return false;
+  std::fprintf(stderr, "adaptune-bench w1: the %s run blew up: %s\n", which, s.message.c_str());
+  return true;
+}
+
+int RunW1(int repeat) {
+  const W1Problem w1;
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> t_adapt, t_pair;
+  SimulationSummary adaptive, pd;
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = Clock::now();
+    adaptive = w1.RunAdaptive();
+    const auto t1 = Clock::now();
+    pd = w1.RunPd();
+    const auto t2 = Clock::now();
+    t_adapt.push_back(std::chrono::duration<double>(t1 - t0).count());
+    t_pair.push_back(std::chrono::duration<double>(t2 - t0).count());
+  }
+  if (BlownUp(adaptive, "adaptive") || BlownUp(pd, "PD")) return kExitBlownUp;
+  const auto& a = adaptive.final_estimates;
+  std::printf("RESULT tool=cpp workload=w1 err_r=%.16g err_phi=%.16g a_hat=[",
+              adaptive.metrics[0].whole.max_abs, adaptive.metrics[1].whole.max_abs);
+  for (std::size_t j = 0; j < a.size(); ++j) std::printf("%s%.16g", j ? " " : "", a[j]);
+  std::printf("] pd_err_r=%.16g pd_err_phi=%.16g t_adapt_s=%.16g in_script_s=%.16g\n",
+              pd.metrics[0].whole.max_abs, pd.metrics[1].whole.max_abs, Median(t_adapt),
+              Median(t_pair));
+  return kExitOk;
+}
+
+int Main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage();
+    return kExitUsage;
+  }
+  const std::string workload = argv[1];
+  if (workload == "w1") {
+    int repeat = 20;
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      std::string value;
+      if (arg == "--repeat" && i + 1 < argc) {
+        value = argv[++i];
+      } else if (arg.rfind("--repeat=", 0) == 0) {
+        value = arg.substr(9);
+      } else {
+        std::fprintf(stderr, "adaptune-bench w1: unknown argument '%s'\n", arg.c_str());
+        PrintUsage();
+        return kExitUsage;
+      }
+      char* end = nullptr;
+      const long n = std::strtol(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0' || n < 1 || n > 1000000) {
+        std::fprintf(stderr, "adaptune-bench w1: --repeat = '%s'; expected an integer >= 1\n",
+                     value.c_str());
+        return kExitUsage;
+      }
+      repeat = static_cast<int>(n);
+    }
+    return RunW1(repeat);
+  }
+  if (workload == "w2") {
+    std::fprintf(stderr,
+                 "adaptune-bench w2: workload W2 'rt-design' is not implemented yet (later work): "
+                 "missing the W2 driver, a Nelder-Mead search (coefficients 1, 2, 0.5, 0.5) over "
+                 "[omega0, beta, log10 g_m, log10 g_f] with exactly 200 W1 evaluations and the "
+                 "keys J_best x_best J_x0 nfev s_per_eval in_script_s\n");
+    return kExitUsage;
+  }
+  if (workload == "w3") {
+    std::fprintf(stderr,
+                 "adaptune-bench w3: workload W3 'emps-idim' is not implemented yet (later work): "
+                 "missing the W3 driver, which loads DATA_EMPS.mat (timed as load_s), filters and "
+                 "differentiates qm, solves the EMPS least squares and prints the keys M Fv Fc "
+                 "offset relerr_pct rows load_s in_script_s\n");
+    return kExitUsage;
+  }
+  std::fprintf(stderr, "adaptune-bench: unknown workload '%s'\n", workload.c_str());
+  PrintUsage();
+  return kExitUsage;
+}
+
+}  // namespace
+}  // namespace adaptune::bench
+
+int main(int argc, char** argv) {
+  try {
+    return adaptune::bench::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adaptune-bench: %s\n", e.what());
+    return 2;
+  }
+}
