@@ -3,7 +3,7 @@
 //
 //   adaptune-bench w1 [--repeat N]   W1 'rt-sim': adaptive + PD RT-robot simulations
 //   adaptune-bench w2                W2 'rt-design' (not implemented yet)
-//   adaptune-bench w3 [DATA_DIR]     W3 'emps-idim' (not implemented yet)
+//   adaptune-bench w3 [DATA_DIR]     W3 'emps-idim' (folder holding DATA_EMPS.mat)
 //
 // Times are std::chrono::steady_clock seconds of the work only (the problem is built once before
 // timing): t_adapt_s is the median of N adaptive runs, in_script_s the median of N (adaptive + PD)
@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "bench/w1_problem.h"
+#include "data/logged_run.h"
+#include "identify/emps_ols.h"
 
 namespace adaptune::bench {
 namespace {
@@ -29,7 +31,7 @@ void PrintUsage() {
                "  w1 [--repeat N]   W1 'rt-sim' (RT-robot, Slotine-Li vs PD); the pair is run N\n"
                "                    times (default 20) and the median times are reported\n"
                "  w2                W2 'rt-design' (not implemented yet)\n"
-               "  w3 [DATA_DIR]     W3 'emps-idim' (not implemented yet)\n"
+               "  w3 [DATA_DIR]     W3 'emps-idim' (DATA_DIR holds DATA_EMPS.mat)\n"
                "Prints one line: RESULT tool=cpp workload=<name> key=value ... in_script_s=<s>\n");
 }
 
@@ -72,6 +74,30 @@ int RunW1(int repeat) {
   return kExitOk;
 }
 
+// W3 'emps-idim' (benchmarks.md): load DATA_EMPS.mat (load_s), then the inverse-model least
+// squares without decimation (in_script_s), median of 20 repetitions of the work.
+int RunW3(const std::string& path) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoggedRun run = ReadLoggedRun(path);
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EmpsIdimOptions options;  // no decimation: the W3 convention
+  std::vector<double> times;
+  EmpsIdimSummary s;
+  for (int i = 0; i < 20; ++i) {
+    const auto a = std::chrono::steady_clock::now();
+    s = RunEmpsIdim(run, options);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(times.begin(), times.end());
+  std::printf(
+      "RESULT tool=cpp workload=w3 M=%.16g Fv=%.16g Fc=%.16g offset=%.16g relerr_pct=%.16g "
+      "rows=%zu load_s=%.9g in_script_s=%.9g\n",
+      s.theta[0], s.theta[1], s.theta[2], s.theta[3], s.relative_error_pct, s.rows, load_s,
+      times[times.size() / 2]);
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   if (argc < 2) {
     PrintUsage();
@@ -112,12 +138,9 @@ int Main(int argc, char** argv) {
     return kExitUsage;
   }
   if (workload == "w3") {
-    std::fprintf(stderr,
-                 "adaptune-bench w3: workload W3 'emps-idim' is not implemented yet (later work): "
-                 "missing the W3 driver, which loads DATA_EMPS.mat (timed as load_s), filters and "
-                 "differentiates qm, solves the EMPS least squares and prints the keys M Fv Fc "
-                 "offset relerr_pct rows load_s in_script_s\n");
-    return kExitUsage;
+    std::string dir = ADAPTUNE_SHARED_DATA_DIR "/emps";
+    if (argc > 2) dir = argv[2];
+    return RunW3(dir + "/DATA_EMPS.mat");
   }
   std::fprintf(stderr, "adaptune-bench: unknown workload '%s'\n", workload.c_str());
   PrintUsage();
