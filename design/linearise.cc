@@ -19,14 +19,6 @@ using Jet = ceres::Jet<double, kMaxStates>;
 
 [[noreturn]] void Fail(const std::string& msg) { throw std::invalid_argument(msg); }
 
-std::string Vec(const std::vector<double>& v) {
-  std::ostringstream os;
-  os << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
-  os << "]";
-  return os.str();
-}
-
 // Everything the closed-loop function needs, resolved from config + options.
 struct Setup {
   std::shared_ptr<const Plant> plant;  // the (possibly reduced) plant; null for the design model
@@ -161,7 +153,8 @@ bool LinearisationOptions::IsValid(std::string* why) const {
                "; expected kPd, "
                "kAdaptationOff or kAdaptive");
   for (double a : a_star)
-    if (!std::isfinite(a)) return bad("a_star = " + Vec(a_star) + "; expected finite entries");
+    if (!std::isfinite(a))
+      return bad("a_star = " + FormatValues(a_star) + "; expected finite entries");
   if (!std::isfinite(pd_friction_compensation))
     return bad("pd_friction_compensation = " + std::to_string(pd_friction_compensation) +
                "; expected finite (< 0: from the config, >= 0: fraction of a*)");
@@ -184,7 +177,7 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
     // --- estimates ----------------------------------------------------------------------
     std::vector<double> a_star = o.a_star.empty() ? c.controller_model_parameters : o.a_star;
     if (static_cast<int>(a_star.size()) != m)
-      Fail("a_star = " + Vec(a_star) + " has " + std::to_string(a_star.size()) +
+      Fail("a_star = " + FormatValues(a_star) + " has " + std::to_string(a_star.size()) +
            " entries; expected " + std::to_string(m) + " for model " + R::Name());
     const auto friction = R::IsFriction();
     if (o.mode == LinearisationOptions::kPd) {
@@ -228,7 +221,8 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
       for (int i = 0; i < na; ++i)
         if (!(s.design_inertia[i] > 0))
           Fail("design model inertia of axis " + std::to_string(i) + " = " +
-               std::to_string(s.design_inertia[i]) + " at a* = " + Vec(a_star) + "; expected > 0");
+               std::to_string(s.design_inertia[i]) + " at a* = " + FormatValues(a_star) +
+               "; expected > 0");
       lin.plant = "design_model";
       lin.num_plant_states = 2 * na;
       for (int k = 0; k < 2; ++k)

@@ -11,14 +11,6 @@ namespace {
 
 [[noreturn]] void Fail(const std::string& msg) { throw std::invalid_argument(msg); }
 
-std::string Vec(const std::vector<double>& v) {
-  std::ostringstream os;
-  os << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
-  os << "]";
-  return os.str();
-}
-
 template <class Regressor>
 class SlotineLiController final : public Controller {
  public:
@@ -33,22 +25,25 @@ class SlotineLiController final : public Controller {
     }
     auto check = [&](const std::vector<double>& v, int size, const std::string& name) {
       if (static_cast<int>(v.size()) != size) {
-        Fail(field + "." + name + " = " + Vec(v) + " has " + std::to_string(v.size()) +
+        Fail(field + "." + name + " = " + FormatValues(v) + " has " + std::to_string(v.size()) +
              " entries; expected " + std::to_string(size) + " for model " + Regressor::Name());
       }
       for (double x : v)
-        if (!std::isfinite(x)) Fail(field + "." + name + " = " + Vec(v) + "; expected finite");
+        if (!std::isfinite(x))
+          Fail(field + "." + name + " = " + FormatValues(v) + "; expected finite");
     };
     check(o.gains.Kd, n, "Kd");
     check(o.gains.Lambda, n, "Lambda");
     check(o.gamma_inv, m, "gamma_inv");
     check(o.a_hat0, m, "initial_estimates");
     for (double v : o.gamma_inv)
-      if (v < 0) Fail(field + ".gamma_inv = " + Vec(o.gamma_inv) + "; expected entries >= 0");
+      if (v < 0)
+        Fail(field + ".gamma_inv = " + FormatValues(o.gamma_inv) + "; expected entries >= 0");
     for (double v : o.gains.Kd)
-      if (v <= 0) Fail(field + ".Kd = " + Vec(o.gains.Kd) + "; expected entries > 0");
+      if (v <= 0) Fail(field + ".Kd = " + FormatValues(o.gains.Kd) + "; expected entries > 0");
     for (double v : o.gains.Lambda)
-      if (v < 0) Fail(field + ".Lambda = " + Vec(o.gains.Lambda) + "; expected entries >= 0");
+      if (v < 0)
+        Fail(field + ".Lambda = " + FormatValues(o.gains.Lambda) + "; expected entries >= 0");
   }
   std::string Name() const override { return Regressor::Name(); }
   int NumAxes() const override { return Regressor::kAxes; }
@@ -79,8 +74,9 @@ Gains Gains::FromBandwidth(const std::vector<double>& w0, const std::vector<doub
          std::to_string(inertia.size()) + ")");
   Gains g;
   for (std::size_t i = 0; i < inertia.size(); ++i) {
-    if (!(w0[i] > 0)) Fail("controller.omega0_rad_s = " + Vec(w0) + "; expected entries > 0");
-    if (!(beta[i] > 0)) Fail("controller.beta = " + Vec(beta) + "; expected entries > 0");
+    if (!(w0[i] > 0))
+      Fail("controller.omega0_rad_s = " + FormatValues(w0) + "; expected entries > 0");
+    if (!(beta[i] > 0)) Fail("controller.beta = " + FormatValues(beta) + "; expected entries > 0");
     g.Kp.push_back(w0[i] * w0[i] * inertia[i]);
     g.Kd.push_back(2.0 * beta[i] * w0[i] * inertia[i]);
     g.Lambda.push_back(g.Kp.back() / g.Kd.back());
@@ -107,7 +103,7 @@ Gains Gains::FromKpKd(const std::vector<double>& Kp, const std::vector<double>& 
   g.Kp = Kp;
   g.Kd = Kd;
   for (std::size_t i = 0; i < Kd.size(); ++i) {
-    if (!(Kd[i] > 0)) Fail("controller.Kd = " + Vec(Kd) + "; expected entries > 0");
+    if (!(Kd[i] > 0)) Fail("controller.Kd = " + FormatValues(Kd) + "; expected entries > 0");
     g.Lambda.push_back(Kp[i] / Kd[i]);
   }
   return g;
@@ -140,8 +136,8 @@ std::vector<double> DesignInertia(const std::string& model, const std::vector<do
   return VisitRegressor(model, "controller.model", [&](auto r) {
     using R = decltype(r);
     if (static_cast<int>(a.size()) != R::kParams)
-      Fail("controller.model_parameters = " + Vec(a) + "; expected " + std::to_string(R::kParams) +
-           " entries for model " + R::Name());
+      Fail("controller.model_parameters = " + FormatValues(a) + "; expected " +
+           std::to_string(R::kParams) + " entries for model " + R::Name());
     std::vector<double> wp = working_point;
     wp.resize(R::kAxes, 0.0);
     std::vector<double> inertia(R::kAxes);

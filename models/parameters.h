@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,12 +11,12 @@
 namespace adaptune {
 
 struct ParameterInfo {
-  std::string name;         // unique within its vector, e.g. "P1", "Fc_r", "omega_M"
-  std::string unit;         // SI unit, e.g. "kg", "N", "N s/m", "rad/s"
-  double nominal = 0.0;     // default value in `unit`
+  std::string name;      // unique within its vector, e.g. "P1", "Fc_r", "omega_M"
+  std::string unit;      // SI unit, e.g. "kg", "N", "N s/m", "rad/s"
+  double nominal = 0.0;  // default value in `unit`
   double lower = -std::numeric_limits<double>::infinity();  // physical lower bound
   double upper = std::numeric_limits<double>::infinity();   // physical upper bound
-  std::string description;  // one line
+  std::string description;                                  // one line
 };
 
 using ParameterList = std::vector<ParameterInfo>;
@@ -36,6 +37,15 @@ inline std::string ParameterNames(const ParameterList& list) {
     out += p.name;
   }
   return out;
+}
+
+// "[1, 2.5, -3]", for error messages.
+inline std::string FormatValues(const std::vector<double>& v) {
+  std::ostringstream os;
+  os << "[";
+  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
+  os << "]";
+  return os.str();
 }
 
 // Nominal values in order.
