@@ -8,6 +8,7 @@
 
 #include "cli/app.h"
 #include "data/sim_config.h"
+#include "design/gamma_sweep.h"
 #include "design/linearise.h"
 #include "design/poles.h"
 
@@ -113,6 +114,60 @@ std::vector<double> SweepTimes(const std::string& spec) {
   return t;
 }
 
+nlohmann::json ToJson(const GammaSweepSummary& s) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& st : s.steps)
+    steps.push_back({{"value", st.value},
+                     {"adaptation_pole_rad_s", st.adaptation_pole_rad_s},
+                     {"adaptation_pole_merged", st.adaptation_pole_merged},
+                     {"adaptation_fraction", st.adaptation_fraction},
+                     {"control_shift_fraction", Finite(st.control_shift_fraction)},
+                     {"stable", st.stable},
+                     {"accepted", st.accepted},
+                     {"reason", st.reason}});
+  return {{"entry", s.entry},
+          {"t_s", s.t_s},
+          {"control_bandwidth_rad_s", s.control_bandwidth_rad_s},
+          {"steps", steps},
+          {"chosen_value", s.chosen_value},
+          {"status", GammaSweepStatusName(s.status)},
+          {"message", s.message}};
+}
+
+void PrintSweep(const SimulationConfig& c, const GammaSweepSummary& s, bool markdown,
+                std::ostream& out) {
+  auto sci = [](double v) {
+    std::ostringstream os;
+    os << std::setprecision(3) << v;
+    return os.str();
+  };
+  if (markdown) {
+    out << "| gamma_inv[" << s.entry
+        << "] | adaptation pole [rad/s] | max control shift [%] | accepted |\n"
+        << "|---|---|---|---|\n";
+    for (const auto& st : s.steps)
+      out << "| " << sci(st.value) << " | " << Num(-st.adaptation_pole_rad_s) << " | "
+          << Num(100 * st.control_shift_fraction, 2) << " | " << (st.accepted ? "yes" : "no")
+          << " |\n";
+    out << "\n";
+  } else {
+    out << c.source << ": gamma sweep of gamma_inv[" << s.entry << "] at t = " << s.t_s
+        << " s; control bandwidth (adaptation off) " << Num(s.control_bandwidth_rad_s)
+        << " rad/s\n";
+    out << "  " << std::left << std::setw(12) << "value" << std::right << std::setw(18)
+        << "adapt. pole" << std::setw(12) << "x bandw." << std::setw(12) << "shift [%]"
+        << "  accepted\n";
+    for (const auto& st : s.steps)
+      out << "  " << std::left << std::setw(12) << sci(st.value) << std::right << std::setw(18)
+          << (st.adaptation_pole_merged ? "(merged) " : "") + Num(-st.adaptation_pole_rad_s)
+          << std::setw(12) << Num(st.adaptation_fraction, 3) << std::setw(12)
+          << Num(100 * st.control_shift_fraction, 2) << "  "
+          << (st.accepted ? "yes" : "no (" + st.reason + ")") << "\n";
+  }
+  out << (markdown ? "" : "  ") << "chosen gamma_inv[" << s.entry << "] = " << sci(s.chosen_value)
+      << " (" << GammaSweepStatusName(s.status) << ": " << s.message << ")\n";
+}
+
 }  // namespace
 
 void SetupPoles(CLI::App& app, PolesOptions& o) {
@@ -134,11 +189,23 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
                  "config's PD compensation; 0 for a slotine_li config)");
   app.add_option("--set", o.overrides, "override a config field, KEY=VALUE (repeatable)");
   app.add_option("--sweep-time", o.sweep, "pole map over t: T0:T1:N (ignores --at)");
+  app.add_option("--sweep-gamma", o.sweep_gamma,
+                 "App. F procedure: raise gamma_inv[ENTRY] (0-based) by --gamma-factor from "
+                 "--gamma-start until the adaptation pole or the control-pole shift is too large")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--gamma-start", o.gamma_start, "--sweep-gamma: first value (default 1e-6)");
+  app.add_option("--gamma-factor", o.gamma_factor, "--sweep-gamma: factor per step (default 10)");
+  app.add_option("--gamma-steps", o.gamma_steps, "--sweep-gamma: maximum steps (default 12)");
+  app.add_option("--max-adaptation-fraction", o.max_adaptation_fraction,
+                 "--sweep-gamma: largest adaptation pole / control bandwidth (default 0.5)");
+  app.add_option("--max-control-shift", o.max_control_shift,
+                 "--sweep-gamma: largest relative control-pole shift (default 0.1)");
   app.add_flag("--json", o.json, "print JSON (keys in docs/poles.md)");
   app.add_flag("--markdown", o.markdown, "print the table as Markdown");
   app.footer(
       "Example (thesis App. F, x axis):\n"
       "  adaptune poles data/examples/poles_app_f_x.yaml --at 0.01 --mode adaptive\n"
+      "  adaptune poles data/examples/poles_app_f_x.yaml --at 0.01 --sweep-gamma 0\n"
       "Exit codes: 0 ok, 2 bad input.");
 }
 
@@ -152,6 +219,31 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
   lo.include_actuator_states = !o.no_actuator_states;
   lo.design_model_plant = o.design_model;
   lo.pd_friction_compensation = o.pd_friction_compensation;
+  if (o.sweep_gamma >= 0) {
+    if (!o.sweep.empty())
+      throw std::invalid_argument("--sweep-gamma and --sweep-time cannot be combined");
+    if (lo.mode != LinearisationOptions::kAdaptive)
+      throw std::invalid_argument("--sweep-gamma analyses adaptive mode; --mode = '" + o.mode +
+                                  "' is not allowed with it");
+    GammaSweepOptions go;
+    go.entry = o.sweep_gamma;
+    go.start = o.gamma_start;
+    go.factor = o.gamma_factor;
+    go.max_steps = o.gamma_steps;
+    go.max_adaptation_fraction = o.max_adaptation_fraction;
+    go.max_control_shift_fraction = o.max_control_shift;
+    go.t_s = o.at_s;
+    std::string why;
+    if (!go.IsValid(&why)) throw std::invalid_argument("--sweep-gamma: " + why);
+    const GammaSweepSummary s = SweepGamma(c, go, lo);
+    if (o.json) {
+      nlohmann::json j = {{"gamma_sweep", ToJson(s)}, {"config", c.source}};
+      out << j.dump(2) << "\n";
+    } else {
+      PrintSweep(c, s, o.markdown, out);
+    }
+    return kExitOk;
+  }
   std::vector<double> times = {o.at_s};
   if (!o.sweep.empty()) times = SweepTimes(o.sweep);
   std::vector<PoleAnalysis> results;

@@ -1,6 +1,9 @@
 // `adaptune poles CONFIG.yaml --at T [--mode pd|adaptation-off|adaptive] [--without-coulomb]
 //  [--no-actuator-states] [--design-model] [--set key=value]... [--json] [--markdown]
 //  [--sweep-time T0:T1:N]`: frozen-time closed-loop poles (docs/poles.md).
+// `adaptune poles CONFIG.yaml --sweep-gamma ENTRY --at T [--gamma-start V] [--gamma-factor F]
+//  [--gamma-steps N] [--max-adaptation-fraction A] [--max-control-shift S] [--json]`: the App. F
+//  Gamma-raising procedure (design/gamma_sweep.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -20,6 +23,12 @@ struct PolesOptions {
   bool design_model = false;               // --design-model
   double pd_friction_compensation = -1.0;  // --pd-friction-compensation (< 0: from the config)
   std::string sweep;                       // --sweep-time T0:T1:N
+  int sweep_gamma = -1;                    // --sweep-gamma ENTRY (0-based; < 0: off)
+  double gamma_start = 1e-6;               // --gamma-start
+  double gamma_factor = 10.0;              // --gamma-factor
+  int gamma_steps = 12;                    // --gamma-steps
+  double max_adaptation_fraction = 0.5;    // --max-adaptation-fraction
+  double max_control_shift = 0.1;          // --max-control-shift
   bool json = false;
   bool markdown = false;
 };
