@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "cli/observer.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
 #include "data/yaml_reader.h"
@@ -35,6 +36,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "poles", "frozen-time closed-loop poles at a point of the desired trajectory");
   SetupPoles(*poles_cmd, poles);
 
+  ObserverOptions observer;
+  CLI::App* observer_cmd = app.add_subcommand(
+      "observer", "steady-state Kalman one-step-ahead observer gains per axis (dlqe)");
+  SetupObserver(*observer_cmd, observer);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -51,6 +57,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   try {
     if (simulate->parsed()) return RunSimulate(sim, out, err);
     if (poles_cmd->parsed()) return RunPoles(poles, out, err);
+    if (observer_cmd->parsed()) return RunObserver(observer, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

@@ -97,6 +97,8 @@ TEST(Examples, EveryExampleLoadsAndRuns) {
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(ADAPTUNE_SOURCE_DIR) + "/data/examples")) {
     if (entry.path().extension() != ".yaml") continue;
+    // observer_*.yaml are `adaptune observer` inputs, not simulation configs.
+    if (entry.path().filename().string().rfind("observer_", 0) == 0) continue;
     ++count;
     const std::string path = entry.path().string();
     CliResult r;
