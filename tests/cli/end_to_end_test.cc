@@ -7,14 +7,10 @@
 #include <string>
 
 #include "tests/cli/cli_test_util.h"
+#include "tests/run_binary.h"
 
 namespace adaptune::cli::testing {
 namespace {
-
-struct ProcessResult {
-  int code = -1;
-  std::string out;
-};
 
 // 'TEXT' for the shell (appended piecewise: GCC 12 warns falsely on "'" + std::string).
 std::string Quote(const std::string& text) {
@@ -24,19 +20,8 @@ std::string Quote(const std::string& text) {
   return q;
 }
 
-// Runs `ADAPTUNE_CLI_PATH ARGS` through the shell (stderr discarded), capturing stdout.
-ProcessResult RunBinary(const std::string& args) {
-  const std::string command = Quote(ADAPTUNE_CLI_PATH) + " " + args + " 2>/dev/null";
-  ProcessResult r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
-    r.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using adaptune::test::ProcessResult;
+using adaptune::test::RunBinary;
 
 TEST(EndToEnd, W1RunsAndPrintsJson) {
   const ProcessResult r = RunBinary("simulate " + Quote(Example("w1_rt_sim.yaml")) + " --json");

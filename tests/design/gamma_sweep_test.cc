@@ -15,6 +15,7 @@
 
 #include "data/sim_config.h"
 #include "design/linearise.h"
+#include "tests/run_binary.h"
 
 namespace adaptune {
 namespace {
@@ -206,23 +207,7 @@ TEST(GammaSweep, BadOptionsAreRejectedWithMessages) {
 // ---------------------------------------------------------------------------------------------
 // CLI: `adaptune poles CONFIG --sweep-gamma ENTRY --at T --json`.
 
-struct CliResult {
-  int code = -1;
-  std::string out;
-};
-
-CliResult RunCli(const std::string& args) {
-  const std::string cmd = std::string(ADAPTUNE_CLI_PATH) + " " + args + " 2>&1";
-  CliResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+test::ProcessResult RunCli(const std::string& args) { return test::RunBinary(args, true); }
 
 TEST(GammaSweepCli, JsonKeysAndExitCodes) {
   const std::string cfg = ExampleConfig("poles_app_f_x.yaml");

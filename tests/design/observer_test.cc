@@ -16,6 +16,7 @@
 #include <string>
 
 #include "data/logged_run.h"
+#include "tests/run_binary.h"
 
 namespace adaptune {
 namespace {
@@ -245,22 +246,8 @@ TEST(ProcessNoise, SynthesisedRunWithinTenPercent) {
 
 // ---- CLI end to end (the built binary) ----
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
-
-Result RunBinary(const std::string& args) {
-  const std::string cmd = std::string(ADAPTUNE_CLI_PATH) + " observer " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+test::ProcessResult RunBinary(const std::string& args) {
+  return test::RunBinary("observer " + args, true);
 }
 
 std::filesystem::path TempDir() {

@@ -7,25 +7,11 @@
 #include <memory>
 #include <string>
 
+#include "tests/run_binary.h"
+
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
-
-Result RunBinary(const std::string& args) {
-  const std::string cmd = std::string(ADAPTUNE_CLI_PATH) + " " + args + " 2>/dev/null";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using adaptune::test::RunBinary;
 
 std::string Example(const std::string& name) {
   return std::string(ADAPTUNE_SOURCE_DIR) + "/data/examples/" + name;
