@@ -1,0 +1,107 @@
+// Minimisation of a black-box objective with inequality constraints over NLopt (local and
+// global algorithms) and Ipopt, with multistart, evaluation/time budgets and batch evaluation.
+// The objective comes from simulations, so the problem is stated as a batch evaluator: a batch of
+// points can be evaluated in parallel threads (or later dispatched elsewhere) and the optimiser
+// stays deterministic because results are consumed in the batch's order.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace adaptune {
+
+// The value of the objective and the constraints at one point.
+struct Evaluation {
+  double objective = 0.0;  // to be minimised [-]
+  // c_i(x) <= 0 is feasible; size OptimizationProblem::num_constraints.
+  std::vector<double> constraints;
+  // false when the point could not be evaluated (e.g. a simulation blew up and the problem has
+  // no finite penalty for it); the optimiser treats it as objective = +large, infeasible.
+  bool ok = true;
+};
+
+// minimise f(x) subject to lower <= x <= upper and c(x) <= 0. The coordinates are the
+// optimiser's (already scaled, e.g. log10 of a rate); the caller maps them to physical values.
+struct OptimizationProblem {
+  int num_variables = 0;
+  std::vector<double> lower;  // size num_variables, finite
+  std::vector<double> upper;  // size num_variables, finite, > lower
+  std::vector<double> x0;     // size num_variables, within the bounds
+  int num_constraints = 0;
+  std::vector<std::string> variable_names;    // for reports; size num_variables or empty
+  std::vector<std::string> constraint_names;  // for reports; size num_constraints or empty
+  // Evaluates every point of the batch; out->size() == points.size() on return. Must be
+  // deterministic (same point, same result) and safe to call from one thread at a time; it may
+  // itself use threads.
+  std::function<void(const std::vector<std::vector<double>>& points,
+                     std::vector<Evaluation>* out)>
+      evaluate_batch;
+  bool IsValid(std::string* why) const;
+};
+
+struct OptimizerProgress {
+  int num_evaluations = 0;
+  double best_objective = 0.0;  // of the best feasible point so far (+inf if none)
+  double elapsed_s = 0.0;
+};
+
+struct OptimizerOptions {
+  // One of: bobyqa, cobyla, sbplx, neldermead (NLopt local, derivative-free), direct-l, crs2,
+  // isres, mlsl (NLopt global; mlsl runs local_algorithm from its sample points), ipopt
+  // (interior point; gradients by finite differences of evaluate_batch).
+  std::string algorithm = "bobyqa";
+  std::string local_algorithm = "bobyqa";  // for mlsl and for polishing multistarts
+  int max_evaluations = 200;               // total over all starts; > 0
+  double max_time_s = 0.0;                 // wall-clock budget [s]; 0 = none; >= 0
+  double x_tol_rel = 1e-6;                 // relative step tolerance [-]; >= 0
+  double f_tol_rel = 1e-9;                 // relative objective tolerance [-]; >= 0
+  // Starts: x0 first, then num_starts - 1 points drawn uniformly in the bounds with seed.
+  int num_starts = 1;  // >= 1
+  std::uint64_t seed = 1;
+  // Algorithms without native constraints (bobyqa, sbplx, neldermead, direct-l, crs2, mlsl)
+  // minimise f + penalty_weight * sum(max(0, c_i)^2); cobyla, isres and ipopt take the
+  // constraints natively.
+  double penalty_weight = 1e4;  // >= 0
+  double constraint_tol = 1e-6;  // a point is feasible when every c_i <= constraint_tol
+  // Ipopt: forward-difference step relative to the bound range [-]; > 0.
+  double fd_step_rel = 1e-6;
+  // Called after every batch (on the calling thread); may be empty.
+  std::function<void(const OptimizerProgress&)> progress;
+  bool IsValid(std::string* why) const;
+};
+
+struct OptimizerHistoryEntry {
+  int evaluation = 0;        // 1-based count
+  double objective = 0.0;    // at this evaluation
+  double best_feasible = 0.0;  // best feasible objective so far (+inf if none)
+};
+
+struct OptimizerSummary {
+  enum Status {
+    kConverged,          // a tolerance was met
+    kBudgetExhausted,    // max_evaluations or max_time_s reached (the best point is still usable)
+    kInfeasible,         // no evaluated point satisfied the constraints
+    kFailed,             // the backend failed (message says why)
+  };
+  Status status = kFailed;
+  std::string raw_status;  // the backend's own status text (e.g. "NLOPT_XTOL_REACHED")
+  std::string message;
+  std::string algorithm;
+  std::vector<double> x_best;  // best feasible point (or least infeasible when kInfeasible)
+  Evaluation best;             // its evaluation
+  double initial_objective = 0.0;  // at x0
+  int num_evaluations = 0;
+  int num_starts = 0;
+  double time_s = 0.0;
+  std::vector<OptimizerHistoryEntry> history;
+  bool IsSolutionUsable() const { return status == kConverged || status == kBudgetExhausted; }
+  std::string BriefReport() const;  // one line
+};
+
+// Runs the chosen algorithm. Throws std::invalid_argument for an invalid problem or options;
+// solver outcomes are statuses in the summary.
+OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOptions& options);
+
+}  // namespace adaptune
