@@ -35,8 +35,7 @@ struct OptimizationProblem {
   // Evaluates every point of the batch; out->size() == points.size() on return. Must be
   // deterministic (same point, same result) and safe to call from one thread at a time; it may
   // itself use threads.
-  std::function<void(const std::vector<std::vector<double>>& points,
-                     std::vector<Evaluation>* out)>
+  std::function<void(const std::vector<std::vector<double>>& points, std::vector<Evaluation>* out)>
       evaluate_batch;
   bool IsValid(std::string* why) const;
 };
@@ -63,34 +62,37 @@ struct OptimizerOptions {
   // Algorithms without native constraints (bobyqa, sbplx, neldermead, direct-l, crs2, mlsl)
   // minimise f + penalty_weight * sum(max(0, c_i)^2); cobyla, isres and ipopt take the
   // constraints natively.
-  double penalty_weight = 1e4;  // >= 0
+  double penalty_weight = 1e4;   // >= 0
   double constraint_tol = 1e-6;  // a point is feasible when every c_i <= constraint_tol
   // Ipopt: forward-difference step relative to the bound range [-]; > 0.
   double fd_step_rel = 1e-6;
+  // Ipopt: central differences (2n points per gradient, error O(h^2)) instead of forward ones
+  // (n points, error O(h)).
+  bool fd_central = false;
   // Called after every batch (on the calling thread); may be empty.
   std::function<void(const OptimizerProgress&)> progress;
   bool IsValid(std::string* why) const;
 };
 
 struct OptimizerHistoryEntry {
-  int evaluation = 0;        // 1-based count
-  double objective = 0.0;    // at this evaluation
+  int evaluation = 0;          // 1-based count
+  double objective = 0.0;      // at this evaluation
   double best_feasible = 0.0;  // best feasible objective so far (+inf if none)
 };
 
 struct OptimizerSummary {
   enum Status {
-    kConverged,          // a tolerance was met
-    kBudgetExhausted,    // max_evaluations or max_time_s reached (the best point is still usable)
-    kInfeasible,         // no evaluated point satisfied the constraints
-    kFailed,             // the backend failed (message says why)
+    kConverged,        // a tolerance was met
+    kBudgetExhausted,  // max_evaluations or max_time_s reached (the best point is still usable)
+    kInfeasible,       // no evaluated point satisfied the constraints
+    kFailed,           // the backend failed (message says why)
   };
   Status status = kFailed;
   std::string raw_status;  // the backend's own status text (e.g. "NLOPT_XTOL_REACHED")
   std::string message;
   std::string algorithm;
-  std::vector<double> x_best;  // best feasible point (or least infeasible when kInfeasible)
-  Evaluation best;             // its evaluation
+  std::vector<double> x_best;      // best feasible point (or least infeasible when kInfeasible)
+  Evaluation best;                 // its evaluation
   double initial_objective = 0.0;  // at x0
   int num_evaluations = 0;
   int num_starts = 0;

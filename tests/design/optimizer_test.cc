@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -324,6 +325,96 @@ TEST(OptimizerTest, EvaluatorExceptionsPropagate) {
     out->assign(pts.size(), Evaluation{});
   };
   EXPECT_THROW(Minimize(p, Options("cobyla", 100)), std::runtime_error);
+}
+
+TEST(OptimizerTest, IpoptMeetsClosedFormKktPoint) {
+  for (bool central : {false, true}) {
+    SCOPED_TRACE(central ? "central" : "forward");
+    CallLog log;
+    OptimizerOptions o = Options("ipopt", 500);
+    o.f_tol_rel = 1e-8;
+    o.fd_central = central;
+    OptimizerSummary s = Minimize(ConstrainedQuadratic(&log), o);
+    std::cout << "  " << s.BriefReport() << "\n";
+    ASSERT_EQ(s.status, OptimizerSummary::kConverged) << s.message;
+    EXPECT_NEAR(s.x_best[0], 1.5, 1e-5);
+    EXPECT_NEAR(s.x_best[1], 0.5, 1e-5);
+    EXPECT_NEAR(s.best.objective, 0.5, 1e-5);
+    EXPECT_LE(s.best.constraints[0], o.constraint_tol);
+    EXPECT_EQ(s.num_evaluations, log.points);
+    // Gradients come as one batch per point: n (forward) or 2n (central) new points; the centre
+    // is cached.
+    int gradient_batches = 0;
+    for (int b : log.batch_sizes) gradient_batches += b == (central ? 4 : 2);
+    EXPECT_GT(gradient_batches, 2);
+    for (int b : log.batch_sizes) EXPECT_TRUE(b == 1 || b == (central ? 4 : 2)) << b;
+  }
+}
+
+TEST(OptimizerTest, IpoptReachesRosenbrockOptimum) {
+  OptimizerOptions o = Options("ipopt", 2000);
+  o.fd_central = true;
+  o.f_tol_rel = 1e-8;
+  OptimizerSummary s = Minimize(Rosenbrock(), o);
+  std::cout << "  " << s.BriefReport() << "\n";
+  ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
+  EXPECT_NEAR(s.x_best[0], 1.0, 1e-3);
+  EXPECT_NEAR(s.x_best[1], 1.0, 2e-3);
+  EXPECT_LT(s.best.objective, 1e-6);
+}
+
+// A smooth 4-D function with an interior minimum of clearly positive value:
+// f = sum_i (x_i - c_i)^2 (1 + 0.1 x_{i+1}^2) + exp(0.2 sum x), c = (1, -0.5, 0.25, 2), [-3, 3]^4.
+OptimizationProblem Smooth4() {
+  OptimizationProblem p;
+  p.num_variables = 4;
+  p.lower.assign(4, -3.0);
+  p.upper.assign(4, 3.0);
+  p.x0 = {0.5, 0.5, 0.5, 0.5};
+  p.evaluate_batch = [](const std::vector<std::vector<double>>& pts, std::vector<Evaluation>* out) {
+    const double c[4] = {1, -0.5, 0.25, 2};
+    out->clear();
+    for (const auto& x : pts) {
+      double f = 0, sum = 0;
+      for (int i = 0; i < 4; ++i) {
+        double next = i < 3 ? x[i + 1] : 0.0;
+        f += (x[i] - c[i]) * (x[i] - c[i]) * (1 + 0.1 * next * next);
+        sum += x[i];
+      }
+      Evaluation e;
+      e.objective = f + std::exp(0.2 * sum);
+      out->push_back(e);
+    }
+  };
+  return p;
+}
+
+TEST(OptimizerTest, BobyqaAndIpoptReachTheSameOptimum) {
+  OptimizerSummary b = Minimize(Smooth4(), Options("bobyqa", 3000));
+  OptimizerOptions o = Options("ipopt", 3000);
+  o.f_tol_rel = 1e-8;
+  OptimizerSummary i = Minimize(Smooth4(), o);
+  std::cout << "  " << b.BriefReport() << "\n  " << i.BriefReport() << "\n";
+  ASSERT_TRUE(b.IsSolutionUsable()) << b.message;
+  ASSERT_TRUE(i.IsSolutionUsable()) << i.message;
+  EXPECT_GT(b.best.objective, 0.5);
+  EXPECT_NEAR(i.best.objective, b.best.objective, 0.01 * b.best.objective);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(i.x_best[k], b.x_best[k], 1e-3) << k;
+}
+
+TEST(OptimizerTest, IpoptRespectsTheBudgetAndIsDeterministic) {
+  CallLog log;
+  OptimizerOptions o = Options("ipopt", 25);
+  OptimizerSummary a = Minimize(Smooth4(), o);
+  OptimizerSummary b = Minimize(Smooth4(), o);
+  OptimizerSummary c = Minimize(Rosenbrock(&log), o);
+  EXPECT_EQ(a.status, OptimizerSummary::kBudgetExhausted) << a.message;
+  EXPECT_LE(a.num_evaluations, 25);
+  EXPECT_GT(a.num_evaluations, 25 - 5);  // stops when the next gradient batch does not fit
+  EXPECT_EQ(a.x_best, b.x_best);
+  EXPECT_EQ(a.history.size(), b.history.size());
+  EXPECT_LE(log.points, 25);
+  EXPECT_EQ(c.num_evaluations, log.points);
 }
 
 std::string InvalidArgumentMessage(const OptimizationProblem& p, const OptimizerOptions& o) {
