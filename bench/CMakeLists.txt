@@ -2,7 +2,7 @@
 # Google Benchmark suite of the simulator (bench_simulate). Included from the top level only when
 # ADAPTUNE_BUILD_BENCH=ON and the benchmark package is found. See docs/benchmarks.md.
 add_executable(adaptune-bench adaptune_bench.cc)
-target_link_libraries(adaptune-bench PRIVATE adaptune_models adaptune_identify)
+target_link_libraries(adaptune-bench PRIVATE adaptune_models adaptune_identify adaptune_design)
 target_compile_definitions(adaptune-bench PRIVATE
   ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}")
 

@@ -2,12 +2,13 @@
 // per run on stdout.
 //
 //   adaptune-bench w1 [--repeat N]   W1 'rt-sim': adaptive + PD RT-robot simulations
-//   adaptune-bench w2                W2 'rt-design' (not implemented yet)
+//   adaptune-bench w2 [--nlopt]      W2 'rt-design': 200 W1 evaluations of a Nelder-Mead design
 //   adaptune-bench w3 [DATA_DIR]     W3 'emps-idim' (folder holding DATA_EMPS.mat)
 //
 // Times are std::chrono::steady_clock seconds of the work only (the problem is built once before
 // timing): t_adapt_s is the median of N adaptive runs, in_script_s the median of N (adaptive + PD)
-// pairs. Exit codes: 0 ok, 1 the closed loop blew up, 2 bad usage / workload not implemented.
+// pairs. W2's in_script_s is one whole 200-evaluation search (the problem built before timing).
+// Exit codes: 0 ok, 1 the closed loop blew up, 2 bad usage.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,7 +18,10 @@
 #include <vector>
 
 #include "bench/w1_problem.h"
+#include "bench/w2_problem.h"
 #include "data/logged_run.h"
+#include "design/nelder_mead.h"
+#include "design/optimizer.h"
 #include "identify/emps_ols.h"
 
 namespace adaptune::bench {
@@ -30,7 +34,8 @@ void PrintUsage() {
                "usage: adaptune-bench <workload> [options]\n"
                "  w1 [--repeat N]   W1 'rt-sim' (RT-robot, Slotine-Li vs PD); the pair is run N\n"
                "                    times (default 20) and the median times are reported\n"
-               "  w2                W2 'rt-design' (not implemented yet)\n"
+               "  w2 [--nlopt]      W2 'rt-design' (200 W1 evaluations): the reference\n"
+               "                    Nelder-Mead variant, or with --nlopt NLopt's LN_NELDERMEAD\n"
                "  w3 [DATA_DIR]     W3 'emps-idim' (DATA_DIR holds DATA_EMPS.mat)\n"
                "Prints one line: RESULT tool=cpp workload=<name> key=value ... in_script_s=<s>\n");
 }
@@ -71,6 +76,71 @@ int RunW1(int repeat) {
   std::printf("] pd_err_r=%.16g pd_err_phi=%.16g t_adapt_s=%.16g in_script_s=%.16g\n",
               pd.metrics[0].whole.max_abs, pd.metrics[1].whole.max_abs, Median(t_adapt),
               Median(t_pair));
+  return kExitOk;
+}
+
+// W2 'rt-design' (benchmarks.md): the reference Nelder-Mead variant (design/nelder_mead.h:
+// coefficients 1, 2, 0.5, 0.5, initial simplex x0 + 0.05 x0_i e_i, tolerances off, exactly 200
+// evaluations), or NLopt's LN_NELDERMEAD through Minimize with the same budget and initial
+// steps, tolerances off, inside wide bounds (NLopt needs them; none is active at the optimum).
+int RunW2(bool nlopt) {
+  const W2Problem w2;
+  constexpr int kEvaluations = 200;
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> x_best;
+  double j_best = 0.0, j_x0 = 0.0;
+  int nfev = 0;
+  const auto t0 = Clock::now();
+  if (!nlopt) {
+    NelderMeadOptions o;
+    o.max_evaluations = kEvaluations;
+    const NelderMeadSummary s =
+        NelderMead([&w2](const std::vector<double>& x) { return w2.Objective(x); }, w2.x0, o);
+    x_best = s.x_best;
+    j_best = s.f_best;
+    j_x0 = s.f_x0;
+    nfev = s.num_evaluations;
+  } else {
+    OptimizationProblem p;
+    p.num_variables = 4;
+    p.lower = {0.5, 0.05, -4.0, -2.0};
+    p.upper = {40.0, 10.0, 4.0, 8.0};
+    p.x0 = w2.x0;
+    p.variable_names = {"omega0_rad_s", "beta", "log10_g_m", "log10_g_f"};
+    p.evaluate_batch = [&w2](const std::vector<std::vector<double>>& points,
+                             std::vector<Evaluation>* out) {
+      out->clear();
+      for (const auto& x : points) {
+        Evaluation e;
+        e.objective = w2.Objective(x);
+        out->push_back(e);
+      }
+    };
+    OptimizerOptions o;
+    o.algorithm = "neldermead";
+    o.max_evaluations = kEvaluations;
+    o.x_tol_rel = 0.0;
+    o.f_tol_rel = 0.0;
+    for (double v : w2.x0) o.initial_step.push_back(0.05 * std::abs(v));
+    const OptimizerSummary s = Minimize(p, o);
+    if (!s.IsSolutionUsable()) {
+      std::fprintf(stderr, "adaptune-bench w2: %s\n", s.message.c_str());
+      return kExitBlownUp;
+    }
+    x_best = s.x_best;
+    j_best = s.best.objective;
+    j_x0 = s.initial_objective;
+    nfev = s.num_evaluations;
+  }
+  const double in_script_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (w2.rejected > 0)
+    std::fprintf(stderr, "adaptune-bench w2: %d evaluations had Kd <= 0 and scored as blown up\n",
+                 w2.rejected);
+  std::printf("RESULT tool=cpp workload=w2%s J_best=%.12g x_best=[",
+              nlopt ? " algorithm=nlopt-ln-neldermead" : "", j_best);
+  for (std::size_t i = 0; i < x_best.size(); ++i) std::printf("%s%.10g", i ? " " : "", x_best[i]);
+  std::printf("] J_x0=%.12g nfev=%d s_per_eval=%.6g in_script_s=%.6g\n", j_x0, nfev,
+              in_script_s / nfev, in_script_s);
   return kExitOk;
 }
 
@@ -130,12 +200,17 @@ int Main(int argc, char** argv) {
     return RunW1(repeat);
   }
   if (workload == "w2") {
-    std::fprintf(stderr,
-                 "adaptune-bench w2: workload W2 'rt-design' is not implemented yet (later work): "
-                 "missing the W2 driver, a Nelder-Mead search (coefficients 1, 2, 0.5, 0.5) over "
-                 "[omega0, beta, log10 g_m, log10 g_f] with exactly 200 W1 evaluations and the "
-                 "keys J_best x_best J_x0 nfev s_per_eval in_script_s\n");
-    return kExitUsage;
+    bool nlopt = false;
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg != "--nlopt") {
+        std::fprintf(stderr, "adaptune-bench w2: unknown argument '%s'\n", arg.c_str());
+        PrintUsage();
+        return kExitUsage;
+      }
+      nlopt = true;
+    }
+    return RunW2(nlopt);
   }
   if (workload == "w3") {
     std::string dir = ADAPTUNE_SHARED_DATA_DIR "/emps";

@@ -299,11 +299,14 @@ StartOutcome RunNlopt(const OptimizationProblem& problem, const OptimizerOptions
   }
   nlopt_set_xtol_rel(opt.get(), options.x_tol_rel);
   nlopt_set_ftol_rel(opt.get(), options.f_tol_rel);
+  if (!options.initial_step.empty()) nlopt_set_initial_step(opt.get(), options.initial_step.data());
   if (algo.nlopt == NLOPT_G_MLSL_LDS) {
     const AlgorithmInfo* la = FindAlgorithm(options.local_algorithm);
     local.reset(nlopt_create(la->nlopt, n));
     nlopt_set_xtol_rel(local.get(), options.x_tol_rel);
     nlopt_set_ftol_rel(local.get(), options.f_tol_rel);
+    if (!options.initial_step.empty())
+      nlopt_set_initial_step(local.get(), options.initial_step.data());
     nlopt_set_local_optimizer(opt.get(), local.get());
   }
   if (algo.stochastic) nlopt_srand(static_cast<unsigned long>(seed));
@@ -728,6 +731,17 @@ OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOpt
   if (!options.IsValid(&why)) throw std::invalid_argument("optimizer options: " + why);
   const AlgorithmInfo& algo = *FindAlgorithm(options.algorithm);
   const int n = problem.num_variables;
+  if (!options.initial_step.empty()) {
+    if (static_cast<int>(options.initial_step.size()) != n)
+      throw std::invalid_argument(
+          "optimizer options: initial_step has " + std::to_string(options.initial_step.size()) +
+          " entries; expected empty or num_variables = " + std::to_string(n));
+    for (int i = 0; i < n; ++i)
+      if (!(options.initial_step[i] > 0) || !std::isfinite(options.initial_step[i]))
+        throw std::invalid_argument("optimizer options: initial_step[" + std::to_string(i) +
+                                    "] = " + Num(options.initial_step[i]) +
+                                    "; expected finite and > 0");
+  }
 
   OptimizerSummary summary;
   summary.algorithm = options.algorithm;

@@ -56,6 +56,9 @@ struct OptimizerOptions {
   double max_time_s = 0.0;                 // wall-clock budget [s]; 0 = none; >= 0
   double x_tol_rel = 1e-6;                 // relative step tolerance [-]; >= 0
   double f_tol_rel = 1e-9;                 // relative objective tolerance [-]; >= 0
+  // NLopt: the initial step per variable (optimiser coordinates; e.g. the size of the initial
+  // simplex); empty = NLopt's default from the bounds and x0; else size num_variables, > 0.
+  std::vector<double> initial_step;
   // Starts: x0 first, then num_starts - 1 points drawn uniformly in the bounds with seed.
   int num_starts = 1;  // >= 1
   std::uint64_t seed = 1;

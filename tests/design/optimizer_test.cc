@@ -298,6 +298,23 @@ TEST(OptimizerTest, TimeBudgetStopsAfterTheStartBatch) {
   EXPECT_EQ(s.x_best, (std::vector<double>{-1.2, 1.0}));
 }
 
+TEST(OptimizerTest, InitialStepSetsTheFirstSimplex) {
+  std::vector<std::vector<double>> visited;
+  OptimizationProblem p = Rosenbrock();
+  OptimizationProblem base = Rosenbrock();
+  p.evaluate_batch = [&visited, base](const std::vector<std::vector<double>>& pts,
+                                      std::vector<Evaluation>* out) {
+    visited.insert(visited.end(), pts.begin(), pts.end());
+    base.evaluate_batch(pts, out);
+  };
+  OptimizerOptions o = Options("neldermead", 3);
+  o.initial_step = {0.125, 0.25};
+  Minimize(p, o);
+  ASSERT_EQ(visited.size(), 3u);
+  EXPECT_EQ(visited[1], (std::vector<double>{-1.2 + 0.125, 1.0}));
+  EXPECT_EQ(visited[2][1], 1.25);  // NLopt builds the second vertex from the better first one
+}
+
 TEST(OptimizerTest, ProgressIsReportedAfterEveryBatch) {
   std::vector<OptimizerProgress> seen;
   OptimizerOptions o = Options("sbplx", 40);
@@ -476,6 +493,13 @@ TEST(OptimizerTest, InvalidOptionsNameFieldValueAndRule) {
   o.penalty_weight = -1;
   EXPECT_EQ(InvalidArgumentMessage(p, o),
             "optimizer options: penalty_weight = -1; expected finite and >= 0");
+  o = Options("bobyqa", 100);
+  o.initial_step = {0.1};
+  EXPECT_EQ(InvalidArgumentMessage(p, o),
+            "optimizer options: initial_step has 1 entries; expected empty or num_variables = 2");
+  o.initial_step = {0.1, 0.0};
+  EXPECT_EQ(InvalidArgumentMessage(p, o),
+            "optimizer options: initial_step[1] = 0; expected finite and > 0");
   o = Options("bobyqa", 100);
   o.max_time_s = NAN;
   EXPECT_EQ(InvalidArgumentMessage(p, o),
