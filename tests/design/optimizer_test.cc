@@ -281,10 +281,15 @@ TEST(OptimizerTest, FailedEvaluationsAreAvoided) {
         (*out)[k].objective = std::nan("");
       }
   };
-  OptimizerSummary s = Minimize(p, Options("neldermead", 5000));
-  ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
-  EXPECT_TRUE(s.best.ok);
-  EXPECT_NEAR(s.x_best[0], 1.0, 1e-3);
+  for (const char* algorithm : {"neldermead", "bobyqa", "ipopt"}) {
+    SCOPED_TRACE(algorithm);
+    OptimizerOptions o = Options(algorithm, 5000);
+    o.fd_central = true;
+    OptimizerSummary s = Minimize(p, o);
+    ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
+    EXPECT_TRUE(s.best.ok);
+    EXPECT_NEAR(s.x_best[0], 1.0, 1e-3);
+  }
 }
 
 TEST(OptimizerTest, TimeBudgetStopsAfterTheStartBatch) {
@@ -417,6 +422,22 @@ TEST(OptimizerTest, BobyqaAndIpoptReachTheSameOptimum) {
   EXPECT_GT(b.best.objective, 0.5);
   EXPECT_NEAR(i.best.objective, b.best.objective, 0.01 * b.best.objective);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(i.x_best[k], b.x_best[k], 1e-3) << k;
+}
+
+TEST(OptimizerTest, IpoptMultistartSharesTheBudget) {
+  CallLog log;
+  OptimizerOptions o = Options("ipopt", 400);
+  o.num_starts = 4;
+  o.seed = 3;
+  o.f_tol_rel = 1e-8;
+  OptimizerSummary s = Minimize(ConstrainedQuadratic(&log), o);
+  ASSERT_EQ(s.status, OptimizerSummary::kConverged) << s.message;
+  EXPECT_EQ(s.num_starts, 4);
+  EXPECT_EQ(log.batch_sizes[0], 4);
+  EXPECT_LE(s.num_evaluations, 400);
+  EXPECT_NEAR(s.best.objective, 0.5, 1e-5);
+  OptimizerSummary again = Minimize(ConstrainedQuadratic(), o);
+  EXPECT_EQ(s.x_best, again.x_best);
 }
 
 TEST(OptimizerTest, IpoptRespectsTheBudgetAndIsDeterministic) {
