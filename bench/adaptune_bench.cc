@@ -2,12 +2,14 @@
 // per run on stdout.
 //
 //   adaptune-bench w1 [--repeat N]   W1 'rt-sim': adaptive + PD RT-robot simulations
-//   adaptune-bench w2 [--nlopt]      W2 'rt-design': 200 W1 evaluations of a Nelder-Mead design
+//   adaptune-bench w2 [--nlopt] [--repeat N]
+//                                    W2 'rt-design': 200 W1 evaluations of a Nelder-Mead design
 //   adaptune-bench w3 [DATA_DIR]     W3 'emps-idim' (folder holding DATA_EMPS.mat)
 //
 // Times are std::chrono::steady_clock seconds of the work only (the problem is built once before
 // timing): t_adapt_s is the median of N adaptive runs, in_script_s the median of N (adaptive + PD)
-// pairs. W2's in_script_s is one whole 200-evaluation search (the problem built before timing).
+// pairs. W2's in_script_s is the median over N (default 1) whole 200-evaluation searches, which
+// must give bit-identical results (the problem is built before timing).
 // Exit codes: 0 ok, 1 the closed loop blew up, 2 bad usage.
 #include <algorithm>
 #include <chrono>
@@ -34,8 +36,10 @@ void PrintUsage() {
                "usage: adaptune-bench <workload> [options]\n"
                "  w1 [--repeat N]   W1 'rt-sim' (RT-robot, Slotine-Li vs PD); the pair is run N\n"
                "                    times (default 20) and the median times are reported\n"
-               "  w2 [--nlopt]      W2 'rt-design' (200 W1 evaluations): the reference\n"
-               "                    Nelder-Mead variant, or with --nlopt NLopt's LN_NELDERMEAD\n"
+               "  w2 [--nlopt] [--repeat N]\n"
+               "                    W2 'rt-design' (200 W1 evaluations): the reference\n"
+               "                    Nelder-Mead variant, or with --nlopt NLopt's LN_NELDERMEAD;\n"
+               "                    the search is run N times (default 1), median time reported\n"
                "  w3 [DATA_DIR]     W3 'emps-idim' (DATA_DIR holds DATA_EMPS.mat)\n"
                "Prints one line: RESULT tool=cpp workload=<name> key=value ... in_script_s=<s>\n");
 }
@@ -83,24 +87,29 @@ int RunW1(int repeat) {
 // coefficients 1, 2, 0.5, 0.5, initial simplex x0 + 0.05 x0_i e_i, tolerances off, exactly 200
 // evaluations), or NLopt's LN_NELDERMEAD through Minimize with the same budget and initial
 // steps, tolerances off, inside wide bounds (NLopt needs them; none is active at the optimum).
-int RunW2(bool nlopt) {
+int RunW2(bool nlopt, int repeat) {
   const W2Problem w2;
   constexpr int kEvaluations = 200;
-  using Clock = std::chrono::steady_clock;
-  std::vector<double> x_best;
-  double j_best = 0.0, j_x0 = 0.0;
-  int nfev = 0;
-  const auto t0 = Clock::now();
-  if (!nlopt) {
-    NelderMeadOptions o;
-    o.max_evaluations = kEvaluations;
-    const NelderMeadSummary s =
-        NelderMead([&w2](const std::vector<double>& x) { return w2.Objective(x); }, w2.x0, o);
-    x_best = s.x_best;
-    j_best = s.f_best;
-    j_x0 = s.f_x0;
-    nfev = s.num_evaluations;
-  } else {
+  struct Result {
+    std::vector<double> x_best;
+    double j_best = 0.0, j_x0 = 0.0;
+    int nfev = 0;
+    bool usable = true;
+    std::string message;
+  };
+  auto search = [&w2, nlopt]() {
+    Result r;
+    if (!nlopt) {
+      NelderMeadOptions o;
+      o.max_evaluations = kEvaluations;
+      const NelderMeadSummary s =
+          NelderMead([&w2](const std::vector<double>& x) { return w2.Objective(x); }, w2.x0, o);
+      r.x_best = s.x_best;
+      r.j_best = s.f_best;
+      r.j_x0 = s.f_x0;
+      r.nfev = s.num_evaluations;
+      return r;
+    }
     OptimizationProblem p;
     p.num_variables = 4;
     p.lower = {0.5, 0.05, -4.0, -2.0};
@@ -123,24 +132,42 @@ int RunW2(bool nlopt) {
     o.f_tol_rel = 0.0;
     for (double v : w2.x0) o.initial_step.push_back(0.05 * std::abs(v));
     const OptimizerSummary s = Minimize(p, o);
-    if (!s.IsSolutionUsable()) {
-      std::fprintf(stderr, "adaptune-bench w2: %s\n", s.message.c_str());
+    r.usable = s.IsSolutionUsable();
+    r.message = s.message;
+    r.x_best = s.x_best;
+    r.j_best = s.best.objective;
+    r.j_x0 = s.initial_objective;
+    r.nfev = s.num_evaluations;
+    return r;
+  };
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> times;
+  Result first;
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = Clock::now();
+    Result r = search();
+    times.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    if (!r.usable) {
+      std::fprintf(stderr, "adaptune-bench w2: %s\n", r.message.c_str());
       return kExitBlownUp;
     }
-    x_best = s.x_best;
-    j_best = s.best.objective;
-    j_x0 = s.initial_objective;
-    nfev = s.num_evaluations;
+    if (i == 0) {
+      first = std::move(r);
+    } else if (r.x_best != first.x_best || r.j_best != first.j_best) {
+      std::fprintf(stderr, "adaptune-bench w2: repetition %d gave a different result\n", i + 1);
+      return kExitBlownUp;
+    }
   }
-  const double in_script_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double in_script_s = Median(times);
   if (w2.rejected > 0)
     std::fprintf(stderr, "adaptune-bench w2: %d evaluations had Kd <= 0 and scored as blown up\n",
                  w2.rejected);
   std::printf("RESULT tool=cpp workload=w2%s J_best=%.12g x_best=[",
-              nlopt ? " algorithm=nlopt-ln-neldermead" : "", j_best);
-  for (std::size_t i = 0; i < x_best.size(); ++i) std::printf("%s%.10g", i ? " " : "", x_best[i]);
-  std::printf("] J_x0=%.12g nfev=%d s_per_eval=%.6g in_script_s=%.6g\n", j_x0, nfev,
-              in_script_s / nfev, in_script_s);
+              nlopt ? " algorithm=nlopt-ln-neldermead" : "", first.j_best);
+  for (std::size_t i = 0; i < first.x_best.size(); ++i)
+    std::printf("%s%.10g", i ? " " : "", first.x_best[i]);
+  std::printf("] J_x0=%.12g nfev=%d s_per_eval=%.6g in_script_s=%.6g\n", first.j_x0, first.nfev,
+              in_script_s / first.nfev, in_script_s);
   return kExitOk;
 }
 
@@ -174,43 +201,36 @@ int Main(int argc, char** argv) {
     return kExitUsage;
   }
   const std::string workload = argv[1];
-  if (workload == "w1") {
-    int repeat = 20;
+  if (workload == "w1" || workload == "w2") {
+    int repeat = workload == "w1" ? 20 : 1;
+    bool nlopt = false;
     for (int i = 2; i < argc; ++i) {
       const std::string arg = argv[i];
       std::string value;
+      if (workload == "w2" && arg == "--nlopt") {
+        nlopt = true;
+        continue;
+      }
       if (arg == "--repeat" && i + 1 < argc) {
         value = argv[++i];
       } else if (arg.rfind("--repeat=", 0) == 0) {
         value = arg.substr(9);
       } else {
-        std::fprintf(stderr, "adaptune-bench w1: unknown argument '%s'\n", arg.c_str());
+        std::fprintf(stderr, "adaptune-bench %s: unknown argument '%s'\n", workload.c_str(),
+                     arg.c_str());
         PrintUsage();
         return kExitUsage;
       }
       char* end = nullptr;
       const long n = std::strtol(value.c_str(), &end, 10);
       if (value.empty() || *end != '\0' || n < 1 || n > 1000000) {
-        std::fprintf(stderr, "adaptune-bench w1: --repeat = '%s'; expected an integer >= 1\n",
-                     value.c_str());
+        std::fprintf(stderr, "adaptune-bench %s: --repeat = '%s'; expected an integer >= 1\n",
+                     workload.c_str(), value.c_str());
         return kExitUsage;
       }
       repeat = static_cast<int>(n);
     }
-    return RunW1(repeat);
-  }
-  if (workload == "w2") {
-    bool nlopt = false;
-    for (int i = 2; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (arg != "--nlopt") {
-        std::fprintf(stderr, "adaptune-bench w2: unknown argument '%s'\n", arg.c_str());
-        PrintUsage();
-        return kExitUsage;
-      }
-      nlopt = true;
-    }
-    return RunW2(nlopt);
+    return workload == "w1" ? RunW1(repeat) : RunW2(nlopt, repeat);
   }
   if (workload == "w3") {
     std::string dir = ADAPTUNE_SHARED_DATA_DIR "/emps";
