@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
@@ -347,6 +348,29 @@ TEST(OptimizerTest, EvaluatorExceptionsPropagate) {
     out->assign(pts.size(), Evaluation{});
   };
   EXPECT_THROW(Minimize(p, Options("cobyla", 100)), std::runtime_error);
+  calls = 0;
+  EXPECT_THROW(Minimize(p, Options("ipopt", 100)), std::runtime_error);
+}
+
+TEST(OptimizerTest, RepeatedPointsAreNotReevaluated) {
+  // COBYLA asks for objective and constraints separately and Ipopt for value, constraints,
+  // gradient and Jacobian at the same x: each distinct point reaches evaluate_batch once.
+  for (const char* algorithm : {"cobyla", "isres", "ipopt"}) {
+    SCOPED_TRACE(algorithm);
+    std::vector<std::vector<double>> visited;
+    OptimizationProblem p = ConstrainedQuadratic();
+    OptimizationProblem base = ConstrainedQuadratic();
+    p.evaluate_batch = [&visited, base](const std::vector<std::vector<double>>& pts,
+                                        std::vector<Evaluation>* out) {
+      visited.insert(visited.end(), pts.begin(), pts.end());
+      base.evaluate_batch(pts, out);
+    };
+    OptimizerSummary s = Minimize(p, Options(algorithm, 300));
+    std::vector<std::vector<double>> sorted = visited;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+    EXPECT_EQ(s.num_evaluations, static_cast<int>(visited.size()));
+  }
 }
 
 TEST(OptimizerTest, IpoptMeetsClosedFormKktPoint) {
