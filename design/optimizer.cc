@@ -222,7 +222,6 @@ struct NloptContext {
   bool penalised = false;
   int n = 0;
   std::exception_ptr error;
-  bool have_eval = false;
   Evaluation last;  // the evaluation at the last point, for the constraint callback
 
   // Evaluates x (a batch of one); false when the budget or the time is used up or an error is
