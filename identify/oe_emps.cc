@@ -23,9 +23,10 @@ OutputErrorProblem MakeEmpsOutputErrorProblem(const LoggedRun& run,
   }
   pr.plant_options.friction = {fr};
   pr.plant_options.actuators = {ActuatorSpec{}};
-  pr.parameter_values = {{"M", options.M}, {"offset", options.offset}};
+  pr.parameter_values = {{"M", options.M}, {"offset", options.asymmetric ? 0.0 : options.offset}};
   if (options.asymmetric) {
-    pr.estimate = {{"M"}, {"Fvp"}, {"Fcp"}, {"Fvn"}, {"Fcn"}, {"offset"}};
+    // As the benchmark's asymmetric model: no offset (it is nearly collinear with Fc+ - Fc-).
+    pr.estimate = {{"M"}, {"Fvp"}, {"Fcp"}, {"Fvn"}, {"Fcn"}};
   } else {
     pr.estimate = {{"M"}, {"Fv"}, {"Fc"}, {"offset"}};
   }

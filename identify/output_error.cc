@@ -704,6 +704,17 @@ OutputErrorSummary FitOutputError(const OutputErrorProblem& pr, const OutputErro
       fit.quality.push_back(
           Quality(signal, rec.units[j], rec.measured[j], rec.simulated[j], pr.runs[r]));
     }
+    if (P.runs[r].use_command) {
+      for (int i = 0; i < plant.NumInputs(); ++i) {
+        const auto& in = plant.Inputs()[i];
+        const std::string signal =
+            pr.runs.size() > 1
+                ? (rec.name.empty() ? "run" + std::to_string(r) : rec.name) + "/" + in.name
+                : in.name;
+        fit.quality.push_back(
+            Quality(signal, in.unit, pr.runs[r].command[i], rec.command[i], pr.runs[r]));
+      }
+    }
   }
   sum.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sum;
@@ -733,7 +744,7 @@ std::string OutputErrorSummary::BriefReport() const {
   }
   for (const auto& q : fit.quality)
     os << "  " << q.signal << ": rms " << q.residual_rms << " " << q.unit << ", fit "
-       << std::setprecision(4) << q.fit_pct << " %, relative error " << q.relative_error_pct << " %"
+       << std::setprecision(6) << q.fit_pct << " %, relative error " << q.relative_error_pct << " %"
        << std::setprecision(6) << "\n";
   for (const auto& w : fit.warnings) os << "  warning: " << w << "\n";
   return os.str();

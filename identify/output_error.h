@@ -124,7 +124,10 @@ struct OutputErrorSummary {
   double final_cost = 0.0;    // ... at the estimate
   int num_residuals = 0;
   double time_s = 0.0;  // wall time of the whole fit (solve, covariance, final simulation) [s]
-  ParameterFit fit;     // method "oe"
+  // method "oe"; all plant parameters (fixed ones with sigma 0); quality: one entry per matched
+  // output and run (signal "<output>", or "<run name>/<output>" with several runs), plus the
+  // command per input when command_weight > 0.
+  ParameterFit fit;
   std::vector<OutputErrorRunResult> runs;
 
   // Ceres converged (or hit the iteration limit) and every estimate and simulation is finite.
