@@ -8,3 +8,8 @@ target_compile_definitions(adaptune-bench PRIVATE
 
 add_executable(bench_simulate simulate_bench.cc)
 target_link_libraries(bench_simulate PRIVATE adaptune_models benchmark::benchmark)
+
+add_executable(bench_output_error bench_output_error.cc)
+target_link_libraries(bench_output_error PRIVATE adaptune_identify benchmark::benchmark)
+target_compile_definitions(bench_output_error PRIVATE
+  ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}")

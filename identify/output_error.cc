@@ -744,8 +744,8 @@ std::string OutputErrorSummary::BriefReport() const {
   }
   for (const auto& q : fit.quality)
     os << "  " << q.signal << ": rms " << q.residual_rms << " " << q.unit << ", fit "
-       << std::setprecision(6) << q.fit_pct << " %, relative error " << q.relative_error_pct << " %"
-       << std::setprecision(6) << "\n";
+       << std::setprecision(6) << q.fit_pct << " %, relative error " << q.relative_error_pct
+       << " %\n";
   for (const auto& w : fit.warnings) os << "  warning: " << w << "\n";
   return os.str();
 }
