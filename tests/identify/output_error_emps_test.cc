@@ -148,5 +148,49 @@ TEST_F(OutputErrorEmps, AsymmetricFriction) {
   EXPECT_LT(s.fit.quality[0].residual_rms, 1.8e-6);
 }
 
+// LuGre friction (rfpt.md §5.5 form): the bristle stiffness sigma0 and the Stribeck excess Fs are
+// fitted with the rigid-body parameters. Measured: sigma0 = 8.2e5 N/m, Fs -> 0 (on its bound, so
+// the data show no Stribeck dip), M 95.29, Fv 208.1, Fc 20.05, position RMS 1.7445 um (1.1 %
+// below Coulomb + viscous). sigma0 makes the bristle state stiff: 1 RK4 step per ms diverges at
+// the estimate, 2 are converged (the same RMS with 8).
+TEST_F(OutputErrorEmps, LuGreFriction) {
+  OutputErrorProblem pr = MakeEmpsOutputErrorProblem(run_);
+  FrictionSpec f;
+  f.kind = FrictionKind::kLuGre;
+  f.sigma0 = 1e5;  // N/m
+  f.sigma1 = 300;  // N s/m (fixed)
+  f.Fv = 203.5;
+  f.Fc = 20.393;
+  f.Fs = 5;
+  f.vs = 0.01;  // m/s (fixed)
+  pr.plant_options.friction = {f};
+  pr.runs[0].initial_state = {pr.runs[0].initial_state[0], 0.0, 0.0};  // q, q_dot, z_q
+  pr.estimate = {{"M"}, {"Fv_q"}, {"Fc_q"}, {"offset"}, {"sigma0_q"}, {"Fs_q"}};
+  OutputErrorOptions o;
+  o.substeps = 2;
+  const OutputErrorSummary s = FitOutputError(pr, o);
+  std::printf("%s", s.BriefReport().c_str());
+  ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
+  EXPECT_EQ(s.termination, ceres::CONVERGENCE);
+  const double sigma0 = Param(s, "sigma0_q").value;
+  EXPECT_GT(sigma0, 3e5);
+  EXPECT_LT(sigma0, 3e6);
+  EXPECT_TRUE(Param(s, "sigma0_q").identifiable);
+  EXPECT_LT(Param(s, "Fs_q").value, 0.5);
+  EXPECT_NEAR(Param(s, "M").value, 95.1, 0.01 * 95.1);
+  EXPECT_NEAR(Param(s, "Fv_q").value, 206.6, 0.03 * 206.6);
+  EXPECT_NEAR(Param(s, "Fc_q").value, 20.17, 0.03 * 20.17);
+  const double rms = s.fit.quality[0].residual_rms;
+  EXPECT_LT(rms, 1.76e-6);
+  // The integration is converged at the estimate: 8 substeps give the same RMS.
+  std::vector<double> p;
+  for (const auto& fp : s.fit.parameters) p.push_back(fp.value);
+  OutputErrorOptions fine = o;
+  fine.substeps = 8;
+  const auto runs = SimulateOutputErrorRuns(pr, fine, p);
+  ASSERT_TRUE(runs[0].ok);
+  EXPECT_NEAR(Rms(runs[0]), rms, 1e-3 * rms);
+}
+
 }  // namespace
 }  // namespace adaptune
