@@ -274,6 +274,31 @@ TEST(OutputError, RecoversXyTableSpringStiffness) {
   }
 }
 
+TEST(OutputError, WindowsWeightsAndStride) {
+  const OutputErrorProblem base = FreeFallProblem(-4.0, 1e-5, 2000);
+  const OutputErrorSummary s1 = FitOutputError(base, OutputErrorOptions{});
+  OutputErrorProblem weighted = base;
+  weighted.runs[0].weight = 4.0;
+  const OutputErrorSummary s4 = FitOutputError(weighted, OutputErrorOptions{});
+  EXPECT_NEAR(s4.final_cost, 4.0 * s1.final_cost, 1e-9 * s4.final_cost);
+  EXPECT_NEAR(Param(s4.fit, "offset").value, Param(s1.fit, "offset").value, 1e-9);
+  // sigma does not depend on a common weight (it rescales the noise variance too).
+  EXPECT_NEAR(Param(s4.fit, "offset").sigma, Param(s1.fit, "offset").sigma,
+              1e-6 * Param(s1.fit, "offset").sigma);
+
+  OutputErrorProblem windowed = base;
+  windowed.runs[0].window_start_s = 0.5;
+  windowed.runs[0].window_end_s = 1.5;
+  OutputErrorOptions o;
+  o.residual_stride = 4;
+  const OutputErrorSummary sw = FitOutputError(windowed, o);
+  EXPECT_EQ(sw.num_residuals, 251);  // samples 500, 504, ..., 1500
+  ASSERT_EQ(sw.fit.quality.size(), 1u);
+  EXPECT_EQ(sw.fit.quality[0].num_samples, 1001);
+  EXPECT_NEAR(Param(sw.fit, "offset").value, -4.0, 4 * Param(sw.fit, "offset").sigma);
+  EXPECT_GT(Param(sw.fit, "offset").sigma, Param(s1.fit, "offset").sigma);
+}
+
 TEST(OutputError, BadInput) {
   OutputErrorProblem pr = FreeFallProblem(-4.0, 0.0, 100);
   OutputErrorOptions o;
