@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "cli/app.h"
 #include "data/logged_run.h"
 #include "data/sim_config.h"
+#include "design/observer.h"
 
 namespace adaptune::cli {
 namespace {
@@ -22,17 +24,47 @@ LoggedRun ToLoggedRun(const SimulationLog& log) {
 }
 
 nlohmann::json MetricsJson(const ErrorMetrics& m) {
-  return {{"max_abs_error", m.max_abs}, {"mean_abs_error", m.mean_abs}, {"rms_error", m.rms},
+  return {{"max_abs_error", m.max_abs},
+          {"mean_abs_error", m.mean_abs},
+          {"rms_error", m.rms},
           {"samples", m.samples}};
 }
 
-nlohmann::json ToJson(const SimulationConfig& c, const SimulationSummary& s) {
+nlohmann::json ObserverJson(const SimulationConfig& c, const LoopObserverDesign& d) {
+  nlohmann::json j;
+  j["type"] = c.observer.type == ObserverConfig::Type::kKalmanOneStep ? "kalman_one_step" : "gains";
+  j["estimate"] = d.spec.estimate == ObserverSpec::Estimate::kPredicted ? "predicted" : "filtered";
+  j["axes"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < d.spec.axes.size(); ++i) {
+    const auto& ax = d.spec.axes[i];
+    const auto& ac = c.observer.axes[i];
+    nlohmann::json a;
+    a["coordinate"] = c.plant->Coordinates()[ax.dof].name;
+    a["input"] = c.plant->Inputs()[ax.input].name;
+    a["mass"] = ac.mass;
+    a["coulomb"] = ac.coulomb;
+    if (c.observer.type == ObserverConfig::Type::kKalmanOneStep) {
+      a["Q"] = ac.Q;
+      a["R"] = ac.R;
+    }
+    a["K"] = {ax.K(0), ax.K(1)};
+    if (ax.L.size() == 2) a["L"] = {ax.L(0), ax.L(1)};
+    a["poles"] = nlohmann::json::array();
+    for (const auto& z : d.poles[i])
+      a["poles"].push_back({{"re", z.real()}, {"im", z.imag()}, {"abs", std::abs(z)}});
+    j["axes"].push_back(a);
+  }
+  return j;
+}
+
+nlohmann::json ToJson(const SimulationConfig& c, const SimulationSummary& s,
+                      const LoopObserverDesign* d) {
   nlohmann::json j;
   j["config"] = c.source;
   j["status"] = s.status == SimulationStatus::kOk ? "ok" : "diverged";
   j["message"] = s.message;
-  j["diverged_at_s"] = std::isnan(s.diverged_at_s) ? nlohmann::json(nullptr)
-                                                    : nlohmann::json(s.diverged_at_s);
+  j["diverged_at_s"] =
+      std::isnan(s.diverged_at_s) ? nlohmann::json(nullptr) : nlohmann::json(s.diverged_at_s);
   j["simulated_s"] = s.simulated_s;
   j["plant"] = c.plant->Name();
   j["controller"] = {{"type", c.controller_type}, {"model", c.controller_options.model}};
@@ -50,6 +82,16 @@ nlohmann::json ToJson(const SimulationConfig& c, const SimulationSummary& s) {
   for (std::size_t i = 0; i < s.peak_command.size(); ++i)
     j["peak_command"][c.plant->Inputs()[i].name] = s.peak_command[i];
   j["derivative_evaluations"] = s.derivative_evaluations;
+  if (d) j["observer"] = ObserverJson(c, *d);
+  if (!s.feedback_errors.empty()) {
+    j["feedback_error"] = nlohmann::json::object();
+    for (const auto& f : s.feedback_errors) {
+      nlohmann::json p = MetricsJson(f.position), v = MetricsJson(f.velocity);
+      p["unit"] = f.unit;
+      v["unit"] = f.velocity_unit;
+      j["feedback_error"][f.name] = {{"position", p}, {"velocity", v}};
+    }
+  }
   return j;
 }
 
@@ -59,7 +101,8 @@ std::string Num(double v, int prec = 4) {
   return os.str();
 }
 
-void PrintOne(const SimulationConfig& c, const SimulationSummary& s, std::ostream& out) {
+void PrintOne(const SimulationConfig& c, const SimulationSummary& s, const LoopObserverDesign* d,
+              std::ostream& out) {
   const auto& o = c.options;
   out << c.source << "\n";
   if (!c.description.empty()) out << "  " << c.description << "\n";
@@ -75,8 +118,26 @@ void PrintOne(const SimulationConfig& c, const SimulationSummary& s, std::ostrea
         << (o.integrator == IntegratorKind::kRk4 ? "RK4 step " + Num(o.step_s) + " s"
                                                  : std::string("Dormand-Prince 5(4)"))
         << ", " << Num(o.duration_s) << " s\n";
-  if (s.IsUsable()) out << "  status: ok\n";
-  else out << "  status: DIVERGED (" << s.message << ")\n";
+  if (d) {
+    out << "  observer "
+        << (c.observer.type == ObserverConfig::Type::kKalmanOneStep ? "kalman_one_step" : "gains")
+        << ", estimate "
+        << (d->spec.estimate == ObserverSpec::Estimate::kPredicted ? "predicted x(k|k-1)"
+                                                                   : "filtered x(k|k)")
+        << "\n";
+    for (std::size_t i = 0; i < d->spec.axes.size(); ++i) {
+      const auto& ax = d->spec.axes[i];
+      out << "    " << c.plant->Coordinates()[ax.dof].name << " from "
+          << c.plant->Inputs()[ax.input].name << ": K = [" << Num(ax.K(0), 6) << ", "
+          << Num(ax.K(1), 6) << " 1/s], |z| =";
+      for (const auto& z : d->poles[i]) out << " " << Num(std::abs(z));
+      out << "\n";
+    }
+  }
+  if (s.IsUsable())
+    out << "  status: ok\n";
+  else
+    out << "  status: DIVERGED (" << s.message << ")\n";
   out << "  " << std::left << std::setw(10) << "output" << std::setw(7) << "unit" << std::right
       << std::setw(13) << "max|e|" << std::setw(13) << "mean|e|" << std::setw(13) << "rms e";
   const bool window = o.window_end_s > o.window_start_s;
@@ -87,6 +148,15 @@ void PrintOne(const SimulationConfig& c, const SimulationSummary& s, std::ostrea
         << std::setw(13) << Num(m.whole.max_abs) << std::setw(13) << Num(m.whole.mean_abs)
         << std::setw(13) << Num(m.whole.rms);
     if (window) out << std::setw(22) << Num(m.window.max_abs);
+    out << "\n";
+  }
+  if (d || !o.sensors.empty()) {
+    out << "  fed-back error (vs true state): ";
+    for (std::size_t i = 0; i < s.feedback_errors.size(); ++i) {
+      const auto& f = s.feedback_errors[i];
+      out << (i ? "; " : "") << f.name << " rms " << Num(f.position.rms) << " " << f.unit << ", "
+          << Num(f.velocity.rms) << " " << f.velocity_unit;
+    }
     out << "\n";
   }
   if (!s.final_estimates.empty() && c.controller->Adapts()) {
@@ -104,7 +174,8 @@ void PrintComparison(const std::vector<SimulationConfig>& cs,
                      const std::vector<SimulationSummary>& ss, std::ostream& out) {
   out << "comparison (max|e| over the run; 'unstable' = diverged):\n";
   out << "  " << std::left << std::setw(44) << "config";
-  for (const auto& m : ss[0].metrics) out << std::right << std::setw(16) << (m.name + " [" + m.unit + "]");
+  for (const auto& m : ss[0].metrics)
+    out << std::right << std::setw(16) << (m.name + " [" + m.unit + "]");
   out << "\n";
   for (std::size_t k = 0; k < cs.size(); ++k) {
     std::string name = cs[k].source;
@@ -115,8 +186,10 @@ void PrintComparison(const std::vector<SimulationConfig>& cs,
                                  [](const auto& a, const auto& b) { return a.name == b.name; });
     for (const auto& m : ss[k].metrics) {
       const std::string v = ss[k].IsUsable() ? Num(m.whole.max_abs) : std::string("unstable");
-      if (same) out << std::setw(16) << v;
-      else out << "  " << m.name << "=" << v;
+      if (same)
+        out << std::setw(16) << v;
+      else
+        out << "  " << m.name << "=" << v;
     }
     out << "\n";
   }
@@ -156,6 +229,19 @@ int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) 
   }
   std::vector<SimulationConfig> configs;
   for (const auto& path : o.configs) configs.push_back(LoadSimulationConfig(path, o.overrides));
+  // Observer gains (kalman_one_step: dlqe per axis) before any run.
+  std::vector<std::optional<LoopObserverDesign>> observers(configs.size());
+  for (std::size_t k = 0; k < configs.size(); ++k) {
+    SimulationConfig& c = configs[k];
+    if (c.observer.type == ObserverConfig::Type::kNone) continue;
+    observers[k] = DesignLoopObserver(c.observer, c.options.sample_period_s);
+    if (!observers[k]->usable) {
+      err << c.source << ": observer: " << observers[k]->message << "\n";
+      return kExitFailure;
+    }
+    c.options.observer = observers[k]->spec;
+  }
+  auto observer = [&](std::size_t k) { return observers[k] ? &*observers[k] : nullptr; };
   std::vector<SimulationSummary> results;
   for (const auto& c : configs) results.push_back(Simulate(c.Problem(), c.options));
 
@@ -174,16 +260,17 @@ int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) 
   if (o.json) {
     nlohmann::json j;
     if (configs.size() == 1) {
-      j = ToJson(configs[0], results[0]);
+      j = ToJson(configs[0], results[0], observer(0));
     } else {
       j["runs"] = nlohmann::json::array();
-      for (std::size_t k = 0; k < configs.size(); ++k) j["runs"].push_back(ToJson(configs[k], results[k]));
+      for (std::size_t k = 0; k < configs.size(); ++k)
+        j["runs"].push_back(ToJson(configs[k], results[k], observer(k)));
       j["status"] = all_ok ? "ok" : "diverged";
     }
     out << j.dump(2) << "\n";
   } else {
     for (std::size_t k = 0; k < configs.size(); ++k) {
-      PrintOne(configs[k], results[k], out);
+      PrintOne(configs[k], results[k], observer(k), out);
       out << "\n";
     }
     if (configs.size() > 1) PrintComparison(configs, results, out);

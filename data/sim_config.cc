@@ -55,9 +55,12 @@ FrictionSpec ParseFriction(const Field& f, FrictionSpec spec) {
   }
   if (f["shape"].IsDefined()) {
     const std::string s = f["shape"].AsString();
-    if (s == "exponential") spec.shape = StribeckShape::kExponential;
-    else if (s == "gaussian") spec.shape = StribeckShape::kGaussian;
-    else f["shape"].Fail("exponential (exp(-|v|/vs)) or gaussian (exp(-(v/vs)^2))");
+    if (s == "exponential")
+      spec.shape = StribeckShape::kExponential;
+    else if (s == "gaussian")
+      spec.shape = StribeckShape::kGaussian;
+    else
+      f["shape"].Fail("exponential (exp(-|v|/vs)) or gaussian (exp(-(v/vs)^2))");
   }
   spec.smooth_sign_width = f.Double("smooth_sign_width", spec.smooth_sign_width);
   spec.Fc = f.Double("Fc", spec.Fc);
@@ -150,9 +153,12 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
       s.frequency_hz = a.Double("frequency_hz", s.frequency_hz);
       s.phase_rad = a.Double("phase_rad", s.phase_rad);
       const std::string w = a.String("waveform", "sin");
-      if (w == "sin") s.waveform = Waveform::kSine;
-      else if (w == "cos") s.waveform = Waveform::kCosine;
-      else a["waveform"].Fail("sin or cos");
+      if (w == "sin")
+        s.waveform = Waveform::kSine;
+      else if (w == "cos")
+        s.waveform = Waveform::kCosine;
+      else
+        a["waveform"].Fail("sin or cos");
       o.axes.push_back(s);
     }
     o.duration_s = f.Double("duration_s", 0.0);
@@ -168,14 +174,16 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
   }
   if (type == "constant") {
     f.CheckKeys({"type", "q", "duration_s", "cycles"});
-    return wrap([&] { return ConstantTrajectory(f["q"].AsDoubles(), f.Double("duration_s", 1.0)); });
+    return wrap(
+        [&] { return ConstantTrajectory(f["q"].AsDoubles(), f.Double("duration_s", 1.0)); });
   }
   if (type == "piecewise") {
     f.CheckKeys({"type", "segments", "cycles"});
     const Field segs = f["segments"];
     if (!segs.IsSequence() || segs.Size() == 0) segs.Fail("a non-empty list of trajectories");
     std::vector<std::unique_ptr<Trajectory>> parts;
-    for (std::size_t i = 0; i < segs.Size(); ++i) parts.push_back(ParseTrajectory(segs.At(i), base_dir));
+    for (std::size_t i = 0; i < segs.Size(); ++i)
+      parts.push_back(ParseTrajectory(segs.At(i), base_dir));
     return wrap([&] { return PiecewiseTrajectory(std::move(parts)); });
   }
   if (type == "csv" || type == "table") {
@@ -232,9 +240,129 @@ std::unique_ptr<Trajectory> ParseTrajectory(const Field& f, const std::string& b
   return t;
 }
 
+namespace {
+
+// The `observer:` section (docs/config.md "observer"). `inertia`: the controller model's design
+// inertia per input (the default model mass).
+ObserverConfig ParseObserver(const Field& f, const Plant& plant, const std::vector<double>& inertia,
+                             const SimulationOptions& o) {
+  if (!f.IsMap()) f.Fail("a map {type, estimate, axes}");
+  f.CheckKeys({"type", "estimate", "axes"});
+  ObserverConfig oc;
+  const std::string type = f["type"].AsString();
+  if (type == "kalman_one_step")
+    oc.type = ObserverConfig::Type::kKalmanOneStep;
+  else if (type == "gains")
+    oc.type = ObserverConfig::Type::kGains;
+  else
+    f["type"].Fail("kalman_one_step (gains from Q, R) or gains (K or L given)");
+  const std::string est = f.String("estimate", "predicted");
+  if (est == "predicted")
+    oc.estimate = ObserverSpec::Estimate::kPredicted;
+  else if (est == "filtered")
+    oc.estimate = ObserverSpec::Estimate::kFiltered;
+  else
+    f["estimate"].Fail("predicted (x(k|k-1)) or filtered (x(k|k))");
+  if (o.mode != ControlMode::kSampled)
+    f.FailMessage("the observer runs at the control instants; set sampling.mode: sampled");
+  const Field af = f["axes"];
+  const auto& coords = plant.Coordinates();
+  if (!af.IsMap() || af.Size() == 0)
+    af.Fail("a non-empty map from coordinate name (" + NameList(coords) + ")");
+  for (const auto& key : af.Keys()) {
+    const int j = IndexByName(coords, key);
+    if (j < 0) af[key].FailMessage("unknown coordinate; known: " + NameList(coords));
+    const Field a = af[key];
+    if (!a.IsMap()) a.Fail("a map (docs/config.md, observer)");
+    const bool rotary = coords[j].unit == "rad";
+    const std::string mass_key = rotary ? "inertia_kg_m2" : "mass_kg";
+    const std::string coulomb_key = rotary ? "coulomb_N_m" : "coulomb_N";
+    const std::string other_mass = rotary ? "mass_kg" : "inertia_kg_m2";
+    const std::string other_coulomb = rotary ? "coulomb_N" : "coulomb_N_m";
+    if (a[other_mass].IsDefined())
+      a[other_mass].FailMessage("coordinate " + key + " is in " + coords[j].unit + "; use " +
+                                mass_key);
+    if (a[other_coulomb].IsDefined())
+      a[other_coulomb].FailMessage("coordinate " + key + " is in " + coords[j].unit + "; use " +
+                                   coulomb_key);
+    a.CheckKeys({"input", mass_key, coulomb_key, "Q", "R", "encoder_resolution", "K", "L",
+                 "initial_estimate"});
+    ObserverAxisConfig ax;
+    ax.dof = j;
+    ax.input = -1;
+    const auto& inputs = plant.Inputs();
+    if (a["input"].IsDefined()) {
+      ax.input = IndexByName(inputs, a["input"].AsString());
+      if (ax.input < 0) a["input"].Fail("an input name (" + NameList(inputs) + ")");
+    } else {
+      for (std::size_t i = 0; i < inputs.size(); ++i)
+        if (inputs[i].dof == j) ax.input = static_cast<int>(i);
+      if (ax.input < 0)
+        a.FailMessage("no input drives coordinate " + key + "; give `input` (" + NameList(inputs) +
+                      ")");
+    }
+    ax.mass = a.Double(mass_key, inertia.at(ax.input));
+    if (!(ax.mass > 0) || !std::isfinite(ax.mass)) a[mass_key].Fail("> 0");
+    ax.coulomb = a.Double(coulomb_key, 0.0);
+    if (!(ax.coulomb >= 0) || !std::isfinite(ax.coulomb)) a[coulomb_key].Fail(">= 0");
+    auto pair = [&](const std::string& k) {
+      std::vector<double> v = a[k].AsDoubles();
+      if (v.size() != 2) a[k].Fail("[position, velocity] (2 values)");
+      for (std::size_t i = 0; i < 2; ++i)
+        if (!std::isfinite(v[i])) a[k].At(i).Fail("a finite number");
+      return v;
+    };
+    if (a["initial_estimate"].IsDefined()) ax.initial_estimate = pair("initial_estimate");
+    const std::string unit2 = rotary ? "rad^2" : "m^2";
+    if (oc.type == ObserverConfig::Type::kKalmanOneStep) {
+      for (const char* k : {"K", "L"})
+        if (a[k].IsDefined()) a[k].FailMessage("belongs to type gains, not kalman_one_step");
+      if (!a["Q"].IsDefined())
+        a.FailMessage("missing Q (process noise variance, " + coords[j].force_unit + "^2)");
+      ax.Q = a["Q"].AsDouble();
+      if (!(ax.Q >= 0) || !std::isfinite(ax.Q)) a["Q"].Fail(">= 0 " + coords[j].force_unit + "^2");
+      if (a["R"].IsDefined() && a["encoder_resolution"].IsDefined())
+        a["encoder_resolution"].FailMessage("give R or encoder_resolution, not both");
+      if (a["R"].IsDefined()) {
+        ax.R = a["R"].AsDouble();
+        if (!(ax.R > 0) || !std::isfinite(ax.R)) a["R"].Fail("> 0 " + unit2);
+      } else {
+        // R = 2 q^2 / 12 (MeasurementNoiseFromResolution): q given, else the plant's encoder.
+        double q = 0.0;
+        if (a["encoder_resolution"].IsDefined()) {
+          q = a["encoder_resolution"].AsDouble();
+          if (!(q > 0) || !std::isfinite(q)) a["encoder_resolution"].Fail("> 0 " + coords[j].unit);
+        } else if (!o.sensors.empty() && o.sensors[j].resolution > 0) {
+          q = o.sensors[j].resolution;
+        } else {
+          a.FailMessage("missing R or encoder_resolution (plant.sensors." + key +
+                        ".resolution is not set either)");
+        }
+        ax.R = 2.0 * q * q / 12.0;
+      }
+    } else {
+      for (const char* k : {"Q", "R", "encoder_resolution"})
+        if (a[k].IsDefined()) a[k].FailMessage("belongs to type kalman_one_step, not gains");
+      const bool want_l = oc.estimate == ObserverSpec::Estimate::kFiltered;
+      const char* need = want_l ? "L" : "K";
+      const char* other = want_l ? "K" : "L";
+      if (a[other].IsDefined())
+        a[other].FailMessage(std::string("belongs to estimate ") +
+                             (want_l ? "predicted" : "filtered") + "; give " + need);
+      if (!a[need].IsDefined())
+        a.FailMessage(std::string("missing ") + need + " (gain [1, 1/s] for estimate " + est + ")");
+      (want_l ? ax.L : ax.K) = pair(need);
+    }
+    oc.axes.push_back(ax);
+  }
+  return oc;
+}
+
+}  // namespace
+
 SimulationConfig ParseSimulationConfig(const Field& root) {
   root.CheckKeys({"description", "plant", "controller", "trajectory", "sampling", "integrator",
-                  "duration_s", "seed", "divergence", "metrics", "log"});
+                  "duration_s", "seed", "divergence", "metrics", "log", "observer"});
   SimulationConfig c;
   c.source = root.File();
   c.description = root.String("description", "");
@@ -257,7 +385,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     if (!ff.IsMap()) ff.Fail("a map from coordinate name (" + NameList(probe->Coordinates()) + ")");
     for (const auto& key : ff.Keys()) {
       const int j = IndexByName(probe->Coordinates(), key);
-      if (j < 0) ff[key].FailMessage("unknown coordinate; known: " + NameList(probe->Coordinates()));
+      if (j < 0)
+        ff[key].FailMessage("unknown coordinate; known: " + NameList(probe->Coordinates()));
       popt.friction[j] = ParseFriction(ff[key], popt.friction[j]);
     }
   }
@@ -282,8 +411,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     }
   }
   c.plant = MakePlant(model, popt);
-  c.plant_parameters = NamedValues(pf["parameters"], c.plant->Parameters(),
-                                   c.plant->NominalParameters());
+  c.plant_parameters =
+      NamedValues(pf["parameters"], c.plant->Parameters(), c.plant->NominalParameters());
   for (std::size_t i = 0; i < c.plant_parameters.size(); ++i) {
     const auto& info = c.plant->Parameters()[i];
     if (!std::isfinite(c.plant_parameters[i]) || c.plant_parameters[i] < info.lower ||
@@ -302,7 +431,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     c.options.sensors.assign(c.plant->NumDof(), SensorSpec{});
     for (const auto& key : sf.Keys()) {
       const int j = IndexByName(c.plant->Coordinates(), key);
-      if (j < 0) sf[key].FailMessage("unknown coordinate; known: " + NameList(c.plant->Coordinates()));
+      if (j < 0)
+        sf[key].FailMessage("unknown coordinate; known: " + NameList(c.plant->Coordinates()));
       const Field s = sf[key];
       s.CheckKeys({"resolution", "noise_std", "velocity_noise_std"});
       SensorSpec& sn = c.options.sensors[j];
@@ -350,12 +480,13 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const int axes = static_cast<int>(RegressorAxes(so.model, "controller.model"));
   if (axes != c.plant->NumAxes())
     cf["model"].Fail("a controller model with " + std::to_string(c.plant->NumAxes()) +
-                     " axes for plant " + model + " (" + so.model + " has " +
-                     std::to_string(axes) + ")");
+                     " axes for plant " + model + " (" + so.model + " has " + std::to_string(axes) +
+                     ")");
   c.controller_model_parameters =
       NamedValues(cf["model_parameters"], a_info, NominalValues(a_info));
   const Field gf = cf["gains"];
-  if (!gf.IsMap()) gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
+  if (!gf.IsMap())
+    gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
   gf.CheckKeys({"omega0_rad_s", "beta", "working_point", "Kp", "Kd", "Lambda"});
   // One gains form only (a field of another form would be ignored), entries checked here so that
   // the message points at the field.
@@ -379,8 +510,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
       form({"omega0_rad_s", "beta", "working_point"});
       const auto w0 = per_axis("omega0_rad_s", true);
       const auto beta = per_axis("beta", true);
-      const auto inertia = DesignInertia(so.model, c.controller_model_parameters,
-                                         gf.Doubles("working_point", {}));
+      const auto inertia =
+          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
       so.gains = Gains::FromBandwidth(w0, beta, inertia);
     } else if (gf["Lambda"].IsDefined()) {
       form({"Kd", "Lambda"});
@@ -428,7 +559,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
       for (const auto& key : ie.Keys()) {
         if (key == "fraction") continue;
         const int j = FindParameter(a_info, key);
-        if (j < 0) ie[key].FailMessage("unknown parameter; known: fraction, " + ParameterNames(a_info));
+        if (j < 0)
+          ie[key].FailMessage("unknown parameter; known: fraction, " + ParameterNames(a_info));
         so.a_hat0[j] = ie[key].AsDouble();
       }
     } else if (ie.IsDefined()) {
@@ -467,9 +599,12 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const Field sf = root["sampling"];
   sf.CheckKeys({"mode", "period_s", "rate_hz", "velocity"});
   const std::string mode = sf.String("mode", "sampled");
-  if (mode == "sampled") o.mode = ControlMode::kSampled;
-  else if (mode == "continuous") o.mode = ControlMode::kContinuous;
-  else sf["mode"].Fail("sampled or continuous");
+  if (mode == "sampled")
+    o.mode = ControlMode::kSampled;
+  else if (mode == "continuous")
+    o.mode = ControlMode::kContinuous;
+  else
+    sf["mode"].Fail("sampled or continuous");
   o.sample_period_s = sf.Double("period_s", o.sample_period_s);
   if (sf["rate_hz"].IsDefined()) {
     if (sf["period_s"].IsDefined()) sf["rate_hz"].FailMessage("give period_s or rate_hz, not both");
@@ -479,14 +614,19 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   }
   if (!(o.sample_period_s > 0)) sf["period_s"].Fail("> 0 s");
   const std::string vel = sf.String("velocity", "state");
-  if (vel == "difference") o.velocity_from_difference = true;
-  else if (vel != "state") sf["velocity"].Fail("state (measured) or difference (of positions)");
+  if (vel == "difference")
+    o.velocity_from_difference = true;
+  else if (vel != "state")
+    sf["velocity"].Fail("state (measured) or difference (of positions)");
   const Field inf = root["integrator"];
   inf.CheckKeys({"method", "substeps", "step_s", "rel_tol", "abs_tol"});
   const std::string method = inf.String("method", "rk4");
-  if (method == "rk4") o.integrator = IntegratorKind::kRk4;
-  else if (method == "dopri5") o.integrator = IntegratorKind::kDopri5;
-  else inf["method"].Fail("rk4 or dopri5");
+  if (method == "rk4")
+    o.integrator = IntegratorKind::kRk4;
+  else if (method == "dopri5")
+    o.integrator = IntegratorKind::kDopri5;
+  else
+    inf["method"].Fail("rk4 or dopri5");
   o.substeps = inf.Int("substeps", o.substeps);
   if (o.substeps < 1) inf["substeps"].Fail(">= 1");
   if (o.mode == ControlMode::kSampled && o.integrator == IntegratorKind::kRk4 &&
@@ -500,9 +640,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     if (!(n <= 1e7)) inf["step_s"].Fail("> period_s / 1e7 (at most 1e7 RK4 steps per period)");
     o.substeps = std::max(1, static_cast<int>(n));
   }
-  o.step_s = inf.Double("step_s", o.mode == ControlMode::kSampled
-                                      ? o.sample_period_s / o.substeps
-                                      : o.step_s);
+  o.step_s = inf.Double(
+      "step_s", o.mode == ControlMode::kSampled ? o.sample_period_s / o.substeps : o.step_s);
   if (!(o.step_s > 0)) inf["step_s"].Fail("> 0 s");
   o.rel_tol = inf.Double("rel_tol", o.rel_tol);
   o.abs_tol = inf.Double("abs_tol", o.abs_tol);
@@ -529,6 +668,16 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   lf.CheckKeys({"every"});
   o.log_every = lf.Int("every", 1);
   if (o.log_every < 1) lf["every"].Fail(">= 1");
+  if (root["observer"].IsDefined()) {
+    std::vector<double> inertia;
+    try {
+      inertia =
+          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(gf.Where() + ": " + e.what());
+    }
+    c.observer = ParseObserver(root["observer"], *c.plant, inertia, c.options);
+  }
   try {
     o.Validate();
   } catch (const std::invalid_argument& e) {

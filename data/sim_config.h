@@ -17,17 +17,45 @@
 
 namespace adaptune {
 
+// One observed coordinate of the `observer:` section (docs/config.md), as given. Units follow the
+// coordinate: linear m, kg, N; rotary rad, kg m^2, N m.
+struct ObserverAxisConfig {
+  int dof = 0;            // observed plant coordinate index
+  int input = 0;          // plant input index driving the model
+  double mass = 0.0;      // design mass [kg] or inertia [kg m^2] of the model, > 0
+  double coulomb = 0.0;   // Coulomb level P_f subtracted from the command [N or N m], >= 0
+  double Q = 0.0;         // kalman_one_step: process (input force) noise variance [N^2 or (N m)^2]
+  double R = 0.0;         // kalman_one_step: measurement noise variance [m^2 or rad^2], > 0
+  std::vector<double> K;  // gains: predictor gain [1, 1/s] (estimate predicted)
+  std::vector<double> L;  // gains: update gain [1, 1/s] (estimate filtered; K = A L)
+  std::vector<double> initial_estimate;  // [position, velocity]; empty = [first measurement, 0]
+};
+
+// The `observer:` section as given; turned into SimulationOptions::observer (matrices and gains)
+// by DesignLoopObserver (design/observer.h), which `adaptune simulate` calls.
+struct ObserverConfig {
+  enum class Type {
+    kNone,           // no observer section
+    kKalmanOneStep,  // gains designed: dlqe on the ZOH model (5.1) with Q, R per axis
+    kGains,          // gains given (K or L) for the ZOH model (5.1)
+  };
+  Type type = Type::kNone;
+  ObserverSpec::Estimate estimate = ObserverSpec::Estimate::kPredicted;
+  std::vector<ObserverAxisConfig> axes;
+};
+
 struct SimulationConfig {
   std::string source;       // config file name
   std::string description;  // free text from the file
   std::unique_ptr<Plant> plant;
-  std::vector<double> plant_parameters;  // true parameters, in plant->Parameters() order
-  std::string controller_type;           // "slotine_li" or "pd"
-  SlotineLiOptions controller_options;   // resolved (gains, Gamma^-1, initial estimates)
+  std::vector<double> plant_parameters;             // true parameters, in plant->Parameters() order
+  std::string controller_type;                      // "slotine_li" or "pd"
+  SlotineLiOptions controller_options;              // resolved (gains, Gamma^-1, initial estimates)
   std::vector<double> controller_model_parameters;  // the controller's model a
   std::unique_ptr<Controller> controller;
   std::unique_ptr<Trajectory> trajectory;
-  SimulationOptions options;
+  SimulationOptions options;  // options.observer stays empty until DesignLoopObserver fills it
+  ObserverConfig observer;    // the `observer:` section
 
   SimulationProblem Problem() const {
     return {plant.get(), plant_parameters, controller.get(), trajectory.get()};

@@ -211,6 +211,56 @@ ProcessNoiseEstimate EstimateProcessNoise(const std::vector<double>& position,
   return est;
 }
 
+LoopObserverDesign DesignLoopObserver(const ObserverConfig& config, double sample_period_s,
+                                      const KalmanOptions& options) {
+  Require(std::isfinite(sample_period_s) && sample_period_s > 0.0, "sample_period_s must be > 0");
+  Require(config.type != ObserverConfig::Type::kNone && !config.axes.empty(),
+          "DesignLoopObserver: the observer config has no axes");
+  LoopObserverDesign d;
+  d.spec.estimate = config.estimate;
+  std::ostringstream problems;
+  for (std::size_t i = 0; i < config.axes.size(); ++i) {
+    const ObserverAxisConfig& c = config.axes[i];
+    const AxisModel m = AxisObserverModel(c.mass, sample_period_s);
+    AxisObserverSpec ax;
+    ax.dof = c.dof;
+    ax.input = c.input;
+    ax.A = m.A;
+    ax.B = m.B;
+    ax.C = m.C;
+    ax.coulomb = c.coulomb;
+    ax.initial_estimate = c.initial_estimate;
+    if (config.type == ObserverConfig::Type::kKalmanOneStep) {
+      const KalmanDesign k =
+          DesignSteadyStateKalman(m.A, m.G, m.C, Eigen::MatrixXd::Constant(1, 1, c.Q),
+                                  Eigen::MatrixXd::Constant(1, 1, c.R), options);
+      ax.L = k.L.col(0);
+      ax.K = k.K.col(0);
+      if (!k.converged)
+        problems << "axis " << i << ": the Riccati equation did not converge (residual "
+                 << k.residual << "); ";
+      d.kalman.push_back(k);
+    } else if (!c.L.empty()) {
+      ax.L = Eigen::Vector2d(c.L[0], c.L[1]);
+      ax.K = m.A * ax.L;
+    } else {
+      ax.K = Eigen::Vector2d(c.K[0], c.K[1]);
+    }
+    d.poles.push_back(ObserverPoles(ax.A, ax.C, ax.K));
+    bool stable = !d.poles.back().empty();
+    for (const auto& z : d.poles.back()) stable = stable && std::abs(z) < 1.0;
+    if (!stable) problems << "axis " << i << ": predictor A - K C is not stable; ";
+    d.spec.axes.push_back(std::move(ax));
+  }
+  d.message = problems.str();
+  d.usable = d.message.empty();
+  if (d.usable)
+    d.message = "ok";
+  else
+    d.message.resize(d.message.size() - 2);
+  return d;
+}
+
 double MeasurementNoiseFromResolution(double resolution) {
   Require(std::isfinite(resolution) && resolution > 0.0, "encoder_resolution must be > 0");
   return 2.0 * resolution * resolution / 12.0;

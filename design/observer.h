@@ -4,7 +4,11 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <string>
 #include <vector>
+
+#include "data/sim_config.h"
+#include "models/simulator.h"
 
 namespace adaptune {
 
@@ -78,5 +82,20 @@ ProcessNoiseEstimate EstimateProcessNoise(const std::vector<double>& position,
 // R from the encoder resolution q: the uniform quantisation variance q²/12 times 2 for safety
 // (the thesis: "encoder resolution, times 2 for safety"). Throws for resolution <= 0.
 double MeasurementNoiseFromResolution(double resolution);
+
+// The observer in the simulated loop (`simulate` with an `observer:` section): the ZOH model
+// (5.1) per observed coordinate, AxisObserverModel(mass, Ts), with gains designed by
+// DesignSteadyStateKalman (type kalman_one_step, G = B) or given (type gains; K = A L when L is).
+struct LoopObserverDesign {
+  ObserverSpec spec;                 // ready for SimulationOptions::observer
+  std::vector<KalmanDesign> kalman;  // per axis (type kalman_one_step only)
+  // Per axis: eigenvalues of A − K C (predictor error dynamics).
+  std::vector<std::vector<std::complex<double>>> poles;
+  bool usable = true;   // every Riccati solve converged and every predictor is stable
+  std::string message;  // "ok" or what failed (axis, reason)
+};
+// Throws std::invalid_argument for sample_period_s <= 0 or a config without axes.
+LoopObserverDesign DesignLoopObserver(const ObserverConfig& config, double sample_period_s,
+                                      const KalmanOptions& options = {});
 
 }  // namespace adaptune

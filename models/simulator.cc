@@ -91,16 +91,26 @@ void Rk4StepsFixed(F& f, double t, double h, int steps, double* __restrict x) {
 template <class F>
 void Rk4Steps(F& f, double t, double h, int steps, std::vector<double>& x, Rk4& generic) {
   switch (x.size()) {
-    case 2: return Rk4StepsFixed<2>(f, t, h, steps, x.data());
-    case 3: return Rk4StepsFixed<3>(f, t, h, steps, x.data());
-    case 4: return Rk4StepsFixed<4>(f, t, h, steps, x.data());
-    case 5: return Rk4StepsFixed<5>(f, t, h, steps, x.data());
-    case 6: return Rk4StepsFixed<6>(f, t, h, steps, x.data());
-    case 7: return Rk4StepsFixed<7>(f, t, h, steps, x.data());
-    case 8: return Rk4StepsFixed<8>(f, t, h, steps, x.data());
-    case 9: return Rk4StepsFixed<9>(f, t, h, steps, x.data());
-    case 10: return Rk4StepsFixed<10>(f, t, h, steps, x.data());
-    case 12: return Rk4StepsFixed<12>(f, t, h, steps, x.data());
+    case 2:
+      return Rk4StepsFixed<2>(f, t, h, steps, x.data());
+    case 3:
+      return Rk4StepsFixed<3>(f, t, h, steps, x.data());
+    case 4:
+      return Rk4StepsFixed<4>(f, t, h, steps, x.data());
+    case 5:
+      return Rk4StepsFixed<5>(f, t, h, steps, x.data());
+    case 6:
+      return Rk4StepsFixed<6>(f, t, h, steps, x.data());
+    case 7:
+      return Rk4StepsFixed<7>(f, t, h, steps, x.data());
+    case 8:
+      return Rk4StepsFixed<8>(f, t, h, steps, x.data());
+    case 9:
+      return Rk4StepsFixed<9>(f, t, h, steps, x.data());
+    case 10:
+      return Rk4StepsFixed<10>(f, t, h, steps, x.data());
+    case 12:
+      return Rk4StepsFixed<12>(f, t, h, steps, x.data());
     default:
       for (int s = 0; s < steps; ++s) generic.Step(f, t + s * h, h, x);
   }
@@ -108,8 +118,8 @@ void Rk4Steps(F& f, double t, double h, int steps, std::vector<double>& x, Rk4& 
 
 // Integrates x over [t0, t1] with the Dormand-Prince 5(4) controlled stepper.
 template <class F>
-void IntegrateAdaptive(F& f, double t0, double t1, double max_step, double abs_tol,
-                       double rel_tol, std::vector<double>& x) {
+void IntegrateAdaptive(F& f, double t0, double t1, double max_step, double abs_tol, double rel_tol,
+                       std::vector<double>& x) {
   namespace ode = boost::numeric::odeint;
   using State = std::vector<double>;
   auto sys = [&](const State& xx, State& dx, double t) {
@@ -133,6 +143,43 @@ void IntegrateAdaptive(F& f, double t0, double t1, double max_step, double abs_t
   }
 }
 
+// Checks the observer against the plant; throws std::invalid_argument naming the field.
+void ValidateObserver(const ObserverSpec& obs, const Plant& plant, ControlMode mode) {
+  if (mode != ControlMode::kSampled)
+    throw std::invalid_argument(
+        "observer: runs at the control instants; expected sampling.mode = sampled");
+  std::vector<bool> seen(plant.NumDof(), false);
+  for (std::size_t i = 0; i < obs.axes.size(); ++i) {
+    const AxisObserverSpec& ax = obs.axes[i];
+    const std::string f = "observer.axes[" + std::to_string(i) + "]";
+    if (ax.dof < 0 || ax.dof >= plant.NumDof())
+      Fail(f + ".dof", ax.dof, "a coordinate index in [0, " + std::to_string(plant.NumDof()) + ")");
+    if (seen[ax.dof]) Fail(f + ".dof", ax.dof, "each coordinate observed once");
+    seen[ax.dof] = true;
+    if (ax.input < 0 || ax.input >= plant.NumInputs())
+      Fail(f + ".input", ax.input,
+           "an input index in [0, " + std::to_string(plant.NumInputs()) + ")");
+    const Eigen::Index ns = ax.A.rows();
+    auto size_rule = [&](const std::string& what, Eigen::Index got, const std::string& want) {
+      throw std::invalid_argument(f + "." + what + ": size " + std::to_string(got) + "; expected " +
+                                  want);
+    };
+    if (ns < 2 || ax.A.cols() != ns) size_rule("A", ax.A.cols(), "square, at least 2 x 2");
+    if (ax.B.size() != ns) size_rule("B", ax.B.size(), std::to_string(ns) + " (rows of A)");
+    if (ax.C.size() != ns) size_rule("C", ax.C.size(), std::to_string(ns) + " (rows of A)");
+    const bool filtered = obs.estimate == ObserverSpec::Estimate::kFiltered;
+    const Eigen::VectorXd& gain = filtered ? ax.L : ax.K;
+    if (gain.size() != ns)
+      size_rule(filtered ? "L" : "K", gain.size(), std::to_string(ns) + " (rows of A)");
+    if (!ax.A.allFinite() || !ax.B.allFinite() || !ax.C.allFinite() || !gain.allFinite())
+      throw std::invalid_argument(f + ": A, B, C and the gain must be finite");
+    if (!(ax.coulomb >= 0) || !std::isfinite(ax.coulomb)) Fail(f + ".coulomb", ax.coulomb, ">= 0");
+    if (!ax.initial_estimate.empty() && static_cast<Eigen::Index>(ax.initial_estimate.size()) != ns)
+      size_rule("initial_estimate", static_cast<Eigen::Index>(ax.initial_estimate.size()),
+                std::to_string(ns) + " values or none");
+  }
+}
+
 template <class PlantT>
 SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
                       const SimulationOptions& o) {
@@ -148,17 +195,15 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
                                 " values; expected " + std::to_string(plant.NumParams()) + " (" +
                                 ParameterNames(plant.Parameters()) + ")");
   if (na != nu)
-    throw std::invalid_argument("controller.model has " + std::to_string(na) +
-                                " axes; the plant " + plant.Name() + " has " +
-                                std::to_string(nu) + " inputs");
+    throw std::invalid_argument("controller.model has " + std::to_string(na) + " axes; the plant " +
+                                plant.Name() + " has " + std::to_string(nu) + " inputs");
   if (traj.NumAxes() != nu)
     throw std::invalid_argument("trajectory has " + std::to_string(traj.NumAxes()) +
-                                " axes; the plant " + plant.Name() + " has " +
-                                std::to_string(nu) + " controlled axes");
+                                " axes; the plant " + plant.Name() + " has " + std::to_string(nu) +
+                                " controlled axes");
   if (!o.sensors.empty() && static_cast<int>(o.sensors.size()) != n)
     throw std::invalid_argument("sensors: " + std::to_string(o.sensors.size()) +
-                                " entries; expected one per plant DOF (" + std::to_string(n) +
-                                ")");
+                                " entries; expected one per plant DOF (" + std::to_string(n) + ")");
 
   // Trajectory buffers (task units) and controller-coordinate desired values.
   std::vector<double> qd_task(na), qdd_task(na), qddd_task(na);
@@ -186,6 +231,22 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
   std::vector<double> a = ctrl.InitialState();
   std::vector<double> tau(nu, 0.0), adot(ns, 0.0), y(ny), qc(na), qcd(na);
   std::vector<double> qm(n), qdm(n), qm_prev(n);
+  // Observer (sampled mode): per observed axis the predicted state x̂(k|k−1), the estimate fed
+  // back at k, and the innovation; qf, qdf are the position/velocity given to the controller.
+  const ObserverSpec& obs = o.observer;
+  const int n_obs = static_cast<int>(obs.axes.size());
+  if (n_obs > 0) ValidateObserver(obs, plant, o.mode);
+  const bool filtered = obs.estimate == ObserverSpec::Estimate::kFiltered;
+  std::vector<Eigen::VectorXd> xhat(n_obs), xfed(n_obs);
+  std::vector<double> innovation(n_obs, 0.0);
+  for (int i = 0; i < n_obs; ++i) {
+    const auto& ax = obs.axes[i];
+    xhat[i].resize(ax.A.rows());
+    if (!ax.initial_estimate.empty())
+      xhat[i] = Eigen::Map<const Eigen::VectorXd>(ax.initial_estimate.data(), ax.A.rows());
+    xfed[i].resize(ax.A.rows());
+  }
+  std::vector<double> qf(n), qdf(n);
   const std::vector<double> limit = [&] {
     std::vector<double> l;
     for (const auto& act : plant.Actuators()) l.push_back(act.saturation);
@@ -223,6 +284,11 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
   if (has_sensors)
     for (const auto& c : plant.Coordinates()) add_channel(c.name + "_measured", c.unit);
   for (const auto& info : ctrl.StateInfo()) add_channel(info.name + "_hat", info.unit);
+  for (const auto& ax : obs.axes) {
+    const auto& c = plant.Coordinates()[ax.dof];
+    add_channel(c.name + "_obs", c.unit);
+    add_channel(c.name + "_dot_obs", c.velocity_unit);
+  }
   log.columns.resize(log.names.size());
   {
     const double step = o.mode == ControlMode::kSampled ? o.sample_period_s : o.step_s;
@@ -272,6 +338,10 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       if (has_sensors)
         for (int j = 0; j < n; ++j) log.columns[c++].push_back(qm[j]);
       for (int j = 0; j < ns; ++j) log.columns[c++].push_back(a[j]);
+      for (int i = 0; i < n_obs; ++i) {
+        log.columns[c++].push_back(xfed[i](0));
+        log.columns[c++].push_back(xfed[i](1));
+      }
     }
     if (!ok) {
       sum.status = SimulationStatus::kDiverged;
@@ -294,7 +364,8 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
     return ok;
   };
   auto track_peak = [&] {
-    for (int i = 0; i < nu; ++i) sum.peak_command[i] = std::max(sum.peak_command[i], std::abs(tau[i]));
+    for (int i = 0; i < nu; ++i)
+      sum.peak_command[i] = std::max(sum.peak_command[i], std::abs(tau[i]));
   };
 
   if (o.mode == ControlMode::kSampled) {
@@ -312,6 +383,7 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       plant.template DerivativesT<double>(0.0, xx, tau.data(), p.data(), dx);
     };
     Rk4 rk4(nx);
+    std::vector<Accumulator> fb_pos(n), fb_vel(n);
     for (long k = 0;; ++k) {
       const double t = time_at(k);
       // Measure (sensors), then record the sample with the command computed below.
@@ -328,9 +400,30 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
         qm[j] = qv;
         qdm[j] = qdv;
       }
+      qf = qm;
+      qdf = qdm;
+      for (int i = 0; i < n_obs; ++i) {
+        const auto& ax = obs.axes[i];
+        const double yk = qm[ax.dof];
+        if (k == 0 && ax.initial_estimate.empty()) {
+          xhat[i].setZero();
+          xhat[i](0) = yk;
+        }
+        innovation[i] = yk - ax.C.dot(xhat[i]);
+        if (filtered)
+          xfed[i] = xhat[i] + ax.L * innovation[i];
+        else
+          xfed[i] = xhat[i];
+        qf[ax.dof] = xfed[i](0);
+        qdf[ax.dof] = xfed[i](1);
+      }
       if (k < N) {
+        for (int j = 0; j < n; ++j) {
+          fb_pos[j].Add(qf[j] - x[j]);
+          fb_vel[j].Add(qdf[j] - x[n + j]);
+        }
         desired(t);
-        plant.Feedback(qm.data(), qdm.data(), o.feedback, qc.data(), qcd.data());
+        plant.Feedback(qf.data(), qdf.data(), o.feedback, qc.data(), qcd.data());
         const ControllerSignals sig{qc.data(), qcd.data(), q_des.data(), qd_des.data(),
                                     qdd_des.data()};
         ctrl.Compute(sig, a.data(), tau.data(), adot.data());
@@ -340,6 +433,15 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       if (k == N) desired(t);
       if (!record(t)) break;
       if (k == N) break;
+      for (int i = 0; i < n_obs; ++i) {
+        const auto& ax = obs.axes[i];
+        const double v = xfed[i](1);
+        const double u = tau[ax.input] - ax.coulomb * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+        if (filtered)
+          xhat[i] = ax.A * xfed[i] + ax.B * u;
+        else
+          xhat[i] = ax.A * xhat[i] + ax.B * u + ax.K * innovation[i];
+      }
       if (ctrl.Adapts())
         for (int j = 0; j < ns; ++j) a[j] += Ts * adot[j];
       const double t1 = time_at(k + 1);
@@ -350,6 +452,10 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       }
       sum.simulated_s = t1;
     }
+    const auto& coords = plant.Coordinates();
+    for (int j = 0; j < n; ++j)
+      sum.feedback_errors.push_back({coords[j].name, coords[j].unit, coords[j].velocity_unit,
+                                     fb_pos[j].Get(), fb_vel[j].Get()});
   } else {
     // Continuous: z = [x, a]; the controller runs inside every stage on exact measurements.
     std::vector<double> z(nx + ns);
@@ -416,8 +522,7 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
   sum.final_estimates = a;
   sum.final_state = x;
   sum.derivative_evaluations = evals;
-  sum.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sum;
 }
 
@@ -433,8 +538,7 @@ void SimulationOptions::Validate() const {
   if (log_every < 1) Fail("log.every", log_every, ">= 1");
   if (!(error_bound > 0)) Fail("divergence.error_bound", error_bound, "> 0");
   if (!(state_bound > 0)) Fail("divergence.state_bound", state_bound, "> 0");
-  if (!(feedback.motor_weight >= 0))
-    Fail("controller.motor_weight", feedback.motor_weight, ">= 0");
+  if (!(feedback.motor_weight >= 0)) Fail("controller.motor_weight", feedback.motor_weight, ">= 0");
   if (!(feedback.end_effector_weight >= 0))
     Fail("controller.end_effector_weight", feedback.end_effector_weight, ">= 0");
   if (!(feedback.motor_weight + feedback.end_effector_weight > 0))

@@ -9,6 +9,7 @@
 // form one ODE, the controller is evaluated inside every integrator stage.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -23,6 +24,37 @@ namespace adaptune {
 enum class ControlMode { kSampled, kContinuous };
 enum class IntegratorKind { kRk4, kDopri5 };
 
+// Linear one-step-ahead predictor of one plant coordinate, run at the control instants (sampled
+// mode; slotine-li.md §3, thesis §5.3 / App. E):
+//   x̂(k+1|k) = A x̂(k|k−1) + B [u_i(k) − coulomb sign x̂_1] + K (y_j(k) − C x̂(k|k−1)),
+// y_j the measured (sensor) position of coordinate `dof`, u_i the saturated command of input
+// `input`. x̂_0 is the position and x̂_1 the velocity estimate; they replace the measured position
+// and velocity of `dof` fed to the controller. For the thesis model (5.1) A, B come from
+// AxisObserverModel (B includes 1/P_m) and K = A L from DesignSteadyStateKalman
+// (design/observer.h).
+struct AxisObserverSpec {
+  int dof = 0;           // observed plant coordinate (index into Plant::Coordinates())
+  int input = 0;         // plant input whose command drives the model (index into Plant::Inputs())
+  Eigen::MatrixXd A;     // n x n state transition, n >= 2 (x̂_0 position, x̂_1 velocity)
+  Eigen::VectorXd B;     // n: response to one unit of command (N or N m) over one sample
+  Eigen::RowVectorXd C;  // 1 x n: measured position = C x
+  Eigen::VectorXd K;     // n: predictor gain (estimate = kPredicted)
+  Eigen::VectorXd L;     // n: measurement-update gain (estimate = kFiltered; K is then A L)
+  double coulomb = 0.0;  // Coulomb level subtracted from the command [N or N m], >= 0; 0 = none
+  std::vector<double> initial_estimate;  // x̂(0|−1), n values; empty = [first measurement, 0, ...]
+};
+
+// The observer in the loop: which estimate is fed back, and one predictor per observed coordinate.
+struct ObserverSpec {
+  enum class Estimate {
+    kPredicted,  // x̂(k|k−1): computed before y(k) arrives (the thesis's one-step-ahead observer)
+    kFiltered,  // x̂(k|k) = x̂(k|k−1) + L (y(k) − C x̂(k|k−1)); then x̂(k+1|k) = A x̂(k|k) + B u
+  };
+  Estimate estimate = Estimate::kPredicted;
+  std::vector<AxisObserverSpec> axes;  // empty = no observer
+  bool Enabled() const { return !axes.empty(); }
+};
+
 struct SimulationOptions {
   double duration_s = 1.0;  // simulated time [s], > 0
   ControlMode mode = ControlMode::kSampled;
@@ -30,8 +62,8 @@ struct SimulationOptions {
   int substeps = 10;              // RK4 steps per control period (sampled mode), >= 1
   double step_s = 1e-4;           // continuous mode: RK4 step / adaptive max step [s]
   IntegratorKind integrator = IntegratorKind::kRk4;
-  double rel_tol = 1e-8;  // adaptive integrator relative tolerance
-  double abs_tol = 1e-10; // adaptive integrator absolute tolerance
+  double rel_tol = 1e-8;   // adaptive integrator relative tolerance
+  double abs_tol = 1e-10;  // adaptive integrator absolute tolerance
   // Log every `log_every`-th metric sample (sampled mode: control instants; continuous mode:
   // integrator grid points t_j = j step_s). 1 = all.
   int log_every = 1;
@@ -39,7 +71,8 @@ struct SimulationOptions {
   // or a state entry whose magnitude exceeds `state_bound` or is non-finite, stops the run.
   double error_bound = 1e3;
   double state_bound = 1e9;
-  // Metrics are also reported over [window_start_s, window_end_s] when window_end_s > window_start_s.
+  // Metrics are also reported over [window_start_s, window_end_s] when window_end_s >
+  // window_start_s.
   double window_start_s = 0.0;
   double window_end_s = 0.0;
   std::uint64_t seed = 1;  // measurement-noise generator seed
@@ -50,6 +83,10 @@ struct SimulationOptions {
   bool velocity_from_difference = false;
   // Initial plant state; empty = at rest at the trajectory's start.
   std::vector<double> initial_state;
+  // Sampled mode: observer estimates replace the measured position and velocity of the observed
+  // coordinates (after sensors and velocity_from_difference). Empty = off. Checked against the
+  // plant in Simulate() (indices, sizes); continuous mode with an observer is invalid.
+  ObserverSpec observer;
   void Validate() const;  // throws std::invalid_argument naming the field
 };
 
@@ -58,6 +95,16 @@ struct ErrorMetrics {
   double mean_abs = 0.0;  // mean |e|
   double rms = 0.0;       // sqrt(mean e^2)
   int samples = 0;
+};
+
+// Error of the position and velocity fed back to the controller (after sensors, differencing
+// and observer) against the true plant state, at the control instants k = 0 .. N−1.
+struct FeedbackErrorMetrics {
+  std::string name;           // coordinate name
+  std::string unit;           // position unit (m or rad)
+  std::string velocity_unit;  // m/s or rad/s
+  ErrorMetrics position;
+  ErrorMetrics velocity;
 };
 
 struct OutputMetrics {
@@ -82,6 +129,8 @@ struct SimulationSummary {
   double diverged_at_s = std::numeric_limits<double>::quiet_NaN();
   double simulated_s = 0.0;
   std::vector<OutputMetrics> metrics;  // per plant output
+  // Sampled mode: per plant coordinate (empty in continuous mode, where feedback is exact).
+  std::vector<FeedbackErrorMetrics> feedback_errors;
   std::vector<double> final_estimates;
   std::vector<double> final_state;
   std::vector<double> peak_command;  // max |tau_i| per input over the run (input unit)
