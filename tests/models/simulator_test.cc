@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "models/controller.h"
+#include "models/friction.h"
 #include "models/plant.h"
 #include "models/trajectory.h"
 #include "tests/models/test_util.h"
@@ -491,6 +492,185 @@ TEST(SimulateTest, InconsistentProblemThrows) {
         Simulate({w.plant.get(), {}, w.controller.get(), w.trajectory.get()}, o);
       },
       {"sampling.period_s = -1"}));
+}
+
+}  // namespace
+}  // namespace adaptune
+
+namespace adaptune {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Observer in the loop (SimulationOptions::observer).
+
+constexpr double kObserverTs_s = 1.0 / 125.0;  // the thesis XY-table rate
+constexpr double kObserverAbsTol_m = 1e-12;    // closed-form error recursion, position [m]
+constexpr double kObserverAbsTol_m_s = 1e-10;  // velocity [m/s]
+
+// The xy_table without friction (two ZOH-exact double integrators) under a frozen PD-type
+// Slotine-Li law, starting at x' = 0.1 m/s, y' = -0.05 m/s.
+struct ObserverLoop {
+  std::unique_ptr<Plant> plant;
+  std::unique_ptr<Controller> controller;
+  std::unique_ptr<Trajectory> trajectory;
+  SimulationOptions options;
+  std::vector<double> mass_kg;
+  SimulationSummary Run() const {
+    return Simulate({plant.get(), {}, controller.get(), trajectory.get()}, options);
+  }
+};
+
+ObserverLoop MakeObserverLoop() {
+  ObserverLoop l;
+  PlantOptions po = DefaultPlantOptions("xy_table");
+  for (auto& f : po.friction) f = FrictionSpec{};  // no friction
+  l.plant = MakePlant("xy_table", po);
+  l.mass_kg = {l.plant->NominalParameters()[0], l.plant->NominalParameters()[1]};
+  SlotineLiOptions c;
+  c.model = "mass_coulomb_2";
+  c.gains = Gains::FromKpKd({400.0, 40.0}, {800.0, 80.0});
+  c.gamma_inv = {0, 0, 0, 0};
+  c.a_hat0 = {0, 0, 0, 0};
+  c.adapt = false;
+  l.controller = MakeSlotineLi(c);
+  l.trajectory = XyTable518Trajectory(1);
+  l.options.duration_s = 2.0;
+  l.options.sample_period_s = kObserverTs_s;
+  l.options.substeps = 4;
+  l.options.initial_state = {0.65, 0.65, 0.1, -0.05};
+  return l;
+}
+
+// The ZOH model (5.1) of one axis with predictor gain K.
+AxisObserverSpec ZohAxis(int dof, double mass_kg, double Ts, Eigen::Vector2d K) {
+  AxisObserverSpec ax;
+  ax.dof = dof;
+  ax.input = dof;
+  ax.A = (Eigen::Matrix2d() << 1.0, Ts, 0.0, 1.0).finished();
+  ax.B = Eigen::Vector2d(Ts * Ts / 2.0 / mass_kg, Ts / mass_kg);
+  ax.C = Eigen::RowVector2d(1.0, 0.0);
+  ax.K = K;
+  ax.L = ax.A.inverse() * K;
+  return ax;
+}
+
+// True velocity at sample k of a ZOH double integrator from the logged positions and command:
+// x(k+1) = x(k) + Ts v(k) + Ts^2 u(k) / (2 m).
+double TrueVelocity(const std::vector<double>& x, const std::vector<double>& u, std::size_t k,
+                    double mass_kg, double Ts) {
+  return (x[k + 1] - x[k]) / Ts - Ts * u[k] / (2.0 * mass_kg);
+}
+
+TEST(SimulatorObserverTest, PredictorErrorFollowsClosedFormOnNoiselessDoubleIntegrator) {
+  ObserverLoop l = MakeObserverLoop();
+  const double Ts = kObserverTs_s;
+  // x: a slow predictor; y: deadbeat (A - K C nilpotent: k1 = 2, k2 = 1/Ts).
+  l.options.observer.axes = {ZohAxis(0, l.mass_kg[0], Ts, {0.5, 5.0}),
+                             ZohAxis(1, l.mass_kg[1], Ts, {2.0, 1.0 / Ts})};
+  const SimulationSummary s = l.Run();
+  ASSERT_EQ(s.status, SimulationStatus::kOk) << s.message;
+  const char* names[] = {"x", "y"};
+  const char* inputs[] = {"Fx", "Fy"};
+  for (int i = 0; i < 2; ++i) {
+    const auto& ax = l.options.observer.axes[i];
+    const Eigen::Matrix2d F = ax.A - ax.K * ax.C;
+    const auto x = Column(s.log, names[i]);
+    const auto u = Column(s.log, std::string(inputs[i]) + "_cmd");
+    const auto xo = Column(s.log, std::string(names[i]) + "_obs");
+    const auto vo = Column(s.log, std::string(names[i]) + "_dot_obs");
+    ASSERT_EQ(xo.size(), 251u);
+    // x̂(0|-1) = [y(0), 0]: the initial error is [0, v(0)].
+    Eigen::Vector2d e(0.0, l.options.initial_state[2 + i]);
+    for (std::size_t k = 0; k + 1 < x.size(); ++k) {
+      const double v = TrueVelocity(x, u, k, l.mass_kg[i], Ts);
+      EXPECT_NEAR(x[k] - xo[k], e(0), kObserverAbsTol_m) << names[i] << " k = " << k;
+      EXPECT_NEAR(v - vo[k], e(1), kObserverAbsTol_m_s) << names[i] << " k = " << k;
+      e = F * e;
+    }
+  }
+  // The summary's fed-back velocity error starts at |v(0)| = 0.1 m/s (x) and 0.05 m/s (y).
+  EXPECT_NEAR(s.feedback_errors[0].velocity.max_abs, 0.1, kObserverAbsTol_m_s);
+  EXPECT_NEAR(s.feedback_errors[1].velocity.max_abs, 0.05, kObserverAbsTol_m_s);
+}
+
+TEST(SimulatorObserverTest, FilteredEstimateIsMeasurementUpdateOfPrediction) {
+  ObserverLoop l = MakeObserverLoop();
+  const double Ts = kObserverTs_s;
+  l.options.observer.estimate = ObserverSpec::Estimate::kFiltered;
+  l.options.observer.axes = {ZohAxis(0, l.mass_kg[0], Ts, {0.5, 5.0})};
+  l.options.observer.axes[0].K.resize(0);  // the filtered form uses L only
+  const SimulationSummary s = l.Run();
+  ASSERT_EQ(s.status, SimulationStatus::kOk) << s.message;
+  const auto& ax = l.options.observer.axes[0];
+  const Eigen::Matrix2d F = ax.A - ax.A * ax.L * ax.C;  // prediction error, K = A L
+  const Eigen::Matrix2d U = Eigen::Matrix2d::Identity() - ax.L * ax.C;
+  const auto x = Column(s.log, "x"), u = Column(s.log, "Fx_cmd");
+  const auto xo = Column(s.log, "x_obs"), vo = Column(s.log, "x_dot_obs");
+  Eigen::Vector2d e(0.0, l.options.initial_state[2]);
+  for (std::size_t k = 0; k + 1 < x.size(); ++k) {
+    const Eigen::Vector2d ef = U * e;
+    EXPECT_NEAR(x[k] - xo[k], ef(0), kObserverAbsTol_m) << "k = " << k;
+    EXPECT_NEAR(TrueVelocity(x, u, k, l.mass_kg[0], Ts) - vo[k], ef(1), kObserverAbsTol_m_s)
+        << "k = " << k;
+    e = F * e;
+  }
+  // y is not observed: it is fed back exactly (ideal sensors) and has no _obs channel.
+  EXPECT_EQ(s.feedback_errors[1].position.max_abs, 0.0);
+  EXPECT_EQ(s.feedback_errors[1].velocity.max_abs, 0.0);
+  EXPECT_EQ(std::count(s.log.names.begin(), s.log.names.end(), "y_obs"), 0);
+}
+
+TEST(SimulatorObserverTest, FeedbackErrorsReportQuantisationAndDifferencingWithoutObserver) {
+  ObserverLoop l = MakeObserverLoop();
+  SensorSpec s;
+  s.resolution = 1e-4;
+  l.options.sensors = {s, s};
+  const SimulationSummary a = l.Run();
+  ASSERT_EQ(a.feedback_errors.size(), 2u);
+  EXPECT_EQ(a.feedback_errors[0].name, "x");
+  EXPECT_EQ(a.feedback_errors[0].velocity_unit, "m/s");
+  EXPECT_EQ(a.feedback_errors[0].position.samples, 250);
+  EXPECT_LE(a.feedback_errors[0].position.max_abs, 0.5e-4 + 1e-15);
+  EXPECT_GT(a.feedback_errors[0].position.max_abs, 0.4e-4);
+  EXPECT_EQ(a.feedback_errors[0].velocity.max_abs, 0.0);  // velocity: true state
+  l.options.velocity_from_difference = true;
+  const SimulationSummary b = l.Run();
+  EXPECT_GT(b.feedback_errors[0].velocity.rms, 1e-3);
+  l.options.mode = ControlMode::kContinuous;
+  l.options.velocity_from_difference = false;
+  l.options.sensors.clear();
+  EXPECT_TRUE(l.Run().feedback_errors.empty());
+}
+
+TEST(SimulatorObserverTest, BadObserverSpecThrowsNamingTheField) {
+  ObserverLoop l = MakeObserverLoop();
+  const double Ts = kObserverTs_s;
+  l.options.observer.axes = {ZohAxis(0, l.mass_kg[0], Ts, {0.5, 5.0})};
+  {
+    ObserverLoop m = MakeObserverLoop();
+    m.options.observer = l.options.observer;
+    m.options.mode = ControlMode::kContinuous;
+    EXPECT_TRUE(ThrowsInvalid([&] { m.Run(); }, {"observer", "sampled"}));
+  }
+  auto with = [&](const std::function<void(AxisObserverSpec&)>& edit) {
+    auto m = std::make_shared<ObserverLoop>(MakeObserverLoop());
+    m->options.observer = l.options.observer;
+    edit(m->options.observer.axes[0]);
+    return [m] { m->Run(); };
+  };
+  EXPECT_TRUE(ThrowsInvalid(with([](auto& a) { a.dof = 2; }), {"observer.axes[0].dof", "2"}));
+  EXPECT_TRUE(ThrowsInvalid(with([](auto& a) { a.input = -1; }), {"observer.axes[0].input"}));
+  EXPECT_TRUE(ThrowsInvalid(with([](auto& a) { a.K.resize(3); }), {"axes[0].K", "size 3"}));
+  EXPECT_TRUE(ThrowsInvalid(with([](auto& a) { a.B.resize(1); }), {"axes[0].B", "size 1"}));
+  EXPECT_TRUE(ThrowsInvalid(with([](auto& a) { a.coulomb = -1; }), {"axes[0].coulomb", ">= 0"}));
+  EXPECT_TRUE(ThrowsInvalid(with([](auto& a) { a.initial_estimate = {1.0}; }),
+                            {"axes[0].initial_estimate", "2 values"}));
+  EXPECT_TRUE(ThrowsInvalid(with([](auto& a) { a.A(0, 1) = NAN; }), {"finite"}));
+  {
+    ObserverLoop m = MakeObserverLoop();
+    m.options.observer.axes = {l.options.observer.axes[0], l.options.observer.axes[0]};
+    EXPECT_TRUE(ThrowsInvalid([&] { m.Run(); }, {"observer.axes[1].dof", "once"}));
+  }
 }
 
 }  // namespace
