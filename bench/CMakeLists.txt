@@ -8,3 +8,10 @@ target_compile_definitions(adaptune-bench PRIVATE
 
 add_executable(bench_simulate simulate_bench.cc)
 target_link_libraries(bench_simulate PRIVATE adaptune_models benchmark::benchmark)
+
+# Pole analysis (Linearise + AnalysePoles, the 1000-point time sweep); docs/benchmarks.md.
+if(TARGET adaptune_design)
+  add_executable(bench_poles bench_poles.cc)
+  target_link_libraries(bench_poles PRIVATE adaptune_design benchmark::benchmark)
+  target_compile_definitions(bench_poles PRIVATE ADAPTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

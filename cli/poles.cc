@@ -175,7 +175,8 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
                  "simulation config (YAML) holding plant, controller, trajectory")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--at", o.at_s, "frozen time t [s] on the trajectory")->required();
+  app.add_option("--at", o.at_s,
+                 "frozen time t [s] on the trajectory (required unless --sweep-time)");
   app.add_option("--mode", o.mode, "pd, adaptation-off or adaptive (default)")
       ->check(CLI::IsMember({"pd", "adaptation-off", "adaptive"}));
   app.add_flag("--without-coulomb", o.without_coulomb,
@@ -211,9 +212,11 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
 
 int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
   (void)err;
+  if (std::isnan(o.at_s) && o.sweep.empty())
+    throw std::invalid_argument("--at T (the frozen time [s]) is required unless --sweep-time");
   const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
   LinearisationOptions lo;
-  lo.t_s = o.at_s;
+  lo.t_s = std::isnan(o.at_s) ? 0.0 : o.at_s;
   lo.mode = ParseMode(o.mode, "--mode");
   lo.plant_without_coulomb = o.without_coulomb;
   lo.include_actuator_states = !o.no_actuator_states;
@@ -232,7 +235,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     go.max_steps = o.gamma_steps;
     go.max_adaptation_fraction = o.max_adaptation_fraction;
     go.max_control_shift_fraction = o.max_control_shift;
-    go.t_s = o.at_s;
+    go.t_s = lo.t_s;
     std::string why;
     if (!go.IsValid(&why)) throw std::invalid_argument("--sweep-gamma: " + why);
     const GammaSweepSummary s = SweepGamma(c, go, lo);
@@ -244,7 +247,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     }
     return kExitOk;
   }
-  std::vector<double> times = {o.at_s};
+  std::vector<double> times = {lo.t_s};
   if (!o.sweep.empty()) times = SweepTimes(o.sweep);
   std::vector<PoleAnalysis> results;
   for (double t : times) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -15,8 +16,9 @@ namespace adaptune::cli {
 
 struct PolesOptions {
   std::string config;
-  std::vector<std::string> overrides;      // --set key=value
-  double at_s = 0.0;                       // --at: frozen time [s]
+  std::vector<std::string> overrides;  // --set key=value
+  // --at: frozen time [s]; NaN = not given (required unless --sweep-time)
+  double at_s = std::numeric_limits<double>::quiet_NaN();
   std::string mode = "adaptive";           // --mode
   bool without_coulomb = false;            // --without-coulomb
   bool no_actuator_states = false;         // --no-actuator-states
