@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -358,13 +360,299 @@ ObserverConfig ParseObserver(const Field& f, const Plant& plant, const std::vect
   return oc;
 }
 
+// --- units: {length: mm, force: mN} -------------------------------------------------------
+// The config's numbers are converted to SI in the YAML document before the strict reader sees
+// them ("convert at the boundary"). Every numeric field is in the config's length/force units
+// except those whose key names a unit (mass_kg, coulomb_N, omega_rad_s, period_s, ...), which are
+// always in that unit.
+struct LengthUnits {
+  double length = 1.0;  // m per config length unit (1e-3 for mm)
+  double force = 1.0;   // N per config force unit (1e-3 for mN)
+  bool IsSi() const { return length == 1.0 && force == 1.0; }
+  // SI per config unit for a unit string such as "N s/m", "kg m^2", "rad/s", "N m".
+  double Factor(const std::string& unit, const std::string& where) const {
+    double f = 1.0;
+    bool denominator = false;
+    std::string token;
+    auto flush = [&] {
+      if (token.empty()) return;
+      int power = 1;
+      std::string base = token;
+      if (const auto hat = token.find('^'); hat != std::string::npos) {
+        base = token.substr(0, hat);
+        power = std::stoi(token.substr(hat + 1));
+      }
+      double b = 1.0;
+      if (base == "m")
+        b = length;
+      else if (base == "N")
+        b = force;
+      else if (base != "kg" && base != "s" && base != "rad" && base != "1" && base != "-")
+        throw ConfigError(where + ": cannot convert unit '" + unit + "' from units.length/force");
+      const double bp = std::pow(b, power);
+      f = denominator ? f / bp : f * bp;
+      token.clear();
+    };
+    for (char ch : unit) {
+      if (ch == ' ')
+        flush();
+      else if (ch == '/') {
+        flush();
+        denominator = true;
+      } else {
+        token += ch;
+      }
+    }
+    flush();
+    return f;
+  }
+};
+
+// Multiplies a numeric scalar (or every entry of a list, or every value of a map except `skip`)
+// by `factor`, in place. Non-numeric values are left for the reader to reject.
+void ScaleNode(YAML::Node n, double factor, const std::string& skip = "") {
+  if (!n || factor == 1.0) return;
+  if (n.IsScalar()) {
+    const std::string& text = n.Scalar();
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (...) {
+      return;
+    }
+    if (used != text.size() || !std::isfinite(v)) return;
+    // Dividing by the exact power of 1000 rounds correctly (800 mm -> 0.8 m exactly as "0.8").
+    const double inv = 1.0 / factor;
+    const double si =
+        std::abs(inv - std::round(inv)) < 1e-9 * inv ? v / std::round(inv) : v * factor;
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.17g", si);
+    n = std::string(buf);
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) ScaleNode(n[i], factor);
+  } else if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it)
+      if (it->first.as<std::string>() != skip) ScaleNode(it->second, factor);
+  }
+}
+
+// The child `key` of a map node, or an invalid node (never creates the key).
+YAML::Node Child(const YAML::Node& n, const std::string& key) {
+  if (n && n.IsMap())
+    for (auto it = n.begin(); it != n.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+// Named values (list in `names` order, or map NAME -> value): each scaled by its unit's factor.
+void ScaleNamed(YAML::Node n, const std::vector<double>& factors,
+                const std::vector<std::string>& names) {
+  if (!n) return;
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size() && i < factors.size(); ++i) ScaleNode(n[i], factors[i]);
+  } else if (n.IsMap()) {
+    for (std::size_t i = 0; i < names.size(); ++i) ScaleNode(Child(n, names[i]), factors[i]);
+  } else if (factors.size() == 1) {
+    ScaleNode(n, factors[0]);
+  }
+}
+
+// Reads `units:`; throws ConfigError for bad values.
+LengthUnits ParseUnits(const Field& f) {
+  LengthUnits u;
+  if (!f.IsDefined()) return u;
+  if (!f.IsMap()) f.Fail("a map {length: m | mm, force: N | mN}");
+  f.CheckKeys({"length", "force"});
+  const std::string length = f.String("length", "m");
+  if (length == "mm")
+    u.length = 1e-3;
+  else if (length != "m")
+    f["length"].Fail("m or mm");
+  // mm with kg and s is coherent with mN (kg mm/s^2): the thesis's App. F units.
+  const std::string force = f.String("force", length == "mm" ? "mN" : "N");
+  if (force == "mN")
+    u.force = 1e-3;
+  else if (force != "N")
+    f["force"].Fail("N or mN");
+  return u;
+}
+
+// Stage 1 (before the plant is built): friction, actuators, sensors, controller, trajectory,
+// observer, divergence. `probe`: a plant with the model's coordinates and inputs.
+void ConvertToSi(YAML::Node root, const Plant& probe, const LengthUnits& u,
+                 const std::string& file) {
+  const auto& coords = probe.Coordinates();
+  auto q_factor = [&](int j) { return u.Factor(coords[j].unit, file); };
+  auto v_factor = [&](int j) { return u.Factor(coords[j].velocity_unit, file); };
+  auto f_factor = [&](int j) { return u.Factor(coords[j].force_unit, file); };
+  YAML::Node plant = Child(root, "plant");
+  for (std::size_t j = 0; j < coords.size(); ++j) {
+    const int d = static_cast<int>(j);
+    const double F = f_factor(d), V = v_factor(d), Q = q_factor(d);
+    YAML::Node fr = Child(Child(plant, "friction"), coords[j].name);
+    for (const char* k : {"Fc", "Fc_neg", "Fs", "Fh"}) ScaleNode(Child(fr, k), F);
+    for (const char* k : {"Fv", "Fv_neg", "sigma1"}) ScaleNode(Child(fr, k), F / V);
+    ScaleNode(Child(fr, "sigma0"), F / Q);
+    for (const char* k : {"vs", "smooth_sign_width"}) ScaleNode(Child(fr, k), V);
+    ScaleNode(Child(fr, "harmonic_period"), Q);
+    YAML::Node sn = Child(Child(plant, "sensors"), coords[j].name);
+    ScaleNode(Child(sn, "resolution"), Q);
+    ScaleNode(Child(sn, "noise_std"), Q);
+    ScaleNode(Child(sn, "velocity_noise_std"), V);
+    YAML::Node ob = Child(Child(Child(root, "observer"), "axes"), coords[j].name);
+    ScaleNode(Child(ob, "Q"), F * F);
+    ScaleNode(Child(ob, "R"), Q * Q);
+    ScaleNode(Child(ob, "encoder_resolution"), Q);
+    YAML::Node ie = Child(ob, "initial_estimate");
+    if (ie && ie.IsSequence() && ie.size() == 2) {
+      ScaleNode(ie[0], Q);
+      ScaleNode(ie[1], V);
+    }
+  }
+  const auto& inputs = probe.Inputs();
+  const int axes = static_cast<int>(inputs.size());
+  for (int i = 0; i < axes; ++i)
+    ScaleNode(Child(Child(Child(plant, "actuators"), inputs[i].name), "saturation"),
+              u.Factor(inputs[i].unit, file));
+  // Per axis: controller coordinate (driven coordinate) and task (trajectory) units.
+  std::vector<double> qc(axes), vc(axes), fc(axes), task(axes, 1.0);
+  for (int i = 0; i < axes; ++i) {
+    qc[i] = q_factor(inputs[i].dof);
+    vc[i] = v_factor(inputs[i].dof);
+    fc[i] = f_factor(inputs[i].dof);
+    for (const auto& out : probe.Outputs())
+      if (out.axis == i) {
+        task[i] = u.Factor(out.unit, file);
+        break;
+      }
+  }
+  auto per_axis = [&](YAML::Node n, const std::vector<double>& f) {
+    if (!n) return;
+    if (n.IsSequence())
+      for (std::size_t i = 0; i < n.size() && i < f.size(); ++i) ScaleNode(n[i], f[i]);
+    else if (std::all_of(f.begin(), f.end(), [&](double x) { return x == f[0]; }))
+      ScaleNode(n, f[0]);
+    else
+      throw ConfigError(file + ": units: give one value per axis (the axes have different units)");
+  };
+  YAML::Node ctrl = Child(root, "controller");
+  {
+    YAML::Node g = Child(ctrl, "gains");
+    std::vector<double> stiff(axes);
+    for (int i = 0; i < axes; ++i) stiff[i] = fc[i] / qc[i];
+    per_axis(Child(g, "Kp"), stiff);
+    std::vector<double> damp(axes);
+    for (int i = 0; i < axes; ++i) damp[i] = fc[i] / vc[i];
+    per_axis(Child(g, "Kd"), damp);
+    per_axis(Child(g, "working_point"), task);
+  }
+  if (YAML::Node m = Child(ctrl, "model"); m && m.IsScalar()) {
+    const std::string model = m.Scalar();
+    ParameterList info;
+    try {
+      info = RegressorParameters(model, "controller.model");
+    } catch (const std::invalid_argument&) {
+      info.clear();  // the reader reports the unknown model
+    }
+    std::vector<double> pf(info.size());
+    std::vector<std::string> names;
+    for (const auto& p : info) names.push_back(p.name);
+    const bool generic = model.rfind("mass_coulomb_", 0) == 0;
+    for (std::size_t j = 0; j < info.size(); ++j) {
+      if (generic) {
+        // P1..PN masses (kg or kg m^2), PN+1..P2N Coulomb levels (force unit of the axis).
+        const int n = static_cast<int>(info.size()) / 2;
+        const int i = static_cast<int>(j) % n;
+        if (i >= axes) continue;
+        const auto& coord = coords[inputs[i].dof];
+        pf[j] =
+            static_cast<int>(j) < n ? u.Factor(coord.unit == "rad" ? "kg m^2" : "kg", file) : fc[i];
+      } else {
+        pf[j] = u.Factor(info[j].unit, file + ": controller.model " + model);
+      }
+    }
+    ScaleNamed(Child(ctrl, "model_parameters"), pf, names);
+    YAML::Node ie = Child(ctrl, "initial_estimates");
+    if (ie && ie.IsMap()) {
+      for (std::size_t j = 0; j < names.size(); ++j) ScaleNode(Child(ie, names[j]), pf[j]);
+    } else {
+      ScaleNamed(ie, pf, names);
+    }
+    // Gamma^-1: a_hat_j' = -gamma_j Y_j s with Y_j = tau / a_j, so gamma_j is in
+    // a_j^2 / (tau q' s): factor pf_j^2 / (fc_i vc_i) for the axis i of parameter j; a
+    // parameter that appears on several axes (rt_robot) uses axis 0's force x velocity, which
+    // is the same for every axis (power).
+    YAML::Node gi = Child(ctrl, "gamma_inv");
+    if (gi && gi.IsSequence()) {
+      const double power = fc.empty() ? 1.0 : fc[0] * vc[0];
+      for (std::size_t j = 0; j < gi.size() && j < pf.size(); ++j)
+        ScaleNode(gi[j], pf[j] * pf[j] / power);
+    }
+  }
+  // Trajectory numbers of the user-defined types (the thesis trajectories have fixed units).
+  std::function<void(YAML::Node)> traj = [&](YAML::Node t) {
+    const YAML::Node type = Child(t, "type");
+    if (!type || !type.IsScalar()) return;
+    const std::string ty = type.Scalar();
+    if (ty == "circle") {
+      per_axis(Child(t, "center"), task);
+      ScaleNode(Child(t, "radius"), task.empty() ? 1.0 : task[0]);
+    } else if (ty == "sine") {
+      YAML::Node ax = Child(t, "axes");
+      if (ax && ax.IsSequence())
+        for (std::size_t i = 0; i < ax.size() && i < task.size(); ++i) {
+          ScaleNode(Child(ax[i], "offset"), task[i]);
+          ScaleNode(Child(ax[i], "amplitude"), task[i]);
+        }
+    } else if (ty == "quintic") {
+      per_axis(Child(t, "q0"), task);
+      per_axis(Child(t, "q1"), task);
+    } else if (ty == "constant") {
+      per_axis(Child(t, "q"), task);
+    } else if (ty == "piecewise") {
+      YAML::Node segs = Child(t, "segments");
+      if (segs && segs.IsSequence())
+        for (std::size_t i = 0; i < segs.size(); ++i) traj(segs[i]);
+    }
+  };
+  traj(Child(root, "trajectory"));
+  // divergence.error_bound is in output units: converted when every output has the same unit.
+  const auto& outs = probe.Outputs();
+  bool same = !outs.empty();
+  for (const auto& o : outs) same = same && o.unit == outs[0].unit;
+  if (same)
+    ScaleNode(Child(Child(root, "divergence"), "error_bound"), u.Factor(outs[0].unit, file));
+}
+
+// Stage 2 (the plant is built): plant.parameters by their units, plant.initial_state by the
+// state units.
+void ConvertPlantVectorsToSi(YAML::Node root, const Plant& plant, const LengthUnits& u,
+                             const std::string& file) {
+  YAML::Node pf = Child(root, "plant");
+  std::vector<double> f;
+  std::vector<std::string> names;
+  for (const auto& p : plant.Parameters()) {
+    f.push_back(u.Factor(p.unit, file + ": plant.parameters." + p.name));
+    names.push_back(p.name);
+  }
+  ScaleNamed(Child(pf, "parameters"), f, names);
+  std::vector<double> sf;
+  for (const auto& unit : plant.StateUnits())
+    sf.push_back(u.Factor(unit, file + ": plant.initial_state"));
+  ScaleNamed(Child(pf, "initial_state"), sf, plant.StateNames());
+}
+
 }  // namespace
 
 SimulationConfig ParseSimulationConfig(const Field& root) {
   root.CheckKeys({"description", "plant", "controller", "trajectory", "sampling", "integrator",
-                  "duration_s", "seed", "divergence", "metrics", "log", "observer"});
+                  "duration_s", "seed", "divergence", "metrics", "log", "observer", "units"});
   SimulationConfig c;
   c.source = root.File();
+  const LengthUnits units = ParseUnits(root["units"]);
+  c.length_unit = units.length == 1.0 ? "m" : "mm";
+  c.force_unit = units.force == 1.0 ? "N" : "mN";
   c.description = root.String("description", "");
   const std::string base_dir = std::filesystem::path(c.source).parent_path().string();
 
@@ -380,6 +668,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     throw ConfigError(pf["model"].Where() + ": " + e.what());
   }
   std::unique_ptr<Plant> probe = MakePlant(model, popt);  // for coordinate and input names
+  if (!units.IsSi()) ConvertToSi(root.Node(), *probe, units, c.source);
   if (pf["friction"].IsDefined()) {
     const Field ff = pf["friction"];
     if (!ff.IsMap()) ff.Fail("a map from coordinate name (" + NameList(probe->Coordinates()) + ")");
@@ -411,6 +700,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     }
   }
   c.plant = MakePlant(model, popt);
+  if (!units.IsSi()) ConvertPlantVectorsToSi(root.Node(), *c.plant, units, c.source);
   c.plant_parameters =
       NamedValues(pf["parameters"], c.plant->Parameters(), c.plant->NominalParameters());
   for (std::size_t i = 0; i < c.plant_parameters.size(); ++i) {

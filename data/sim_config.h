@@ -47,6 +47,9 @@ struct ObserverConfig {
 struct SimulationConfig {
   std::string source;       // config file name
   std::string description;  // free text from the file
+  // `units:` of the file ("m"/"N" or "mm"/"mN"); every value here is SI after conversion.
+  std::string length_unit = "m";
+  std::string force_unit = "N";
   std::unique_ptr<Plant> plant;
   std::vector<double> plant_parameters;             // true parameters, in plant->Parameters() order
   std::string controller_type;                      // "slotine_li" or "pd"
