@@ -89,6 +89,60 @@ void PrintTable(const SimulationConfig& c, const PoleAnalysis& a, bool markdown,
       << Num(a.recommended_sampling_hz_without_observer, 1) << " Hz without\n";
 }
 
+nlohmann::json ToJson(const SampledPoleAnalysis& a) {
+  nlohmann::json j;
+  j["t_s"] = a.t_s;
+  j["sample_period_s"] = a.sample_period_s;
+  j["poles"] = nlohmann::json::array();
+  for (const auto& p : a.poles)
+    j["poles"].push_back({{"z_re", p.z_re},
+                          {"z_im", p.z_im},
+                          {"z_abs", p.z_abs},
+                          {"s_re", Finite(p.s_re)},
+                          {"s_im", Finite(p.s_im)},
+                          {"natural_frequency_hz", Finite(p.natural_frequency_hz)},
+                          {"damping_ratio", p.damping_ratio},
+                          {"kind", StateKindName(p.kind)},
+                          {"share", p.share},
+                          {"dominant_coordinate", p.dominant_coordinate},
+                          {"structural_zero", p.structural_zero}});
+  j["stable"] = a.stable;
+  j["max_abs"] = a.max_abs;
+  return j;
+}
+
+std::string ComplexText(double re, double im) {
+  if (!std::isfinite(re)) return "-";
+  if (im == 0.0) return Num(re);
+  return Num(re) + (im < 0 ? " - " : " + ") + Num(std::abs(im)) + "j";
+}
+
+void PrintSampledTable(const SimulationConfig& c, const SampledPoleAnalysis& a, bool markdown,
+                       std::ostream& out) {
+  if (markdown) {
+    out << "| z | \\|z\\| | ln(z)/T [rad/s] | f [Hz] | zeta | kind |\n|---|---|---|---|---|---|\n";
+    for (const auto& p : a.poles)
+      out << "| " << ComplexText(p.z_re, p.z_im) << " | " << Num(p.z_abs, 6) << " | "
+          << ComplexText(p.s_re, p.s_im) << " | " << Num(p.natural_frequency_hz) << " | "
+          << Num(p.damping_ratio, 3) << " | " << StateKindName(p.kind)
+          << (p.structural_zero ? " (structural zero)" : "") << " |\n";
+    out << "\n";
+  } else {
+    out << c.source << ": " << a.BriefReport() << "\n";
+    out << "  " << std::left << std::setw(24) << "z" << std::right << std::setw(10) << "|z|"
+        << "  " << std::left << std::setw(26) << "ln(z)/T [rad/s]" << std::right << std::setw(9)
+        << "f [Hz]" << std::setw(8) << "zeta"
+        << "  kind\n";
+    for (const auto& p : a.poles)
+      out << "  " << std::left << std::setw(24) << ComplexText(p.z_re, p.z_im) << std::right
+          << std::setw(10) << Num(p.z_abs, 6) << "  " << std::left << std::setw(26)
+          << ComplexText(p.s_re, p.s_im) << std::right << std::setw(9)
+          << Num(p.natural_frequency_hz) << std::setw(8) << Num(p.damping_ratio, 3) << "  "
+          << StateKindName(p.kind) << " (" << p.dominant_coordinate << ")"
+          << (p.structural_zero ? ", structural zero" : "") << "\n";
+  }
+}
+
 std::vector<double> SweepTimes(const std::string& spec) {
   std::vector<std::string> parts;
   std::stringstream ss(spec);
@@ -201,6 +255,12 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
                  "--sweep-gamma: largest adaptation pole / control bandwidth (default 0.5)");
   app.add_option("--max-control-shift", o.max_control_shift,
                  "--sweep-gamma: largest relative control-pole shift (default 0.1)");
+  app.add_flag("--sampled", o.sampled,
+               "also the sampled loop's poles z (ZOH plant, discrete law and adaptation) at the "
+               "config's sampling period");
+  app.add_option("--sample-period", o.sample_period_s,
+                 "--sampled: sample period T [s] instead of the config's (implies --sampled)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--json", o.json, "print JSON (keys in docs/poles.md)");
   app.add_flag("--markdown", o.markdown, "print the table as Markdown");
   app.footer(
@@ -249,25 +309,37 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
   }
   std::vector<double> times = {lo.t_s};
   if (!o.sweep.empty()) times = SweepTimes(o.sweep);
+  const bool sampled = o.sampled || o.sample_period_s > 0;
+  const double period = o.sample_period_s > 0 ? o.sample_period_s : c.options.sample_period_s;
   std::vector<PoleAnalysis> results;
+  std::vector<SampledPoleAnalysis> sampled_results;
   for (double t : times) {
     lo.t_s = t;
-    results.push_back(AnalysePoles(Linearise(c, lo)));
+    const Linearisation lin = Linearise(c, lo);
+    results.push_back(AnalysePoles(lin));
+    if (sampled) sampled_results.push_back(AnalyseSampledPoles(lin, period));
   }
+  auto one_json = [&](std::size_t k) {
+    nlohmann::json j = ToJson(results[k]);
+    if (sampled) j["sampled"] = ToJson(sampled_results[k]);
+    return j;
+  };
   if (o.json) {
     if (o.sweep.empty()) {
-      nlohmann::json j = ToJson(results[0]);
+      nlohmann::json j = one_json(0);
       j["config"] = c.source;
       out << j.dump(2) << "\n";
     } else {
       nlohmann::json j = nlohmann::json::array();
-      for (const auto& r : results) j.push_back(ToJson(r));
+      for (std::size_t k = 0; k < results.size(); ++k) j.push_back(one_json(k));
       out << j.dump(2) << "\n";
     }
   } else {
-    for (const auto& r : results) {
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      const auto& r = results[k];
       if (results.size() > 1) out << (o.markdown ? "### t = " : "t = ") << r.t_s << " s\n";
       PrintTable(c, r, o.markdown, out);
+      if (sampled) PrintSampledTable(c, sampled_results[k], o.markdown, out);
     }
   }
   return kExitOk;

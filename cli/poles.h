@@ -31,6 +31,8 @@ struct PolesOptions {
   int gamma_steps = 12;                    // --gamma-steps
   double max_adaptation_fraction = 0.5;    // --max-adaptation-fraction
   double max_control_shift = 0.1;          // --max-control-shift
+  bool sampled = false;                    // --sampled: also the sampled-loop poles
+  double sample_period_s = 0.0;            // --sample-period [s]; 0 = the config's
   bool json = false;
   bool markdown = false;
 };

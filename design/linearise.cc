@@ -333,6 +333,22 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
           for (int j = 0; j < controller->NumStates(); ++j) dz[nx + j] = adot[j];
       };
     }
+    // --- the plant alone with the command held at tau* (for the sampled loop) ---------------
+    const int nxp = lin.num_plant_states;
+    lin.plant_A = Eigen::MatrixXd::Zero(nxp, nxp);
+    if (o.design_model_plant) {
+      for (int i = 0; i < nxp / 2; ++i) lin.plant_A(i, nxp / 2 + i) = 1.0;  // qc' integrates
+    } else {
+      VisitPlant(*s.plant, [&](const auto& concrete) {
+        std::vector<Jet> xj(nxp), dxj(nxp), uj, pj;
+        for (int k = 0; k < nxp; ++k) xj[k] = Jet(z[k], k);
+        for (double u : lin.tau_star) uj.push_back(Jet(u));
+        for (double v : s.p) pj.push_back(Jet(v));
+        concrete.DerivativesT(Jet(s.t), xj.data(), uj.data(), pj.data(), dxj.data());
+        for (int r = 0; r < nxp; ++r)
+          for (int k = 0; k < nxp; ++k) lin.plant_A(r, k) = dxj[r].v[k];
+      });
+    }
     lin.z_star = Eigen::Map<const Eigen::VectorXd>(z.data(), nz);
     lin.zdot_star.resize(nz);
     lin.A.resize(nz, nz);

@@ -72,6 +72,9 @@ struct Linearisation {
   Eigen::VectorXd zdot_star;             // f(z*, t) (not zero off an equilibrium)
   std::vector<double> tau_star;          // the command at z* (inputs)
   Eigen::MatrixXd A;                     // df/dz at (z*, t), nz x nz [1/s]
+  // The plant alone: d(plant state')/d(plant state) at (x*, tau*) with the command held,
+  // num_plant_states square [1/s]. A's plant block minus this is B_p dtau/dx (the feedback).
+  Eigen::MatrixXd plant_A;
   // Coordinates for classifying poles: w = basis * z (basis invertible, nz x nz). Identity, except
   // that a DOF without its own input (phi2 of xy_table_flexible, the slides of xy_table_rig)
   // becomes its deflection from the nearest lower-index driven DOF (phi2 - phi1), likewise for

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace adaptune {
 namespace {
@@ -128,6 +129,83 @@ PoleAnalysis AnalysePoles(const Linearisation& lin, const PoleAnalysisOptions& o
   out.recommended_sampling_hz_without_observer =
       options.without_observer_factor * out.max_response_frequency_hz;
   return out;
+}
+
+SampledPoleAnalysis AnalyseSampledPoles(const Linearisation& lin, double sample_period_s,
+                                        const PoleAnalysisOptions& options) {
+  const double T = sample_period_s;
+  if (!(T > 0) || !std::isfinite(T)) {
+    std::ostringstream os;
+    os << "sample_period_s = " << T << "; expected > 0";
+    throw std::invalid_argument(os.str());
+  }
+  const Eigen::Index nz = lin.A.rows(), nx = lin.num_plant_states;
+  if (lin.plant_A.rows() != nx || lin.plant_A.cols() != nx || nx > nz)
+    throw std::invalid_argument("linearisation: plant_A is " + std::to_string(lin.plant_A.rows()) +
+                                "x" + std::to_string(lin.plant_A.cols()) + "; expected " +
+                                std::to_string(nx) + "x" + std::to_string(nx));
+  if (!lin.A.allFinite() || !lin.plant_A.allFinite())
+    throw std::invalid_argument("linearisation: A or plant_A has non-finite entries");
+  // exp([[A_p, I], [0, 0]] T) = [[e^{A_p T}, S(T)], [0, I]].
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * nx, 2 * nx);
+  aug.topLeftCorner(nx, nx) = lin.plant_A * T;
+  aug.topRightCorner(nx, nx) = Eigen::MatrixXd::Identity(nx, nx) * T;
+  const Eigen::MatrixXd E = aug.exp();
+  const Eigen::MatrixXd Ad = E.topLeftCorner(nx, nx), S = E.topRightCorner(nx, nx);
+  const Eigen::Index na = nz - nx;
+  Eigen::MatrixXd Phi(nz, nz);
+  Phi.topLeftCorner(nx, nx) = Ad + S * (lin.A.topLeftCorner(nx, nx) - lin.plant_A);
+  if (na > 0) {
+    Phi.topRightCorner(nx, na) = S * lin.A.topRightCorner(nx, na);
+    Phi.bottomLeftCorner(na, nx) = T * lin.A.bottomLeftCorner(na, nx);
+    Phi.bottomRightCorner(na, na) =
+        Eigen::MatrixXd::Identity(na, na) + T * lin.A.bottomRightCorner(na, na);
+  }
+  // (Phi − I)/T has the eigenvectors of Phi: its analysis gives the classification and the order;
+  // its eigenvalues mu give z = 1 + T mu.
+  Linearisation shifted = lin;
+  shifted.A = (Phi - Eigen::MatrixXd::Identity(nz, nz)) / T;
+  const PoleAnalysis pa = AnalysePoles(shifted, options);
+  SampledPoleAnalysis r;
+  r.t_s = lin.t_s;
+  r.sample_period_s = T;
+  r.Phi = Phi;
+  r.stable = true;
+  for (const Pole& p : pa.poles) {
+    SampledPole sp;
+    const std::complex<double> z(1.0 + T * p.re, T * p.im);
+    sp.z_re = z.real();
+    sp.z_im = z.imag();
+    sp.z_abs = std::abs(z);
+    if (sp.z_abs > 0) {
+      const std::complex<double> sv = std::log(z) / T;
+      sp.s_re = sv.real();
+      sp.s_im = sv.imag();
+      sp.natural_frequency_hz = std::abs(sv) / (2.0 * M_PI);
+      sp.damping_ratio = std::abs(sv) > 0 ? -sv.real() / std::abs(sv) : 1.0;
+    } else {
+      sp.s_re = sp.s_im = std::numeric_limits<double>::quiet_NaN();
+      sp.natural_frequency_hz = std::numeric_limits<double>::infinity();
+    }
+    sp.kind = p.kind;
+    sp.share = p.share;
+    sp.dominant_coordinate = p.dominant_coordinate;
+    sp.structural_zero = p.structural_zero;
+    if (!sp.structural_zero) {
+      r.max_abs = std::max(r.max_abs, sp.z_abs);
+      r.stable = r.stable && sp.z_abs < 1.0;
+    }
+    r.poles.push_back(sp);
+  }
+  return r;
+}
+
+std::string SampledPoleAnalysis::BriefReport() const {
+  std::ostringstream os;
+  os << poles.size() << " sampled poles at t = " << t_s << " s, T = " << sample_period_s << " s ("
+     << 1.0 / sample_period_s << " Hz): " << (stable ? "stable" : "UNSTABLE")
+     << ", max |z| = " << max_abs;
+  return os.str();
 }
 
 }  // namespace adaptune

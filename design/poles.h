@@ -64,4 +64,39 @@ struct PoleAnalysis {
 // options or a non-finite A.
 PoleAnalysis AnalysePoles(const Linearisation& lin, const PoleAnalysisOptions& options = {});
 
+// One pole of the sampled closed loop: z (eigenvalue of the one-period map) and its equivalent
+// continuous pole s = ln(z) / T (principal logarithm).
+struct SampledPole {
+  double z_re = 0.0, z_im = 0.0;
+  double z_abs = 0.0;                    // |z|; the loop is stable when every |z| < 1
+  double s_re = 0.0, s_im = 0.0;         // ln(z) / T [rad/s] (NaN for z = 0: deadbeat)
+  double natural_frequency_hz = 0.0;     // |s| / 2 pi
+  double damping_ratio = 1.0;            // -Re s / |s| (1 for s = 0)
+  StateKind kind = StateKind::kControl;  // as Pole::kind, from the eigenvectors of the map
+  double share = 0.0;
+  std::string dominant_coordinate;
+  bool structural_zero = false;  // z = 1 within the zero tolerance (the continuous zero pole)
+};
+
+// Poles of the sampled closed loop of models/simulator.h (zero-order hold, forward-Euler
+// adaptation), linearised at the Linearisation's frozen point, sample period T:
+//   x_{k+1} = e^{A_p T} x_k + S(T) B_p tau_k,   S(T) = ∫_0^T e^{A_p s} ds,
+//   a_{k+1} = a_k + T a_hat'(x_k, a_k),          tau_k = tau(x_k, a_k),
+// i.e. the one-period map  Phi = [[e^{A_p T} + S (A_xx − A_p), S A_xa], [T A_ax, I + T A_aa]]
+// with A_p = lin.plant_A and the blocks of lin.A (A_xx − A_p = B_p dtau/dx, A_xa = B_p dtau/da).
+// As T -> 0, Phi = I + T A + O(T^2) and ln(z)/T tends to the continuous poles.
+struct SampledPoleAnalysis {
+  double t_s = 0.0;
+  double sample_period_s = 0.0;
+  std::vector<SampledPole> poles;  // sorted as the continuous poles of (Phi − I)/T
+  bool stable = false;             // every pole that is not a structural zero has |z| < 1
+  double max_abs = 0.0;            // largest |z| among the non-structural poles
+  Eigen::MatrixXd Phi;             // the one-period map
+  std::string BriefReport() const;
+};
+// Throws std::invalid_argument for sample_period_s <= 0 (or non-finite), a Linearisation without
+// plant_A of matching size, or invalid options.
+SampledPoleAnalysis AnalyseSampledPoles(const Linearisation& lin, double sample_period_s,
+                                        const PoleAnalysisOptions& options = {});
+
 }  // namespace adaptune
