@@ -55,3 +55,31 @@ TEST(PolesCli, BadInputExitsTwo) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PolesCli, SampledJsonAndTable) {
+  auto r =
+      RunBinary("poles " + Example("xy_flex_4_6_sampled_10hz.yaml") + " --at 0.5 --sampled --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key : {"\"sampled\"", "\"z_re\"", "\"z_im\"", "\"z_abs\"", "\"s_re\"",
+                          "\"sample_period_s\": 0.1", "\"max_abs\""})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
+  r = RunBinary("poles " + Example("poles_app_f_x.yaml") + " --at 0.01 --sample-period 0.008");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("T = 0.008 s (125 Hz): stable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ln(z)/T [rad/s]"), std::string::npos) << r.out;
+  r = RunBinary("poles " + Example("poles_app_f_x.yaml") + " --at 0.01 --sample-period -1", true);
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+TEST(PolesCli, AtIsRequiredUnlessSweepTime) {
+  auto r = RunBinary("poles " + Example("poles_app_f_x.yaml"), true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--at"), std::string::npos) << r.out;
+  r = RunBinary("poles " + Example("poles_app_f_x.yaml") + " --sweep-time 0:1:3");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("t = 0.5 s"), std::string::npos) << r.out;
+}
+
+}  // namespace
