@@ -55,7 +55,8 @@ TEST_F(BadInput, UnknownTopLevelFieldNamesFieldKnownFieldsAndLine) {
   EXPECT_TRUE(Has(r.err, At("controler:") + ": unknown field controler;"));
   EXPECT_TRUE(Has(r.err,
                   "known fields of the top level: controller, description, divergence, "
-                  "duration_s, integrator, log, metrics, plant, sampling, seed, trajectory"));
+                  "duration_s, integrator, log, metrics, observer, plant, sampling, seed, "
+                  "trajectory, units"));
 }
 
 TEST_F(BadInput, UnknownNestedFieldNamesItsSection) {
