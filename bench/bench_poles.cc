@@ -1,7 +1,8 @@
 // Google Benchmark suite of the pole analysis (`adaptune poles`): one frozen-time linearisation
 // (autodiff) + pole analysis of the flexible XY-table of thesis App. D (10 states: 6 plant, 4
-// estimates), its two halves, the config load, and the 1000-point time sweep of
-// `adaptune poles --sweep-time 0:T:1000`. Real time, microseconds. See docs/benchmarks.md.
+// estimates), its two halves, the sampled-loop analysis (--sampled), the config load, and the
+// 1000-point time sweep of `adaptune poles --sweep-time 0:T:1000`. Real time, microseconds. See
+// docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -67,6 +68,16 @@ void BM_AnalysePolesAppD(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_AnalysePolesAppD)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_SampledPolesAppD(benchmark::State& state) {
+  if (!CheckStates(state)) return;
+  const Linearisation lin = Linearise(AppD(), AppDOptions(0.125));
+  for (auto _ : state) {
+    SampledPoleAnalysis a = AnalyseSampledPoles(lin, 0.01);
+    benchmark::DoNotOptimize(a);
+  }
+}
+BENCHMARK(BM_SampledPolesAppD)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_LoadConfigAppD(benchmark::State& state) {
   for (auto _ : state) {

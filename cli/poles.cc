@@ -330,9 +330,20 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
       j["config"] = c.source;
       out << j.dump(2) << "\n";
     } else {
-      nlohmann::json j = nlohmann::json::array();
-      for (std::size_t k = 0; k < results.size(); ++k) j.push_back(one_json(k));
-      out << j.dump(2) << "\n";
+      // Streamed element by element (the same text as dumping the whole array with indent 2)
+      // so that a long sweep never holds one large JSON tree and string.
+      out << "[\n";
+      for (std::size_t k = 0; k < results.size(); ++k) {
+        std::string item = one_json(k).dump(2);
+        std::string indented = "  ";
+        indented.reserve(item.size() + item.size() / 8);
+        for (char ch : item) {
+          indented += ch;
+          if (ch == '\n') indented += "  ";
+        }
+        out << indented << (k + 1 < results.size() ? ",\n" : "\n");
+      }
+      out << "]\n";
     }
   } else {
     for (std::size_t k = 0; k < results.size(); ++k) {
