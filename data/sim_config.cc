@@ -595,7 +595,7 @@ void ConvertToSi(YAML::Node root, const Plant& probe, const LengthUnits& u,
     const YAML::Node type = Child(t, "type");
     if (!type || !type.IsScalar()) return;
     const std::string ty = type.Scalar();
-    if (ty == "circle") {
+    if (ty == "circle" || ty == "xy_table_4_12") {  // given center, radius are in file units
       per_axis(Child(t, "center"), task);
       ScaleNode(Child(t, "radius"), task.empty() ? 1.0 : task[0]);
     } else if (ty == "sine") {

@@ -174,6 +174,33 @@ TEST(UnitsTest, MmLoopEqualsItsSiTwinFieldByFieldAndInSimulation) {
   EXPECT_GT(a.metrics[0].whole.max_abs, 0.0);
 }
 
+TEST(UnitsTest, CircleCentreAndRadiusGivenInMm) {
+  // The flexible XY-table's task coordinates are in m (the plant's coordinates are rad), so a
+  // mm circle maps to the same trajectory; thesis trajectory types with a given centre too.
+  for (const char* type : {"circle", "xy_table_4_12"}) {
+    const SimulationConfig si =
+        LoadSimulationConfig(Example("poles_app_d.yaml"), {std::string("trajectory.type=") + type});
+    const SimulationConfig mm = LoadSimulationConfig(
+        Example("poles_app_d.yaml"),
+        {std::string("trajectory.type=") + type, "units.length=mm", "trajectory.center=[500, 500]",
+         "trajectory.radius=250", "plant.friction.phi1.Fc=2e5", "plant.friction.phi2.Fc=2e5",
+         "plant.friction.phi3.Fc=2e4", "plant.parameters.J1=500", "plant.parameters.J3=50",
+         "plant.parameters.k=2e5"});
+    for (double t : {0.1, 0.45}) {
+      double qa[2], va[2], aa[2], qb[2], vb[2], ab[2];
+      si.trajectory->Evaluate(t, qa, va, aa);
+      mm.trajectory->Evaluate(t, qb, vb, ab);
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(qa[i], qb[i], 1e-15) << type;
+        EXPECT_NEAR(aa[i], ab[i], 1e-12) << type;
+      }
+    }
+    // Torques in mN mm (1e-6 N m): Fc 2e5 mN mm = 0.2 N m; inertias in kg mm^2 (J1 = 500 kg mm^2
+    // = 5e-4 kg m^2); the spring k in mN mm/rad (2e5 = 0.2 N m/rad); masses stay kg.
+    ExpectVectorsNear(mm.plant_parameters, si.plant_parameters, type);
+  }
+}
+
 TEST(UnitsTest, BadUnitsNameTheField) {
   for (const auto& [set, part] :
        std::vector<std::pair<std::string, std::string>>{{"units.length=cm", "units.length"},
