@@ -210,7 +210,8 @@ void SetupSimulate(CLI::App& app, SimulateOptions& o) {
       "Example:\n"
       "  adaptune simulate data/examples/rt_robot_ch3_case2_adaptive_0pct.yaml \\\n"
       "      --set plant.actuators.M.omega_rad_s=10 -o run.csv\n"
-      "Exit codes: 0 ok, 1 closed loop diverged (unstable), 2 bad input.");
+      "Exit codes: 0 ok, 1 closed loop diverged (unstable) or observer design failed, 2 bad "
+      "input.");
 }
 
 int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) {
