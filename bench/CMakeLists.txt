@@ -13,3 +13,10 @@ add_executable(bench_output_error bench_output_error.cc)
 target_link_libraries(bench_output_error PRIVATE adaptune_identify benchmark::benchmark)
 target_compile_definitions(bench_output_error PRIVATE
   ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}")
+
+# Pole analysis (Linearise + AnalysePoles, the 1000-point time sweep); docs/benchmarks.md.
+if(TARGET adaptune_design)
+  add_executable(bench_poles bench_poles.cc)
+  target_link_libraries(bench_poles PRIVATE adaptune_design benchmark::benchmark)
+  target_compile_definitions(bench_poles PRIVATE ADAPTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

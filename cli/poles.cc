@@ -89,6 +89,60 @@ void PrintTable(const SimulationConfig& c, const PoleAnalysis& a, bool markdown,
       << Num(a.recommended_sampling_hz_without_observer, 1) << " Hz without\n";
 }
 
+nlohmann::json ToJson(const SampledPoleAnalysis& a) {
+  nlohmann::json j;
+  j["t_s"] = a.t_s;
+  j["sample_period_s"] = a.sample_period_s;
+  j["poles"] = nlohmann::json::array();
+  for (const auto& p : a.poles)
+    j["poles"].push_back({{"z_re", p.z_re},
+                          {"z_im", p.z_im},
+                          {"z_abs", p.z_abs},
+                          {"s_re", Finite(p.s_re)},
+                          {"s_im", Finite(p.s_im)},
+                          {"natural_frequency_hz", Finite(p.natural_frequency_hz)},
+                          {"damping_ratio", p.damping_ratio},
+                          {"kind", StateKindName(p.kind)},
+                          {"share", p.share},
+                          {"dominant_coordinate", p.dominant_coordinate},
+                          {"structural_zero", p.structural_zero}});
+  j["stable"] = a.stable;
+  j["max_abs"] = a.max_abs;
+  return j;
+}
+
+std::string ComplexText(double re, double im) {
+  if (!std::isfinite(re)) return "-";
+  if (im == 0.0) return Num(re);
+  return Num(re) + (im < 0 ? " - " : " + ") + Num(std::abs(im)) + "j";
+}
+
+void PrintSampledTable(const SimulationConfig& c, const SampledPoleAnalysis& a, bool markdown,
+                       std::ostream& out) {
+  if (markdown) {
+    out << "| z | \\|z\\| | ln(z)/T [rad/s] | f [Hz] | zeta | kind |\n|---|---|---|---|---|---|\n";
+    for (const auto& p : a.poles)
+      out << "| " << ComplexText(p.z_re, p.z_im) << " | " << Num(p.z_abs, 6) << " | "
+          << ComplexText(p.s_re, p.s_im) << " | " << Num(p.natural_frequency_hz) << " | "
+          << Num(p.damping_ratio, 3) << " | " << StateKindName(p.kind)
+          << (p.structural_zero ? " (structural zero)" : "") << " |\n";
+    out << "\n";
+  } else {
+    out << c.source << ": " << a.BriefReport() << "\n";
+    out << "  " << std::left << std::setw(24) << "z" << std::right << std::setw(10) << "|z|"
+        << "  " << std::left << std::setw(26) << "ln(z)/T [rad/s]" << std::right << std::setw(9)
+        << "f [Hz]" << std::setw(8) << "zeta"
+        << "  kind\n";
+    for (const auto& p : a.poles)
+      out << "  " << std::left << std::setw(24) << ComplexText(p.z_re, p.z_im) << std::right
+          << std::setw(10) << Num(p.z_abs, 6) << "  " << std::left << std::setw(26)
+          << ComplexText(p.s_re, p.s_im) << std::right << std::setw(9)
+          << Num(p.natural_frequency_hz) << std::setw(8) << Num(p.damping_ratio, 3) << "  "
+          << StateKindName(p.kind) << " (" << p.dominant_coordinate << ")"
+          << (p.structural_zero ? ", structural zero" : "") << "\n";
+  }
+}
+
 std::vector<double> SweepTimes(const std::string& spec) {
   std::vector<std::string> parts;
   std::stringstream ss(spec);
@@ -175,7 +229,8 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
                  "simulation config (YAML) holding plant, controller, trajectory")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--at", o.at_s, "frozen time t [s] on the trajectory")->required();
+  app.add_option("--at", o.at_s,
+                 "frozen time t [s] on the trajectory (required unless --sweep-time)");
   app.add_option("--mode", o.mode, "pd, adaptation-off or adaptive (default)")
       ->check(CLI::IsMember({"pd", "adaptation-off", "adaptive"}));
   app.add_flag("--without-coulomb", o.without_coulomb,
@@ -200,6 +255,12 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
                  "--sweep-gamma: largest adaptation pole / control bandwidth (default 0.5)");
   app.add_option("--max-control-shift", o.max_control_shift,
                  "--sweep-gamma: largest relative control-pole shift (default 0.1)");
+  app.add_flag("--sampled", o.sampled,
+               "also the sampled loop's poles z (ZOH plant, discrete law and adaptation) at the "
+               "config's sampling period");
+  app.add_option("--sample-period", o.sample_period_s,
+                 "--sampled: sample period T [s] instead of the config's (implies --sampled)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--json", o.json, "print JSON (keys in docs/poles.md)");
   app.add_flag("--markdown", o.markdown, "print the table as Markdown");
   app.footer(
@@ -211,9 +272,11 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
 
 int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
   (void)err;
+  if (std::isnan(o.at_s) && o.sweep.empty())
+    throw std::invalid_argument("--at T (the frozen time [s]) is required unless --sweep-time");
   const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
   LinearisationOptions lo;
-  lo.t_s = o.at_s;
+  lo.t_s = std::isnan(o.at_s) ? 0.0 : o.at_s;
   lo.mode = ParseMode(o.mode, "--mode");
   lo.plant_without_coulomb = o.without_coulomb;
   lo.include_actuator_states = !o.no_actuator_states;
@@ -232,7 +295,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     go.max_steps = o.gamma_steps;
     go.max_adaptation_fraction = o.max_adaptation_fraction;
     go.max_control_shift_fraction = o.max_control_shift;
-    go.t_s = o.at_s;
+    go.t_s = lo.t_s;
     std::string why;
     if (!go.IsValid(&why)) throw std::invalid_argument("--sweep-gamma: " + why);
     const GammaSweepSummary s = SweepGamma(c, go, lo);
@@ -244,27 +307,50 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     }
     return kExitOk;
   }
-  std::vector<double> times = {o.at_s};
+  std::vector<double> times = {lo.t_s};
   if (!o.sweep.empty()) times = SweepTimes(o.sweep);
+  const bool sampled = o.sampled || o.sample_period_s > 0;
+  const double period = o.sample_period_s > 0 ? o.sample_period_s : c.options.sample_period_s;
   std::vector<PoleAnalysis> results;
+  std::vector<SampledPoleAnalysis> sampled_results;
   for (double t : times) {
     lo.t_s = t;
-    results.push_back(AnalysePoles(Linearise(c, lo)));
+    const Linearisation lin = Linearise(c, lo);
+    results.push_back(AnalysePoles(lin));
+    if (sampled) sampled_results.push_back(AnalyseSampledPoles(lin, period));
   }
+  auto one_json = [&](std::size_t k) {
+    nlohmann::json j = ToJson(results[k]);
+    if (sampled) j["sampled"] = ToJson(sampled_results[k]);
+    return j;
+  };
   if (o.json) {
     if (o.sweep.empty()) {
-      nlohmann::json j = ToJson(results[0]);
+      nlohmann::json j = one_json(0);
       j["config"] = c.source;
       out << j.dump(2) << "\n";
     } else {
-      nlohmann::json j = nlohmann::json::array();
-      for (const auto& r : results) j.push_back(ToJson(r));
-      out << j.dump(2) << "\n";
+      // Streamed element by element (the same text as dumping the whole array with indent 2)
+      // so that a long sweep never holds one large JSON tree and string.
+      out << "[\n";
+      for (std::size_t k = 0; k < results.size(); ++k) {
+        std::string item = one_json(k).dump(2);
+        std::string indented = "  ";
+        indented.reserve(item.size() + item.size() / 8);
+        for (char ch : item) {
+          indented += ch;
+          if (ch == '\n') indented += "  ";
+        }
+        out << indented << (k + 1 < results.size() ? ",\n" : "\n");
+      }
+      out << "]\n";
     }
   } else {
-    for (const auto& r : results) {
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      const auto& r = results[k];
       if (results.size() > 1) out << (o.markdown ? "### t = " : "t = ") << r.t_s << " s\n";
       PrintTable(c, r, o.markdown, out);
+      if (sampled) PrintSampledTable(c, sampled_results[k], o.markdown, out);
     }
   }
   return kExitOk;

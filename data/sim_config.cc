@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -55,9 +57,12 @@ FrictionSpec ParseFriction(const Field& f, FrictionSpec spec) {
   }
   if (f["shape"].IsDefined()) {
     const std::string s = f["shape"].AsString();
-    if (s == "exponential") spec.shape = StribeckShape::kExponential;
-    else if (s == "gaussian") spec.shape = StribeckShape::kGaussian;
-    else f["shape"].Fail("exponential (exp(-|v|/vs)) or gaussian (exp(-(v/vs)^2))");
+    if (s == "exponential")
+      spec.shape = StribeckShape::kExponential;
+    else if (s == "gaussian")
+      spec.shape = StribeckShape::kGaussian;
+    else
+      f["shape"].Fail("exponential (exp(-|v|/vs)) or gaussian (exp(-(v/vs)^2))");
   }
   spec.smooth_sign_width = f.Double("smooth_sign_width", spec.smooth_sign_width);
   spec.Fc = f.Double("Fc", spec.Fc);
@@ -150,9 +155,12 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
       s.frequency_hz = a.Double("frequency_hz", s.frequency_hz);
       s.phase_rad = a.Double("phase_rad", s.phase_rad);
       const std::string w = a.String("waveform", "sin");
-      if (w == "sin") s.waveform = Waveform::kSine;
-      else if (w == "cos") s.waveform = Waveform::kCosine;
-      else a["waveform"].Fail("sin or cos");
+      if (w == "sin")
+        s.waveform = Waveform::kSine;
+      else if (w == "cos")
+        s.waveform = Waveform::kCosine;
+      else
+        a["waveform"].Fail("sin or cos");
       o.axes.push_back(s);
     }
     o.duration_s = f.Double("duration_s", 0.0);
@@ -168,14 +176,16 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
   }
   if (type == "constant") {
     f.CheckKeys({"type", "q", "duration_s", "cycles"});
-    return wrap([&] { return ConstantTrajectory(f["q"].AsDoubles(), f.Double("duration_s", 1.0)); });
+    return wrap(
+        [&] { return ConstantTrajectory(f["q"].AsDoubles(), f.Double("duration_s", 1.0)); });
   }
   if (type == "piecewise") {
     f.CheckKeys({"type", "segments", "cycles"});
     const Field segs = f["segments"];
     if (!segs.IsSequence() || segs.Size() == 0) segs.Fail("a non-empty list of trajectories");
     std::vector<std::unique_ptr<Trajectory>> parts;
-    for (std::size_t i = 0; i < segs.Size(); ++i) parts.push_back(ParseTrajectory(segs.At(i), base_dir));
+    for (std::size_t i = 0; i < segs.Size(); ++i)
+      parts.push_back(ParseTrajectory(segs.At(i), base_dir));
     return wrap([&] { return PiecewiseTrajectory(std::move(parts)); });
   }
   if (type == "csv" || type == "table") {
@@ -232,11 +242,417 @@ std::unique_ptr<Trajectory> ParseTrajectory(const Field& f, const std::string& b
   return t;
 }
 
+namespace {
+
+// The `observer:` section (docs/config.md "observer"). `inertia`: the controller model's design
+// inertia per input (the default model mass).
+ObserverConfig ParseObserver(const Field& f, const Plant& plant, const std::vector<double>& inertia,
+                             const SimulationOptions& o) {
+  if (!f.IsMap()) f.Fail("a map {type, estimate, axes}");
+  f.CheckKeys({"type", "estimate", "axes"});
+  ObserverConfig oc;
+  const std::string type = f["type"].AsString();
+  if (type == "kalman_one_step")
+    oc.type = ObserverConfig::Type::kKalmanOneStep;
+  else if (type == "gains")
+    oc.type = ObserverConfig::Type::kGains;
+  else
+    f["type"].Fail("kalman_one_step (gains from Q, R) or gains (K or L given)");
+  const std::string est = f.String("estimate", "predicted");
+  if (est == "predicted")
+    oc.estimate = ObserverSpec::Estimate::kPredicted;
+  else if (est == "filtered")
+    oc.estimate = ObserverSpec::Estimate::kFiltered;
+  else
+    f["estimate"].Fail("predicted (x(k|k-1)) or filtered (x(k|k))");
+  if (o.mode != ControlMode::kSampled)
+    f.FailMessage("the observer runs at the control instants; set sampling.mode: sampled");
+  const Field af = f["axes"];
+  const auto& coords = plant.Coordinates();
+  if (!af.IsMap() || af.Size() == 0)
+    af.Fail("a non-empty map from coordinate name (" + NameList(coords) + ")");
+  for (const auto& key : af.Keys()) {
+    const int j = IndexByName(coords, key);
+    if (j < 0) af[key].FailMessage("unknown coordinate; known: " + NameList(coords));
+    const Field a = af[key];
+    if (!a.IsMap()) a.Fail("a map (docs/config.md, observer)");
+    const bool rotary = coords[j].unit == "rad";
+    const std::string mass_key = rotary ? "inertia_kg_m2" : "mass_kg";
+    const std::string coulomb_key = rotary ? "coulomb_N_m" : "coulomb_N";
+    const std::string other_mass = rotary ? "mass_kg" : "inertia_kg_m2";
+    const std::string other_coulomb = rotary ? "coulomb_N" : "coulomb_N_m";
+    if (a[other_mass].IsDefined())
+      a[other_mass].FailMessage("coordinate " + key + " is in " + coords[j].unit + "; use " +
+                                mass_key);
+    if (a[other_coulomb].IsDefined())
+      a[other_coulomb].FailMessage("coordinate " + key + " is in " + coords[j].unit + "; use " +
+                                   coulomb_key);
+    a.CheckKeys({"input", mass_key, coulomb_key, "Q", "R", "encoder_resolution", "K", "L",
+                 "initial_estimate"});
+    ObserverAxisConfig ax;
+    ax.dof = j;
+    ax.input = -1;
+    const auto& inputs = plant.Inputs();
+    if (a["input"].IsDefined()) {
+      ax.input = IndexByName(inputs, a["input"].AsString());
+      if (ax.input < 0) a["input"].Fail("an input name (" + NameList(inputs) + ")");
+    } else {
+      for (std::size_t i = 0; i < inputs.size(); ++i)
+        if (inputs[i].dof == j) ax.input = static_cast<int>(i);
+      if (ax.input < 0)
+        a.FailMessage("no input drives coordinate " + key + "; give `input` (" + NameList(inputs) +
+                      ")");
+    }
+    ax.mass = a.Double(mass_key, inertia.at(ax.input));
+    if (!(ax.mass > 0) || !std::isfinite(ax.mass)) a[mass_key].Fail("> 0");
+    ax.coulomb = a.Double(coulomb_key, 0.0);
+    if (!(ax.coulomb >= 0) || !std::isfinite(ax.coulomb)) a[coulomb_key].Fail(">= 0");
+    auto pair = [&](const std::string& k) {
+      std::vector<double> v = a[k].AsDoubles();
+      if (v.size() != 2) a[k].Fail("[position, velocity] (2 values)");
+      for (std::size_t i = 0; i < 2; ++i)
+        if (!std::isfinite(v[i])) a[k].At(i).Fail("a finite number");
+      return v;
+    };
+    if (a["initial_estimate"].IsDefined()) ax.initial_estimate = pair("initial_estimate");
+    const std::string unit2 = rotary ? "rad^2" : "m^2";
+    if (oc.type == ObserverConfig::Type::kKalmanOneStep) {
+      for (const char* k : {"K", "L"})
+        if (a[k].IsDefined()) a[k].FailMessage("belongs to type gains, not kalman_one_step");
+      if (!a["Q"].IsDefined())
+        a.FailMessage("missing Q (process noise variance, " + coords[j].force_unit + "^2)");
+      ax.Q = a["Q"].AsDouble();
+      if (!(ax.Q >= 0) || !std::isfinite(ax.Q)) a["Q"].Fail(">= 0 " + coords[j].force_unit + "^2");
+      if (a["R"].IsDefined() && a["encoder_resolution"].IsDefined())
+        a["encoder_resolution"].FailMessage("give R or encoder_resolution, not both");
+      if (a["R"].IsDefined()) {
+        ax.R = a["R"].AsDouble();
+        if (!(ax.R > 0) || !std::isfinite(ax.R)) a["R"].Fail("> 0 " + unit2);
+      } else {
+        // R = 2 q^2 / 12 (MeasurementNoiseFromResolution): q given, else the plant's encoder.
+        double q = 0.0;
+        if (a["encoder_resolution"].IsDefined()) {
+          q = a["encoder_resolution"].AsDouble();
+          if (!(q > 0) || !std::isfinite(q)) a["encoder_resolution"].Fail("> 0 " + coords[j].unit);
+        } else if (!o.sensors.empty() && o.sensors[j].resolution > 0) {
+          q = o.sensors[j].resolution;
+        } else {
+          a.FailMessage("missing R or encoder_resolution (plant.sensors." + key +
+                        ".resolution is not set either)");
+        }
+        ax.R = 2.0 * q * q / 12.0;
+      }
+    } else {
+      for (const char* k : {"Q", "R", "encoder_resolution"})
+        if (a[k].IsDefined()) a[k].FailMessage("belongs to type kalman_one_step, not gains");
+      const bool want_l = oc.estimate == ObserverSpec::Estimate::kFiltered;
+      const char* need = want_l ? "L" : "K";
+      const char* other = want_l ? "K" : "L";
+      if (a[other].IsDefined())
+        a[other].FailMessage(std::string("belongs to estimate ") +
+                             (want_l ? "predicted" : "filtered") + "; give " + need);
+      if (!a[need].IsDefined())
+        a.FailMessage(std::string("missing ") + need + " (gain [1, 1/s] for estimate " + est + ")");
+      (want_l ? ax.L : ax.K) = pair(need);
+    }
+    oc.axes.push_back(ax);
+  }
+  return oc;
+}
+
+// --- units: {length: mm, force: mN} -------------------------------------------------------
+// The config's numbers are converted to SI in the YAML document before the strict reader sees
+// them ("convert at the boundary"). Every numeric field is in the config's length/force units
+// except those whose key names a unit (mass_kg, coulomb_N, omega_rad_s, period_s, ...), which are
+// always in that unit.
+struct LengthUnits {
+  double length = 1.0;  // m per config length unit (1e-3 for mm)
+  double force = 1.0;   // N per config force unit (1e-3 for mN)
+  bool IsSi() const { return length == 1.0 && force == 1.0; }
+  // SI per config unit for a unit string such as "N s/m", "kg m^2", "rad/s", "N m".
+  double Factor(const std::string& unit, const std::string& where) const {
+    double f = 1.0;
+    bool denominator = false;
+    std::string token;
+    auto flush = [&] {
+      if (token.empty()) return;
+      int power = 1;
+      std::string base = token;
+      if (const auto hat = token.find('^'); hat != std::string::npos) {
+        base = token.substr(0, hat);
+        power = std::stoi(token.substr(hat + 1));
+      }
+      double b = 1.0;
+      if (base == "m")
+        b = length;
+      else if (base == "N")
+        b = force;
+      else if (base != "kg" && base != "s" && base != "rad" && base != "1" && base != "-")
+        throw ConfigError(where + ": cannot convert unit '" + unit + "' from units.length/force");
+      const double bp = std::pow(b, power);
+      f = denominator ? f / bp : f * bp;
+      token.clear();
+    };
+    for (char ch : unit) {
+      if (ch == ' ')
+        flush();
+      else if (ch == '/') {
+        flush();
+        denominator = true;
+      } else {
+        token += ch;
+      }
+    }
+    flush();
+    return f;
+  }
+};
+
+// Multiplies a numeric scalar (or every entry of a list, or every value of a map except `skip`)
+// by `factor`, in place. Non-numeric values are left for the reader to reject.
+void ScaleNode(YAML::Node n, double factor, const std::string& skip = "") {
+  if (!n || factor == 1.0) return;
+  if (n.IsScalar()) {
+    const std::string& text = n.Scalar();
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (...) {
+      return;
+    }
+    if (used != text.size() || !std::isfinite(v)) return;
+    // Dividing by the exact power of 1000 rounds correctly (800 mm -> 0.8 m exactly as "0.8").
+    const double inv = 1.0 / factor;
+    const double si =
+        std::abs(inv - std::round(inv)) < 1e-9 * inv ? v / std::round(inv) : v * factor;
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.17g", si);
+    n = std::string(buf);
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) ScaleNode(n[i], factor);
+  } else if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it)
+      if (it->first.as<std::string>() != skip) ScaleNode(it->second, factor);
+  }
+}
+
+// The child `key` of a map node, or an invalid node (never creates the key).
+YAML::Node Child(const YAML::Node& n, const std::string& key) {
+  if (n && n.IsMap())
+    for (auto it = n.begin(); it != n.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+// Named values (list in `names` order, or map NAME -> value): each scaled by its unit's factor.
+void ScaleNamed(YAML::Node n, const std::vector<double>& factors,
+                const std::vector<std::string>& names) {
+  if (!n) return;
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size() && i < factors.size(); ++i) ScaleNode(n[i], factors[i]);
+  } else if (n.IsMap()) {
+    for (std::size_t i = 0; i < names.size(); ++i) ScaleNode(Child(n, names[i]), factors[i]);
+  } else if (factors.size() == 1) {
+    ScaleNode(n, factors[0]);
+  }
+}
+
+// Reads `units:`; throws ConfigError for bad values.
+LengthUnits ParseUnits(const Field& f) {
+  LengthUnits u;
+  if (!f.IsDefined()) return u;
+  if (!f.IsMap()) f.Fail("a map {length: m | mm, force: N | mN}");
+  f.CheckKeys({"length", "force"});
+  const std::string length = f.String("length", "m");
+  if (length == "mm")
+    u.length = 1e-3;
+  else if (length != "m")
+    f["length"].Fail("m or mm");
+  // mm with kg and s is coherent with mN (kg mm/s^2): the thesis's App. F units.
+  const std::string force = f.String("force", length == "mm" ? "mN" : "N");
+  if (force == "mN")
+    u.force = 1e-3;
+  else if (force != "N")
+    f["force"].Fail("N or mN");
+  return u;
+}
+
+// Stage 1 (before the plant is built): friction, actuators, sensors, controller, trajectory,
+// observer, divergence. `probe`: a plant with the model's coordinates and inputs.
+void ConvertToSi(YAML::Node root, const Plant& probe, const LengthUnits& u,
+                 const std::string& file) {
+  const auto& coords = probe.Coordinates();
+  auto q_factor = [&](int j) { return u.Factor(coords[j].unit, file); };
+  auto v_factor = [&](int j) { return u.Factor(coords[j].velocity_unit, file); };
+  auto f_factor = [&](int j) { return u.Factor(coords[j].force_unit, file); };
+  YAML::Node plant = Child(root, "plant");
+  for (std::size_t j = 0; j < coords.size(); ++j) {
+    const int d = static_cast<int>(j);
+    const double F = f_factor(d), V = v_factor(d), Q = q_factor(d);
+    YAML::Node fr = Child(Child(plant, "friction"), coords[j].name);
+    for (const char* k : {"Fc", "Fc_neg", "Fs", "Fh"}) ScaleNode(Child(fr, k), F);
+    for (const char* k : {"Fv", "Fv_neg", "sigma1"}) ScaleNode(Child(fr, k), F / V);
+    ScaleNode(Child(fr, "sigma0"), F / Q);
+    for (const char* k : {"vs", "smooth_sign_width"}) ScaleNode(Child(fr, k), V);
+    ScaleNode(Child(fr, "harmonic_period"), Q);
+    YAML::Node sn = Child(Child(plant, "sensors"), coords[j].name);
+    ScaleNode(Child(sn, "resolution"), Q);
+    ScaleNode(Child(sn, "noise_std"), Q);
+    ScaleNode(Child(sn, "velocity_noise_std"), V);
+    YAML::Node ob = Child(Child(Child(root, "observer"), "axes"), coords[j].name);
+    ScaleNode(Child(ob, "Q"), F * F);
+    ScaleNode(Child(ob, "R"), Q * Q);
+    ScaleNode(Child(ob, "encoder_resolution"), Q);
+    YAML::Node ie = Child(ob, "initial_estimate");
+    if (ie && ie.IsSequence() && ie.size() == 2) {
+      ScaleNode(ie[0], Q);
+      ScaleNode(ie[1], V);
+    }
+  }
+  const auto& inputs = probe.Inputs();
+  const int axes = static_cast<int>(inputs.size());
+  for (int i = 0; i < axes; ++i)
+    ScaleNode(Child(Child(Child(plant, "actuators"), inputs[i].name), "saturation"),
+              u.Factor(inputs[i].unit, file));
+  // Per axis: controller coordinate (driven coordinate) and task (trajectory) units.
+  std::vector<double> qc(axes), vc(axes), fc(axes), task(axes, 1.0);
+  for (int i = 0; i < axes; ++i) {
+    qc[i] = q_factor(inputs[i].dof);
+    vc[i] = v_factor(inputs[i].dof);
+    fc[i] = f_factor(inputs[i].dof);
+    for (const auto& out : probe.Outputs())
+      if (out.axis == i) {
+        task[i] = u.Factor(out.unit, file);
+        break;
+      }
+  }
+  auto per_axis = [&](YAML::Node n, const std::vector<double>& f) {
+    if (!n) return;
+    if (n.IsSequence())
+      for (std::size_t i = 0; i < n.size() && i < f.size(); ++i) ScaleNode(n[i], f[i]);
+    else if (std::all_of(f.begin(), f.end(), [&](double x) { return x == f[0]; }))
+      ScaleNode(n, f[0]);
+    else
+      throw ConfigError(file + ": units: give one value per axis (the axes have different units)");
+  };
+  YAML::Node ctrl = Child(root, "controller");
+  {
+    YAML::Node g = Child(ctrl, "gains");
+    std::vector<double> stiff(axes);
+    for (int i = 0; i < axes; ++i) stiff[i] = fc[i] / qc[i];
+    per_axis(Child(g, "Kp"), stiff);
+    std::vector<double> damp(axes);
+    for (int i = 0; i < axes; ++i) damp[i] = fc[i] / vc[i];
+    per_axis(Child(g, "Kd"), damp);
+    per_axis(Child(g, "working_point"), task);
+  }
+  if (YAML::Node m = Child(ctrl, "model"); m && m.IsScalar()) {
+    const std::string model = m.Scalar();
+    ParameterList info;
+    try {
+      info = RegressorParameters(model, "controller.model");
+    } catch (const std::invalid_argument&) {
+      info.clear();  // the reader reports the unknown model
+    }
+    std::vector<double> pf(info.size());
+    std::vector<std::string> names;
+    for (const auto& p : info) names.push_back(p.name);
+    const bool generic = model.rfind("mass_coulomb_", 0) == 0;
+    for (std::size_t j = 0; j < info.size(); ++j) {
+      if (generic) {
+        // P1..PN masses (kg or kg m^2), PN+1..P2N Coulomb levels (force unit of the axis).
+        const int n = static_cast<int>(info.size()) / 2;
+        const int i = static_cast<int>(j) % n;
+        if (i >= axes) continue;
+        const auto& coord = coords[inputs[i].dof];
+        pf[j] =
+            static_cast<int>(j) < n ? u.Factor(coord.unit == "rad" ? "kg m^2" : "kg", file) : fc[i];
+      } else {
+        pf[j] = u.Factor(info[j].unit, file + ": controller.model " + model);
+      }
+    }
+    ScaleNamed(Child(ctrl, "model_parameters"), pf, names);
+    YAML::Node ie = Child(ctrl, "initial_estimates");
+    if (ie && ie.IsMap()) {
+      for (std::size_t j = 0; j < names.size(); ++j) ScaleNode(Child(ie, names[j]), pf[j]);
+    } else {
+      ScaleNamed(ie, pf, names);
+    }
+    // Gamma^-1: a_hat_j' = -gamma_j Y_j s with Y_j = tau / a_j, so gamma_j is in
+    // a_j^2 / (tau q' s): factor pf_j^2 / (fc_i vc_i) for the axis i of parameter j; a
+    // parameter that appears on several axes (rt_robot) uses axis 0's force x velocity, which
+    // is the same for every axis (power).
+    YAML::Node gi = Child(ctrl, "gamma_inv");
+    if (gi && gi.IsSequence()) {
+      const double power = fc.empty() ? 1.0 : fc[0] * vc[0];
+      for (std::size_t j = 0; j < gi.size() && j < pf.size(); ++j)
+        ScaleNode(gi[j], pf[j] * pf[j] / power);
+    }
+  }
+  // Trajectory numbers of the user-defined types (the thesis trajectories have fixed units).
+  std::function<void(YAML::Node)> traj = [&](YAML::Node t) {
+    const YAML::Node type = Child(t, "type");
+    if (!type || !type.IsScalar()) return;
+    const std::string ty = type.Scalar();
+    if (ty == "circle" || ty == "xy_table_4_12") {  // given center, radius are in file units
+      per_axis(Child(t, "center"), task);
+      ScaleNode(Child(t, "radius"), task.empty() ? 1.0 : task[0]);
+    } else if (ty == "sine") {
+      YAML::Node ax = Child(t, "axes");
+      if (ax && ax.IsSequence())
+        for (std::size_t i = 0; i < ax.size() && i < task.size(); ++i) {
+          ScaleNode(Child(ax[i], "offset"), task[i]);
+          ScaleNode(Child(ax[i], "amplitude"), task[i]);
+        }
+    } else if (ty == "quintic") {
+      per_axis(Child(t, "q0"), task);
+      per_axis(Child(t, "q1"), task);
+    } else if (ty == "constant") {
+      per_axis(Child(t, "q"), task);
+    } else if (ty == "piecewise") {
+      YAML::Node segs = Child(t, "segments");
+      if (segs && segs.IsSequence())
+        for (std::size_t i = 0; i < segs.size(); ++i) traj(segs[i]);
+    }
+  };
+  traj(Child(root, "trajectory"));
+  // divergence.error_bound is in output units: converted when every output has the same unit.
+  const auto& outs = probe.Outputs();
+  bool same = !outs.empty();
+  for (const auto& o : outs) same = same && o.unit == outs[0].unit;
+  if (same)
+    ScaleNode(Child(Child(root, "divergence"), "error_bound"), u.Factor(outs[0].unit, file));
+}
+
+// Stage 2 (the plant is built): plant.parameters by their units, plant.initial_state by the
+// state units.
+void ConvertPlantVectorsToSi(YAML::Node root, const Plant& plant, const LengthUnits& u,
+                             const std::string& file) {
+  YAML::Node pf = Child(root, "plant");
+  std::vector<double> f;
+  std::vector<std::string> names;
+  for (const auto& p : plant.Parameters()) {
+    f.push_back(u.Factor(p.unit, file + ": plant.parameters." + p.name));
+    names.push_back(p.name);
+  }
+  ScaleNamed(Child(pf, "parameters"), f, names);
+  std::vector<double> sf;
+  for (const auto& unit : plant.StateUnits())
+    sf.push_back(u.Factor(unit, file + ": plant.initial_state"));
+  ScaleNamed(Child(pf, "initial_state"), sf, plant.StateNames());
+}
+
+}  // namespace
+
 SimulationConfig ParseSimulationConfig(const Field& root) {
   root.CheckKeys({"description", "plant", "controller", "trajectory", "sampling", "integrator",
-                  "duration_s", "seed", "divergence", "metrics", "log"});
+                  "duration_s", "seed", "divergence", "metrics", "log", "observer", "units"});
   SimulationConfig c;
   c.source = root.File();
+  const LengthUnits units = ParseUnits(root["units"]);
+  c.length_unit = units.length == 1.0 ? "m" : "mm";
+  c.force_unit = units.force == 1.0 ? "N" : "mN";
   c.description = root.String("description", "");
   const std::string base_dir = std::filesystem::path(c.source).parent_path().string();
 
@@ -252,12 +668,14 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     throw ConfigError(pf["model"].Where() + ": " + e.what());
   }
   std::unique_ptr<Plant> probe = MakePlant(model, popt);  // for coordinate and input names
+  if (!units.IsSi()) ConvertToSi(root.Node(), *probe, units, c.source);
   if (pf["friction"].IsDefined()) {
     const Field ff = pf["friction"];
     if (!ff.IsMap()) ff.Fail("a map from coordinate name (" + NameList(probe->Coordinates()) + ")");
     for (const auto& key : ff.Keys()) {
       const int j = IndexByName(probe->Coordinates(), key);
-      if (j < 0) ff[key].FailMessage("unknown coordinate; known: " + NameList(probe->Coordinates()));
+      if (j < 0)
+        ff[key].FailMessage("unknown coordinate; known: " + NameList(probe->Coordinates()));
       popt.friction[j] = ParseFriction(ff[key], popt.friction[j]);
     }
   }
@@ -282,8 +700,9 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     }
   }
   c.plant = MakePlant(model, popt);
-  c.plant_parameters = NamedValues(pf["parameters"], c.plant->Parameters(),
-                                   c.plant->NominalParameters());
+  if (!units.IsSi()) ConvertPlantVectorsToSi(root.Node(), *c.plant, units, c.source);
+  c.plant_parameters =
+      NamedValues(pf["parameters"], c.plant->Parameters(), c.plant->NominalParameters());
   for (std::size_t i = 0; i < c.plant_parameters.size(); ++i) {
     const auto& info = c.plant->Parameters()[i];
     if (!std::isfinite(c.plant_parameters[i]) || c.plant_parameters[i] < info.lower ||
@@ -302,7 +721,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     c.options.sensors.assign(c.plant->NumDof(), SensorSpec{});
     for (const auto& key : sf.Keys()) {
       const int j = IndexByName(c.plant->Coordinates(), key);
-      if (j < 0) sf[key].FailMessage("unknown coordinate; known: " + NameList(c.plant->Coordinates()));
+      if (j < 0)
+        sf[key].FailMessage("unknown coordinate; known: " + NameList(c.plant->Coordinates()));
       const Field s = sf[key];
       s.CheckKeys({"resolution", "noise_std", "velocity_noise_std"});
       SensorSpec& sn = c.options.sensors[j];
@@ -350,12 +770,13 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const int axes = static_cast<int>(RegressorAxes(so.model, "controller.model"));
   if (axes != c.plant->NumAxes())
     cf["model"].Fail("a controller model with " + std::to_string(c.plant->NumAxes()) +
-                     " axes for plant " + model + " (" + so.model + " has " +
-                     std::to_string(axes) + ")");
+                     " axes for plant " + model + " (" + so.model + " has " + std::to_string(axes) +
+                     ")");
   c.controller_model_parameters =
       NamedValues(cf["model_parameters"], a_info, NominalValues(a_info));
   const Field gf = cf["gains"];
-  if (!gf.IsMap()) gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
+  if (!gf.IsMap())
+    gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
   gf.CheckKeys({"omega0_rad_s", "beta", "working_point", "Kp", "Kd", "Lambda"});
   // One gains form only (a field of another form would be ignored), entries checked here so that
   // the message points at the field.
@@ -379,8 +800,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
       form({"omega0_rad_s", "beta", "working_point"});
       const auto w0 = per_axis("omega0_rad_s", true);
       const auto beta = per_axis("beta", true);
-      const auto inertia = DesignInertia(so.model, c.controller_model_parameters,
-                                         gf.Doubles("working_point", {}));
+      const auto inertia =
+          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
       so.gains = Gains::FromBandwidth(w0, beta, inertia);
     } else if (gf["Lambda"].IsDefined()) {
       form({"Kd", "Lambda"});
@@ -428,7 +849,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
       for (const auto& key : ie.Keys()) {
         if (key == "fraction") continue;
         const int j = FindParameter(a_info, key);
-        if (j < 0) ie[key].FailMessage("unknown parameter; known: fraction, " + ParameterNames(a_info));
+        if (j < 0)
+          ie[key].FailMessage("unknown parameter; known: fraction, " + ParameterNames(a_info));
         so.a_hat0[j] = ie[key].AsDouble();
       }
     } else if (ie.IsDefined()) {
@@ -467,9 +889,12 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const Field sf = root["sampling"];
   sf.CheckKeys({"mode", "period_s", "rate_hz", "velocity"});
   const std::string mode = sf.String("mode", "sampled");
-  if (mode == "sampled") o.mode = ControlMode::kSampled;
-  else if (mode == "continuous") o.mode = ControlMode::kContinuous;
-  else sf["mode"].Fail("sampled or continuous");
+  if (mode == "sampled")
+    o.mode = ControlMode::kSampled;
+  else if (mode == "continuous")
+    o.mode = ControlMode::kContinuous;
+  else
+    sf["mode"].Fail("sampled or continuous");
   o.sample_period_s = sf.Double("period_s", o.sample_period_s);
   if (sf["rate_hz"].IsDefined()) {
     if (sf["period_s"].IsDefined()) sf["rate_hz"].FailMessage("give period_s or rate_hz, not both");
@@ -479,14 +904,19 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   }
   if (!(o.sample_period_s > 0)) sf["period_s"].Fail("> 0 s");
   const std::string vel = sf.String("velocity", "state");
-  if (vel == "difference") o.velocity_from_difference = true;
-  else if (vel != "state") sf["velocity"].Fail("state (measured) or difference (of positions)");
+  if (vel == "difference")
+    o.velocity_from_difference = true;
+  else if (vel != "state")
+    sf["velocity"].Fail("state (measured) or difference (of positions)");
   const Field inf = root["integrator"];
   inf.CheckKeys({"method", "substeps", "step_s", "rel_tol", "abs_tol"});
   const std::string method = inf.String("method", "rk4");
-  if (method == "rk4") o.integrator = IntegratorKind::kRk4;
-  else if (method == "dopri5") o.integrator = IntegratorKind::kDopri5;
-  else inf["method"].Fail("rk4 or dopri5");
+  if (method == "rk4")
+    o.integrator = IntegratorKind::kRk4;
+  else if (method == "dopri5")
+    o.integrator = IntegratorKind::kDopri5;
+  else
+    inf["method"].Fail("rk4 or dopri5");
   o.substeps = inf.Int("substeps", o.substeps);
   if (o.substeps < 1) inf["substeps"].Fail(">= 1");
   if (o.mode == ControlMode::kSampled && o.integrator == IntegratorKind::kRk4 &&
@@ -500,9 +930,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     if (!(n <= 1e7)) inf["step_s"].Fail("> period_s / 1e7 (at most 1e7 RK4 steps per period)");
     o.substeps = std::max(1, static_cast<int>(n));
   }
-  o.step_s = inf.Double("step_s", o.mode == ControlMode::kSampled
-                                      ? o.sample_period_s / o.substeps
-                                      : o.step_s);
+  o.step_s = inf.Double(
+      "step_s", o.mode == ControlMode::kSampled ? o.sample_period_s / o.substeps : o.step_s);
   if (!(o.step_s > 0)) inf["step_s"].Fail("> 0 s");
   o.rel_tol = inf.Double("rel_tol", o.rel_tol);
   o.abs_tol = inf.Double("abs_tol", o.abs_tol);
@@ -529,6 +958,16 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   lf.CheckKeys({"every"});
   o.log_every = lf.Int("every", 1);
   if (o.log_every < 1) lf["every"].Fail(">= 1");
+  if (root["observer"].IsDefined()) {
+    std::vector<double> inertia;
+    try {
+      inertia =
+          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(gf.Where() + ": " + e.what());
+    }
+    c.observer = ParseObserver(root["observer"], *c.plant, inertia, c.options);
+  }
   try {
     o.Validate();
   } catch (const std::invalid_argument& e) {
