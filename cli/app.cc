@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "cli/design.h"
 #include "cli/observer.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
@@ -41,6 +42,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "observer", "steady-state Kalman one-step-ahead observer gains per axis (dlqe)");
   SetupObserver(*observer_cmd, observer);
 
+  DesignOptions design;
+  CLI::App* design_cmd = app.add_subcommand(
+      "design", "controller design: optimise simulated tracking error under pole constraints");
+  SetupDesign(*design_cmd, design);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -58,6 +64,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (simulate->parsed()) return RunSimulate(sim, out, err);
     if (poles_cmd->parsed()) return RunPoles(poles, out, err);
     if (observer_cmd->parsed()) return RunObserver(observer, out, err);
+    if (design_cmd->parsed()) return RunDesign(design, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

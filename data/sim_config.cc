@@ -233,8 +233,9 @@ std::unique_ptr<Trajectory> ParseTrajectory(const Field& f, const std::string& b
 }
 
 SimulationConfig ParseSimulationConfig(const Field& root) {
+  // `design`: the provenance block `adaptune design` writes into a designed config (ignored).
   root.CheckKeys({"description", "plant", "controller", "trajectory", "sampling", "integrator",
-                  "duration_s", "seed", "divergence", "metrics", "log"});
+                  "duration_s", "seed", "divergence", "metrics", "log", "design"});
   SimulationConfig c;
   c.source = root.File();
   c.description = root.String("description", "");

@@ -1,0 +1,318 @@
+#include "cli/design.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/app.h"
+#include "data/atomic_write.h"
+#include "design/design_run.h"
+#include "design/sha256.h"
+
+#ifndef ADAPTUNE_VERSION
+#define ADAPTUNE_VERSION "0.0.0"
+#endif
+
+namespace adaptune::cli {
+namespace {
+
+nlohmann::json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+std::string Num(double v, int prec = 5) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  std::ostringstream os;
+  os << std::setprecision(prec) << v;
+  return os.str();
+}
+
+nlohmann::json MetricsJson(const ErrorMetrics& m) {
+  return {{"max_abs", m.max_abs}, {"mean_abs", m.mean_abs}, {"rms", m.rms}, {"samples", m.samples}};
+}
+
+nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
+  nlohmann::json j;
+  j["values"] = nlohmann::json::object();
+  for (std::size_t i = 0; i < p.variables.size() && i < r.values.size(); ++i)
+    j["values"][p.variables[i].name] = r.values[i];
+  j["objective"] = Finite(r.objective);
+  j["feasible"] = r.feasible;
+  j["constraints"] = nlohmann::json::array();
+  for (double c : r.constraints) j["constraints"].push_back(Finite(c));
+  if (!r.error.empty()) j["error"] = r.error;
+  j["scenarios"] = nlohmann::json::array();
+  for (const auto& s : r.scenarios) {
+    nlohmann::json sj = {{"name", s.name},
+                         {"status", s.status == SimulationStatus::kOk ? "ok" : "diverged"},
+                         {"value", Finite(s.value)},
+                         {"effort_value", s.effort_value}};
+    if (s.status != SimulationStatus::kOk) {
+      sj["diverged_at_s"] = Finite(s.diverged_at_s);
+      sj["message"] = s.message;
+    }
+    sj["terms"] = nlohmann::json::array();
+    for (std::size_t t = 0; t < s.term_values.size(); ++t)
+      sj["terms"].push_back({{"output", p.objective.terms[t].output},
+                             {"metric", MetricName(p.objective.terms[t].metric)},
+                             {"over", p.objective.terms[t].over_window ? "window" : "run"},
+                             {"value", Finite(s.term_values[t])}});
+    sj["metrics"] = nlohmann::json::array();
+    for (const auto& m : s.metrics) {
+      nlohmann::json mj = {{"output", m.name}, {"unit", m.unit}, {"run", MetricsJson(m.whole)}};
+      if (m.window.samples > 0) mj["window"] = MetricsJson(m.window);
+      sj["metrics"].push_back(mj);
+    }
+    sj["peak_command"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < s.peak_command.size(); ++i)
+      sj["peak_command"].push_back(
+          {{"input", i < p.input_names.size() ? p.input_names[i] : std::to_string(i)},
+           {"unit", i < p.input_units.size() ? p.input_units[i] : ""},
+           {"value", s.peak_command[i]}});
+    sj["final_estimates"] = s.final_estimates;
+    j["scenarios"].push_back(sj);
+  }
+  j["poles"] = nlohmann::json::array();
+  for (const auto& pc : r.poles) {
+    nlohmann::json pj = {{"constraint", pc.constraint}, {"t_s", pc.t_s}, {"ok", pc.ok}};
+    if (!pc.ok) {
+      pj["error"] = pc.error;
+    } else {
+      pj["mode"] = ModeName(pc.analysis.mode);
+      pj["stable"] = pc.analysis.stable;
+      pj["max_abs_rad_s"] = pc.max_abs_rad_s;
+      pj["min_damping"] = pc.min_damping;
+      pj["max_real_rad_s"] = pc.max_real_rad_s;
+      pj["adaptation_fraction"] = Finite(pc.adaptation_fraction);
+      pj["poles"] = nlohmann::json::array();
+      for (const auto& pole : pc.analysis.poles)
+        pj["poles"].push_back({{"re", pole.re},
+                               {"im", pole.im},
+                               {"natural_frequency_rad_s", pole.natural_frequency_rad_s},
+                               {"damping_ratio", pole.damping_ratio},
+                               {"kind", StateKindName(pole.kind)},
+                               {"structural_zero", pole.structural_zero}});
+    }
+    j["poles"].push_back(pj);
+  }
+  return j;
+}
+
+const char* StatusName(OptimizerSummary::Status s) {
+  switch (s) {
+    case OptimizerSummary::kConverged:
+      return "converged";
+    case OptimizerSummary::kBudgetExhausted:
+      return "budget_exhausted";
+    case OptimizerSummary::kInfeasible:
+      return "infeasible";
+    case OptimizerSummary::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+nlohmann::json ReportJson(const DesignProblem& p, const DesignRunSummary& s) {
+  nlohmann::json j;
+  j["problem"] = p.source;
+  j["base"] = p.base_source;
+  j["scenarios"] = nlohmann::json::array();
+  for (const auto& sc : p.scenarios) j["scenarios"].push_back(sc.name);
+  j["aggregate"] = p.objective.worst_case ? "worst_case" : "weighted_mean";
+  const OptimizerSummary& o = s.optimizer;
+  j["optimizer"] = {{"algorithm", p.optimizer.algorithm}, {"seed", p.optimizer.seed},
+                    {"num_starts", o.num_starts},         {"status", StatusName(o.status)},
+                    {"raw_status", o.raw_status},         {"message", o.message},
+                    {"evaluations", o.num_evaluations},   {"time_s", o.time_s}};
+  j["variables"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < p.variables.size(); ++i) {
+    const DesignVariable& v = p.variables[i];
+    j["variables"].push_back({{"name", v.name},
+                              {"paths", v.paths},
+                              {"complement_paths", v.complement_paths},
+                              {"lower", v.lower},
+                              {"upper", v.upper},
+                              {"scale", v.log_scale ? "log" : "linear"},
+                              {"baseline", s.baseline_values[i]},
+                              {"optimum", s.optimum_values[i]}});
+  }
+  j["constraints"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.constraint_names.size(); ++i) {
+    const double cb = i < s.baseline.constraints.size() ? s.baseline.constraints[i] : NAN;
+    const double co = i < s.optimum.constraints.size() ? s.optimum.constraints[i] : NAN;
+    j["constraints"].push_back({{"name", s.constraint_names[i]},
+                                {"baseline", Finite(cb)},
+                                {"optimum", Finite(co)},
+                                {"optimum_margin", Finite(-co)}});
+  }
+  j["objective"] = {{"baseline", Finite(s.baseline.objective)},
+                    {"optimum", Finite(s.optimum.objective)},
+                    {"ratio", Finite(s.ratio)},
+                    {"feasible", s.optimum.feasible}};
+  j["baseline"] = PointJson(p, s.baseline);
+  j["optimum"] = PointJson(p, s.optimum);
+  j["history"] = nlohmann::json::array();
+  for (const auto& h : o.history)
+    j["history"].push_back({{"evaluation", h.evaluation},
+                            {"objective", Finite(h.objective)},
+                            {"best_feasible", Finite(h.best_feasible)}});
+  return j;
+}
+
+// The brief table (stdout) or the Markdown report.
+void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std::ostream& out) {
+  const auto row = [&](std::vector<std::string> cells, const std::vector<int>& widths) {
+    if (md) {
+      out << "|";
+      for (const auto& c : cells) out << " " << c << " |";
+      out << "\n";
+      return;
+    }
+    out << "  ";
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i == 0)
+        out << std::left << std::setw(widths[i]) << cells[i] << std::right;
+      else
+        out << std::setw(widths[i]) << cells[i];
+    }
+    out << "\n";
+  };
+  const auto rule = [&](int n) {
+    if (!md) return;
+    out << "|";
+    for (int i = 0; i < n; ++i) out << "---|";
+    out << "\n";
+  };
+  const OptimizerSummary& o = s.optimizer;
+  if (md) {
+    out << "# Design report: " << p.source << "\n\n";
+    out << "Base `" << p.base_source << "`, " << p.scenarios.size() << " scenario(s), "
+        << p.variables.size() << " variable(s), " << s.constraint_names.size()
+        << " constraint(s). Optimiser " << p.optimizer.algorithm << " (seed " << p.optimizer.seed
+        << ", " << o.num_starts << " start(s)): " << StatusName(o.status) << " (" << o.raw_status
+        << "), " << o.num_evaluations << " evaluations, " << Num(o.time_s, 3) << " s.\n\n";
+    out << "## Variables\n\n";
+  } else {
+    out << p.source << ": " << p.variables.size() << " variable(s), " << p.scenarios.size()
+        << " scenario(s), " << s.constraint_names.size() << " constraint(s)\n";
+    out << "  optimiser " << p.optimizer.algorithm << ": " << o.BriefReport() << "\n";
+  }
+  const std::vector<int> w4 = {34, 14, 14, 24};
+  row({"variable", "baseline", "optimum", "bounds"}, w4);
+  rule(4);
+  for (std::size_t i = 0; i < p.variables.size(); ++i) {
+    const auto& v = p.variables[i];
+    row({v.name, Num(s.baseline_values[i], 6), Num(s.optimum_values[i], 6),
+         "[" + Num(v.lower, 4) + ", " + Num(v.upper, 4) + "]" + (v.log_scale ? " log" : "")},
+        w4);
+  }
+  if (md)
+    out << "\n## Scenarios (objective contribution; "
+        << (p.objective.worst_case ? "worst case" : "weighted mean") << ")\n\n";
+  const std::vector<int> w3 = {34, 14, 14};
+  row({"scenario", "baseline", "optimum"}, w3);
+  rule(3);
+  const auto value = [](const ScenarioResult& r) {
+    return r.status == SimulationStatus::kOk ? Num(r.value) : std::string("diverged");
+  };
+  for (std::size_t k = 0; k < p.scenarios.size(); ++k)
+    row({p.scenarios[k].name, value(s.baseline.scenarios[k]), value(s.optimum.scenarios[k])}, w3);
+  if (!s.constraint_names.empty()) {
+    if (md) out << "\n## Constraints (c <= 0 is feasible)\n\n";
+    const std::vector<int> w = {58, 12, 12};
+    row({"constraint (c <= 0 feasible)", "baseline", "optimum"}, w);
+    rule(3);
+    for (std::size_t i = 0; i < s.constraint_names.size(); ++i)
+      row({s.constraint_names[i], Num(s.baseline.constraints[i], 4),
+           Num(s.optimum.constraints[i], 4)},
+          w);
+  }
+  if (md && !s.optimum.poles.empty()) {
+    out << "\n## Poles of the optimum\n\n";
+    for (const auto& pc : s.optimum.poles) {
+      out << "t = " << Num(pc.t_s) << " s: ";
+      if (!pc.ok) {
+        out << "not analysed (" << pc.error << ")\n\n";
+        continue;
+      }
+      out << pc.analysis.BriefReport() << "\n\n| pole [rad/s] | zeta | kind |\n|---|---|---|\n";
+      for (const auto& pole : pc.analysis.poles)
+        out << "| " << Num(pole.re, 6) << (pole.im < 0 ? " - " : " + ") << Num(std::abs(pole.im), 6)
+            << "j | " << Num(pole.damping_ratio, 3) << " | " << StateKindName(pole.kind)
+            << (pole.structural_zero ? " (structural zero)" : "") << " |\n";
+      out << "\n";
+    }
+  }
+  if (md && !o.history.empty()) {
+    out << "## Objective history\n\n| evaluation | objective | best feasible |\n|---|---|---|\n";
+    for (const auto& h : o.history)
+      out << "| " << h.evaluation << " | " << Num(h.objective) << " | " << Num(h.best_feasible)
+          << " |\n";
+    out << "\n";
+  }
+  out << (md ? "\n**Objective**: " : "  objective: ") << Num(s.baseline.objective, 6)
+      << " (baseline) -> " << Num(s.optimum.objective, 6) << " (optimum), ratio " << Num(s.ratio, 4)
+      << (s.optimum.feasible ? ", feasible" : ", NOT feasible") << "\n";
+}
+
+}  // namespace
+
+void SetupDesign(CLI::App& app, DesignOptions& o) {
+  app.add_option("problem", o.problem, "design problem (YAML, docs/design.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", o.overrides, "override a problem field, KEY=VALUE (repeatable)");
+  app.add_option("-o,--output", o.output,
+                 "write the designed controller config (a simulate config with a design: block)");
+  app.add_option("--report", o.report, "write the JSON report");
+  app.add_option("--markdown", o.markdown, "write the Markdown report");
+  app.add_flag("--json", o.json, "print the JSON report instead of the table");
+  app.add_flag("-q,--quiet", o.quiet, "no progress line on stderr");
+  app.footer(
+      "Example (thesis §4.4, motor/end-effector weighting):\n"
+      "  adaptune design data/examples/design_xy_flex_weighting.yaml -o weighting.yaml\n"
+      "  adaptune simulate weighting.yaml\n"
+      "Exit codes: 0 ok, 1 no feasible design found, 2 bad input.");
+}
+
+int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
+  const DesignProblem problem = LoadDesignProblem(o.problem, o.overrides);
+  DesignRunOptions ro;
+  const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
+  if (tty)
+    ro.progress = [&err](const OptimizerProgress& p) {
+      err << "\r  evaluations " << p.num_evaluations << ", best " << Num(p.best_objective, 6)
+          << ", " << Num(p.elapsed_s, 3) << " s   " << std::flush;
+    };
+  const DesignRunSummary s = adaptune::RunDesign(problem, ro);
+  if (tty) err << "\n";
+  const nlohmann::json report = ReportJson(problem, s);
+  if (!o.report.empty()) AtomicWriteText(o.report, report.dump(2) + "\n");
+  if (!o.markdown.empty()) {
+    std::ostringstream md;
+    PrintReport(problem, s, true, md);
+    AtomicWriteText(o.markdown, md.str());
+  }
+  if (o.json)
+    out << report.dump(2) << "\n";
+  else
+    PrintReport(problem, s, false, out);
+  if (!s.IsSolutionUsable()) {
+    err << "design: no usable feasible design (" << s.optimizer.message << ")"
+        << (o.output.empty() ? "" : "; " + o.output + " not written") << "\n";
+    return kExitFailure;
+  }
+  if (!o.output.empty()) {
+    DesignProvenance prov;
+    prov.problem_file = o.problem;
+    prov.problem_sha256 = Sha256HexOfFile(o.problem);
+    prov.tool = std::string("adaptune ") + ADAPTUNE_VERSION;
+    AtomicWriteText(o.output, DesignedConfigYaml(problem, s, prov));
+  }
+  return kExitOk;
+}
+
+}  // namespace adaptune::cli

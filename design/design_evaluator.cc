@@ -1,0 +1,294 @@
+#include "design/design_evaluator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+namespace adaptune {
+namespace {
+
+std::string Short(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+double Figure(const ErrorMetrics& m, ObjectiveTerm::Metric metric, double span_s) {
+  switch (metric) {
+    case ObjectiveTerm::kMaxAbs:
+      return m.max_abs;
+    case ObjectiveTerm::kMeanAbs:
+      return m.mean_abs;
+    case ObjectiveTerm::kRms:
+      return m.rms;
+    case ObjectiveTerm::kIae:
+      return m.mean_abs * span_s;  // rectangle rule over the samples
+  }
+  return 0.0;
+}
+
+// Runs task(i) for i in [0, n) on `threads` workers; each task writes only its own slot.
+template <class Task>
+void ParallelFor(int n, int threads, const Task& task) {
+  threads = std::max(1, std::min(threads, n));
+  if (threads == 1) {
+    for (int i = 0; i < n; ++i) task(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int w = 0; w < threads; ++w)
+    pool.emplace_back([&] {
+      for (int i; (i = next.fetch_add(1)) < n;) task(i);
+    });
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+DesignEvaluator::DesignEvaluator(const DesignProblem& problem) : problem_(problem) {
+  problem_.base = YAML::Clone(problem.base);
+  const DesignConstraints& c = problem_.constraints;
+  if (c.all_stable) constraint_names_.push_back("all scenarios stable");
+  for (std::size_t i = 0; i < c.poles.size(); ++i) {
+    const PoleConstraint& pc = c.poles[i];
+    for (double t : pc.at_s) {
+      const std::string at = "poles[" + std::to_string(i) + "] at t = " + Short(t) + " s: ";
+      if (pc.max_abs_rad_s > 0)
+        constraint_names_.push_back(at + "|lambda| <= " + Short(pc.max_abs_rad_s) + " rad/s");
+      if (pc.min_damping >= 0) constraint_names_.push_back(at + "zeta >= " + Short(pc.min_damping));
+      if (pc.max_adaptation_fraction > 0)
+        constraint_names_.push_back(at + "adaptation |lambda| <= " +
+                                    Short(pc.max_adaptation_fraction) + " x control |lambda|");
+      if (pc.stable) constraint_names_.push_back(at + "Re lambda < 0");
+    }
+  }
+  for (std::size_t i = 0; i < c.peak_command.size(); ++i)
+    if (c.peak_command[i] > 0) {
+      peak_inputs_.push_back(static_cast<int>(i));
+      constraint_names_.push_back("peak |" + problem_.input_names[i] + "| <= " +
+                                  Short(c.peak_command[i]) + " " + problem_.input_units[i]);
+    }
+}
+
+std::vector<double> DesignEvaluator::ToCoordinates(const std::vector<double>& values) const {
+  std::vector<double> x(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    x[i] = problem_.variables[i].ToCoordinate(values[i]);
+  return x;
+}
+
+std::vector<double> DesignEvaluator::FromCoordinates(const std::vector<double>& coords) const {
+  std::vector<double> v(coords.size());
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    const DesignVariable& var = problem_.variables[i];
+    v[i] = std::clamp(var.FromCoordinate(coords[i]), var.lower, var.upper);
+  }
+  return v;
+}
+
+DesignPointResult DesignEvaluator::EvaluateValues(const std::vector<double>& values) const {
+  return EvaluateValues(std::vector<std::vector<double>>{values}).front();
+}
+
+std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
+    const std::vector<std::vector<double>>& points) const {
+  const int np = static_cast<int>(points.size());
+  const int ns = static_cast<int>(problem_.scenarios.size());
+  std::vector<DesignPointResult> results(np);
+  // Configs are built on this thread (the YAML structure is not shared between threads); the
+  // simulations and linearisations run in parallel, each writing only its own slot.
+  std::vector<std::unique_ptr<SimulationConfig>> sims(static_cast<std::size_t>(np) * ns);
+  std::vector<std::unique_ptr<SimulationConfig>> bases(np);
+  for (int p = 0; p < np; ++p) {
+    DesignPointResult& r = results[p];
+    r.values = points[p];
+    try {
+      for (int s = 0; s < ns; ++s)
+        sims[p * ns + s] = std::make_unique<SimulationConfig>(
+            BuildConfig(problem_, points[p], &problem_.scenarios[s]));
+      if (!problem_.constraints.poles.empty())
+        bases[p] = std::make_unique<SimulationConfig>(BuildConfig(problem_, points[p], nullptr));
+    } catch (const std::invalid_argument& e) {
+      r.error = e.what();
+    }
+    r.scenarios.resize(ns);
+    for (int s = 0; s < ns; ++s) r.scenarios[s].name = problem_.scenarios[s].name;
+    for (std::size_t i = 0; i < problem_.constraints.poles.size(); ++i)
+      for (double t : problem_.constraints.poles[i].at_s) {
+        PoleCheck pc;
+        pc.constraint = static_cast<int>(i);
+        pc.t_s = t;
+        r.poles.push_back(pc);
+      }
+  }
+  const int npole = results.empty() ? 0 : static_cast<int>(results[0].poles.size());
+  const int per_point = ns + npole;
+  const DesignObjective& ob = problem_.objective;
+  ParallelFor(np * per_point, problem_.threads, [&](int task) {
+    const int p = task / per_point, k = task % per_point;
+    DesignPointResult& r = results[p];
+    if (!r.error.empty()) return;
+    if (k < ns) {
+      const SimulationConfig& c = *sims[p * ns + k];
+      SimulationOptions o = c.options;
+      if (!ob.window_s.empty()) {
+        o.window_start_s = ob.window_s[0];
+        o.window_end_s = ob.window_s[1];
+      }
+      o.log_every = std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
+      const SimulationSummary sum = Simulate(c.Problem(), o);
+      ScenarioResult& sr = r.scenarios[k];
+      sr.status = sum.status;
+      sr.message = sum.message;
+      sr.diverged_at_s = sum.diverged_at_s;
+      sr.metrics = sum.metrics;
+      sr.peak_command = sum.peak_command;
+      sr.final_estimates = sum.final_estimates;
+      sr.value = 0.0;
+      for (const ObjectiveTerm& term : ob.terms) {
+        double v = std::numeric_limits<double>::infinity();
+        for (const auto& m : sum.metrics)
+          if (m.name == term.output) {
+            const double span = term.over_window
+                                    ? std::min(ob.window_s[1], sum.simulated_s) - ob.window_s[0]
+                                    : sum.simulated_s;
+            v = term.weight *
+                Figure(term.over_window ? m.window : m.whole, term.metric, std::max(0.0, span)) /
+                term.scale;
+          }
+        sr.term_values.push_back(v);
+        sr.value += v;
+      }
+      if (ob.effort_weight > 0)
+        for (std::size_t i = 0; i < sum.peak_command.size() && i < ob.effort_scale.size(); ++i)
+          sr.effort_value += ob.effort_weight * sum.peak_command[i] / ob.effort_scale[i];
+      sr.value += sr.effort_value;
+      if (!sum.IsUsable() || !std::isfinite(sr.value)) sr.value = ob.diverged_value;
+    } else {
+      PoleCheck& pc = r.poles[k - ns];
+      const PoleConstraint& spec = problem_.constraints.poles[pc.constraint];
+      const SimulationConfig& c = *bases[p];
+      LinearisationOptions lo = spec.options;
+      lo.t_s = pc.t_s;
+      lo.a_star = c.controller_model_parameters;
+      for (double& a : lo.a_star) a *= spec.a_star_fraction;
+      try {
+        pc.analysis = AnalysePoles(Linearise(c, lo));
+        pc.ok = true;
+      } catch (const std::exception& e) {
+        pc.error = e.what();
+        return;
+      }
+      pc.max_abs_rad_s = 0.0;
+      pc.min_damping = 1.0;
+      pc.max_real_rad_s = -std::numeric_limits<double>::infinity();
+      double min_control = std::numeric_limits<double>::infinity(), max_adapt = 0.0;
+      for (const Pole& pole : pc.analysis.poles) {
+        if (pole.structural_zero) continue;
+        pc.max_abs_rad_s = std::max(pc.max_abs_rad_s, pole.natural_frequency_rad_s);
+        pc.min_damping = std::min(pc.min_damping, pole.damping_ratio);
+        pc.max_real_rad_s = std::max(pc.max_real_rad_s, pole.re);
+        if (pole.kind == StateKind::kControl)
+          min_control = std::min(min_control, pole.natural_frequency_rad_s);
+        if (pole.kind == StateKind::kAdaptation)
+          max_adapt = std::max(max_adapt, pole.natural_frequency_rad_s);
+      }
+      if (!std::isfinite(pc.max_real_rad_s)) pc.max_real_rad_s = 0.0;
+      pc.adaptation_fraction = std::isfinite(min_control) && min_control > 0
+                                   ? max_adapt / min_control
+                                   : std::numeric_limits<double>::infinity();
+    }
+  });
+  for (auto& r : results) Finish(&r);
+  return results;
+}
+
+void DesignEvaluator::Finish(DesignPointResult* r) const {
+  const DesignProblem& pb = problem_;
+  const double big = pb.objective.diverged_value;
+  r->constraints.clear();
+  if (!r->error.empty()) {
+    r->objective = big;
+    r->constraints.assign(constraint_names_.size(), 1.0);
+    r->feasible = false;
+    return;
+  }
+  // Objective (aggregated in scenario order).
+  double worst = -std::numeric_limits<double>::infinity(), sum = 0.0, wsum = 0.0;
+  for (std::size_t s = 0; s < r->scenarios.size(); ++s) {
+    const double v = r->scenarios[s].value;
+    worst = std::max(worst, v);
+    sum += pb.scenarios[s].weight * v;
+    wsum += pb.scenarios[s].weight;
+  }
+  r->objective = pb.objective.worst_case ? worst : sum / wsum;
+  // Constraints, in the order of ConstraintNames().
+  if (pb.constraints.all_stable) {
+    // -1 when every scenario stays bounded, else the number of diverged scenarios.
+    double c = 0.0;
+    for (const auto& s : r->scenarios) c += s.status != SimulationStatus::kOk ? 1.0 : 0.0;
+    r->constraints.push_back(c > 0 ? c : -1.0);
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pb.constraints.poles.size(); ++i) {
+    const PoleConstraint& spec = pb.constraints.poles[i];
+    for (std::size_t j = 0; j < spec.at_s.size(); ++j, ++k) {
+      const PoleCheck& pc = r->poles[k];
+      const bool ok = pc.ok;
+      if (spec.max_abs_rad_s > 0)
+        r->constraints.push_back(ok ? pc.max_abs_rad_s / spec.max_abs_rad_s - 1.0 : 1.0);
+      if (spec.min_damping >= 0)
+        r->constraints.push_back(ok ? spec.min_damping - pc.min_damping : 1.0);
+      if (spec.max_adaptation_fraction > 0)
+        r->constraints.push_back(ok && std::isfinite(pc.adaptation_fraction)
+                                     ? pc.adaptation_fraction / spec.max_adaptation_fraction - 1.0
+                                     : 1.0);
+      if (spec.stable) r->constraints.push_back(ok ? pc.max_real_rad_s : 1.0);
+    }
+  }
+  for (int in : peak_inputs_) {
+    double peak = 0.0;
+    for (const auto& s : r->scenarios)
+      if (in < static_cast<int>(s.peak_command.size())) peak = std::max(peak, s.peak_command[in]);
+    r->constraints.push_back(peak / pb.constraints.peak_command[in] - 1.0);
+  }
+  r->feasible = true;
+  for (double c : r->constraints) r->feasible &= c <= pb.optimizer.constraint_tol;
+}
+
+void DesignEvaluator::EvaluateBatch(const std::vector<std::vector<double>>& coordinates,
+                                    std::vector<Evaluation>* out) const {
+  std::vector<std::vector<double>> values;
+  for (const auto& x : coordinates) values.push_back(FromCoordinates(x));
+  const std::vector<DesignPointResult> results = EvaluateValues(values);
+  out->assign(results.size(), Evaluation{});
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    (*out)[i].objective = results[i].objective;
+    (*out)[i].constraints = results[i].constraints;
+    (*out)[i].ok = results[i].error.empty();
+  }
+}
+
+OptimizationProblem DesignEvaluator::MakeOptimizationProblem() const {
+  OptimizationProblem op;
+  op.num_variables = static_cast<int>(problem_.variables.size());
+  for (const auto& v : problem_.variables) {
+    op.lower.push_back(v.ToCoordinate(v.lower));
+    op.upper.push_back(v.ToCoordinate(v.upper));
+    op.x0.push_back(v.ToCoordinate(v.x0));
+    op.variable_names.push_back(v.log_scale ? "log10(" + v.name + ")" : v.name);
+  }
+  op.num_constraints = NumConstraints();
+  op.constraint_names = constraint_names_;
+  op.evaluate_batch = [this](const std::vector<std::vector<double>>& points,
+                             std::vector<Evaluation>* out) { EvaluateBatch(points, out); };
+  return op;
+}
+
+}  // namespace adaptune

@@ -1,0 +1,85 @@
+// Evaluation of a design point: the variables applied to the base, every scenario simulated
+// (in parallel threads, results consumed in scenario order, so the outcome is deterministic), the
+// objective aggregated over the scenarios and the constraints (scenario stability, frozen-time
+// poles, peak command) as c_i <= 0 values for the optimiser (design/optimizer.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "design/design_problem.h"
+#include "design/optimizer.h"
+#include "design/poles.h"
+#include "models/simulator.h"
+
+namespace adaptune {
+
+// One scenario's simulation at one design point.
+struct ScenarioResult {
+  std::string name;
+  SimulationStatus status = SimulationStatus::kOk;
+  std::string message;                  // the simulator's (divergence) message
+  double diverged_at_s = 0.0;           // NaN when not diverged
+  std::vector<OutputMetrics> metrics;   // per plant output
+  std::vector<double> peak_command;     // max |tau_i| per input [input unit]
+  std::vector<double> final_estimates;  // a_hat at the end
+  std::vector<double> term_values;      // weight * figure / scale per objective term [-]
+  double effort_value = 0.0;            // the effort term [-]
+  double value = 0.0;  // sum of the terms and the effort, or objective.diverged_value [-]
+};
+
+// One frozen-time pole analysis of a pole constraint.
+struct PoleCheck {
+  int constraint = 0;  // index into DesignConstraints::poles
+  double t_s = 0.0;
+  bool ok = false;    // the linearisation succeeded
+  std::string error;  // why not
+  PoleAnalysis analysis;
+  double max_abs_rad_s = 0.0;        // largest |lambda| (structural zeros excluded)
+  double min_damping = 1.0;          // smallest zeta (structural zeros excluded)
+  double max_real_rad_s = 0.0;       // largest Re lambda (structural zeros excluded)
+  double adaptation_fraction = 0.0;  // max adaptation |lambda| / min control |lambda|
+};
+
+// Everything about one design point.
+struct DesignPointResult {
+  std::vector<double> values;  // physical variable values
+  std::vector<ScenarioResult> scenarios;
+  std::vector<PoleCheck> poles;
+  double objective = 0.0;           // aggregated over the scenarios [-]
+  std::vector<double> constraints;  // c_i [-], feasible when <= 0
+  bool feasible = false;            // every c_i <= constraint_tol
+  std::string error;                // non-empty: the point could not be built into a config
+};
+
+class DesignEvaluator {
+ public:
+  explicit DesignEvaluator(const DesignProblem& problem);
+
+  const DesignProblem& Problem() const { return problem_; }
+  int NumConstraints() const { return static_cast<int>(constraint_names_.size()); }
+  // "all_stable", "poles[i] |lambda| <= W at t = T s", "peak F <= L N", ...
+  const std::vector<std::string>& ConstraintNames() const { return constraint_names_; }
+
+  std::vector<double> ToCoordinates(const std::vector<double>& values) const;
+  std::vector<double> FromCoordinates(const std::vector<double>& coordinates) const;
+
+  // Evaluates points given in physical values.
+  std::vector<DesignPointResult> EvaluateValues(
+      const std::vector<std::vector<double>>& values) const;
+  DesignPointResult EvaluateValues(const std::vector<double>& values) const;
+  // The optimiser's batch evaluator: points in optimiser coordinates.
+  void EvaluateBatch(const std::vector<std::vector<double>>& coordinates,
+                     std::vector<Evaluation>* out) const;
+  // The problem in optimiser coordinates, with evaluate_batch bound to this evaluator (which
+  // must outlive it).
+  OptimizationProblem MakeOptimizationProblem() const;
+
+ private:
+  void Finish(DesignPointResult* r) const;
+  DesignProblem problem_;
+  std::vector<std::string> constraint_names_;
+  std::vector<int> peak_inputs_;  // inputs with a peak-command limit
+};
+
+}  // namespace adaptune

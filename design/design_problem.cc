@@ -1,0 +1,527 @@
+#include "design/design_problem.h"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace adaptune {
+namespace {
+
+std::string FlowText(const YAML::Node& value) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::Flow << value;
+  return e.c_str();
+}
+
+std::string NumberText(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+// The node at a dotted path of `root` (list entries by index), or an invalid node.
+YAML::Node NodeAt(const YAML::Node& root, const std::string& path) {
+  std::vector<YAML::Node> stack{root};
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) {
+    const YAML::Node cur = stack.back();
+    if (cur.IsSequence()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(part);
+      } catch (...) {
+        return YAML::Node(YAML::NodeType::Undefined);
+      }
+      if (idx >= cur.size()) return YAML::Node(YAML::NodeType::Undefined);
+      stack.push_back(cur[idx]);
+    } else if (cur.IsMap()) {
+      const YAML::Node next = cur[part];
+      if (!next) return YAML::Node(YAML::NodeType::Undefined);
+      stack.push_back(next);
+    } else {
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+  }
+  return stack.back();
+}
+
+std::vector<std::string> StringOrList(const Field& f) {
+  if (f.IsScalar()) return {f.AsString()};
+  if (f.IsSequence() && f.Size() > 0) return f.AsStrings();
+  f.Fail("a dotted config path or a non-empty list of them");
+}
+
+void ApplyAll(YAML::Node node, const std::vector<std::string>& assignments) {
+  for (const auto& a : assignments) ApplyOverride(node, a);
+}
+
+// Scenario entry {name, set: {path: value}, scale: {path: factor}, weight}, applied on top of
+// `node` (which is updated).
+DesignScenario ParseScenario(const Field& f, YAML::Node node, const std::string& fallback_name) {
+  if (!f.IsMap()) f.Fail("a map {name, set, scale, weight}");
+  f.CheckKeys({"name", "set", "scale", "weight"});
+  DesignScenario s;
+  s.name = f.String("name", fallback_name);
+  s.weight = f.Double("weight", 1.0);
+  if (!(s.weight > 0)) f["weight"].Fail("> 0");
+  auto apply = [&](const Field& entry, const std::string& assignment) {
+    try {
+      ApplyOverride(node, assignment);
+    } catch (const ConfigError& e) {
+      entry.FailMessage(std::string("cannot apply to the base config: ") + e.what());
+    }
+    s.assignments.push_back(assignment);
+  };
+  const Field set = f["set"];
+  if (set.IsDefined()) {
+    if (!set.IsMap()) set.Fail("a map {dotted.config.path: value}");
+    for (const auto& key : set.Keys()) apply(set[key], key + "=" + FlowText(set[key].Node()));
+  }
+  const Field scale = f["scale"];
+  if (scale.IsDefined()) {
+    if (!scale.IsMap()) scale.Fail("a map {dotted.config.path: factor}");
+    for (const auto& key : scale.Keys()) {
+      const double factor = scale[key].AsDouble();
+      const YAML::Node target = NodeAt(node, key);
+      if (!target || !(target.IsScalar() || target.IsSequence()))
+        scale[key].FailMessage("scales " + key +
+                               ", which the base config does not set to a number or a list");
+      YAML::Node scaled;
+      try {
+        if (target.IsScalar()) {
+          scaled = YAML::Node(target.as<double>() * factor);
+        } else {
+          scaled = YAML::Node(YAML::NodeType::Sequence);
+          for (const auto& v : target) scaled.push_back(v.as<double>() * factor);
+        }
+      } catch (const YAML::Exception&) {
+        scale[key].FailMessage("scales " + key + ", which is not numeric in the base config");
+      }
+      apply(scale[key], key + "=" + FlowText(scaled));
+    }
+  }
+  return s;
+}
+
+std::string Label(const char* prefix, std::size_t i) {
+  std::ostringstream os;
+  os << prefix << i;
+  return os.str();
+}
+
+std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& base) {
+  std::vector<DesignScenario> out;
+  if (!f.IsDefined()) {
+    out.push_back({"base", {}, 1.0});
+    return out;
+  }
+  if (f.IsSequence()) {
+    if (f.Size() == 0) f.Fail("a non-empty list of scenarios");
+    for (std::size_t i = 0; i < f.Size(); ++i)
+      out.push_back(ParseScenario(f.At(i), YAML::Clone(base), Label("s", i)));
+  } else if (f.IsMap()) {
+    f.CheckKeys({"product"});
+    const Field p = f["product"];
+    if (!p.IsSequence() || p.Size() == 0) p.Fail("a non-empty list of factor lists");
+    // Cartesian product, the last factor varying fastest; names joined by '/'.
+    out.push_back({"", {}, 1.0});
+    for (std::size_t k = 0; k < p.Size(); ++k) {
+      const Field factor = p.At(k);
+      if (!factor.IsSequence() || factor.Size() == 0)
+        factor.Fail("a non-empty list of scenarios {name, set, scale, weight}");
+      std::vector<DesignScenario> next;
+      for (const auto& prefix : out) {
+        for (std::size_t j = 0; j < factor.Size(); ++j) {
+          YAML::Node node = YAML::Clone(base);
+          ApplyAll(node, prefix.assignments);
+          std::ostringstream fallback;
+          fallback << "f" << k << "_" << j;
+          DesignScenario s = ParseScenario(factor.At(j), node, fallback.str());
+          DesignScenario merged = prefix;
+          if (!merged.name.empty()) merged.name.push_back('/');
+          merged.name.append(s.name);
+          merged.assignments.insert(merged.assignments.end(), s.assignments.begin(),
+                                    s.assignments.end());
+          merged.weight *= s.weight;
+          next.push_back(std::move(merged));
+        }
+      }
+      out = std::move(next);
+    }
+  } else {
+    f.Fail("a list of scenarios or {product: [[...], [...]]}");
+  }
+  std::set<std::string> names;
+  for (const auto& s : out)
+    if (!names.insert(s.name).second) f.FailMessage("two scenarios are named '" + s.name + "'");
+  return out;
+}
+
+ObjectiveTerm::Metric ParseMetric(const Field& f) {
+  const std::string m = f.AsString();
+  if (m == "max_abs") return ObjectiveTerm::kMaxAbs;
+  if (m == "mean_abs") return ObjectiveTerm::kMeanAbs;
+  if (m == "rms") return ObjectiveTerm::kRms;
+  if (m == "iae") return ObjectiveTerm::kIae;
+  f.Fail("max_abs, mean_abs, rms or iae");
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+const char* MetricName(ObjectiveTerm::Metric metric) {
+  switch (metric) {
+    case ObjectiveTerm::kMaxAbs:
+      return "max_abs";
+    case ObjectiveTerm::kMeanAbs:
+      return "mean_abs";
+    case ObjectiveTerm::kRms:
+      return "rms";
+    case ObjectiveTerm::kIae:
+      return "iae";
+  }
+  return "?";
+}
+
+double DesignVariable::ToCoordinate(double value) const {
+  return log_scale ? std::log10(value) : value;
+}
+double DesignVariable::FromCoordinate(double coordinate) const {
+  return log_scale ? std::pow(10.0, coordinate) : coordinate;
+}
+
+std::vector<double> DesignProblem::BaselineValues() const {
+  std::vector<double> x;
+  for (const auto& v : variables) x.push_back(v.x0);
+  return x;
+}
+
+YAML::Node BuildConfigNode(const DesignProblem& problem, const std::vector<double>& values,
+                           const DesignScenario* scenario) {
+  if (values.size() != problem.variables.size())
+    throw std::invalid_argument("design: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(problem.variables.size()) + " variables");
+  YAML::Node node = YAML::Clone(problem.base);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const DesignVariable& v = problem.variables[i];
+    for (const auto& p : v.paths) ApplyOverride(node, p + "=" + NumberText(values[i]));
+    for (const auto& p : v.complement_paths)
+      ApplyOverride(node, p + "=" + NumberText(1.0 - values[i]));
+  }
+  if (scenario) ApplyAll(node, scenario->assignments);
+  return node;
+}
+
+SimulationConfig BuildConfig(const DesignProblem& problem, const std::vector<double>& values,
+                             const DesignScenario* scenario) {
+  const YAML::Node node = BuildConfigNode(problem, values, scenario);
+  auto keys = std::make_shared<std::vector<std::string>>();
+  for (const auto& v : problem.variables) {
+    keys->insert(keys->end(), v.paths.begin(), v.paths.end());
+    keys->insert(keys->end(), v.complement_paths.begin(), v.complement_paths.end());
+  }
+  if (scenario)
+    for (const auto& a : scenario->assignments) keys->push_back(a.substr(0, a.find('=')));
+  SimulationConfig c = ParseSimulationConfig(
+      Field(node, "", std::make_shared<const std::string>(problem.base_source),
+            YAML::Mark::null_mark(), std::move(keys)));
+  c.source = problem.base_source;
+  return c;
+}
+
+DesignProblem ParseDesignProblem(const Field& root) {
+  root.CheckKeys(
+      {"description", "base", "scenarios", "variables", "objective", "constraints", "optimizer"});
+  DesignProblem p;
+  p.source = root.File();
+  const std::string dir = std::filesystem::path(p.source).parent_path().string();
+
+  // --- base --------------------------------------------------------------------------------
+  // A file name, {config: FILE, set: {path: value}}, or an inline simulate config.
+  const Field bf = root["base"];
+  const bool from_file = bf.IsScalar() || (bf.IsMap() && bf["config"].IsDefined());
+  if (from_file) {
+    const Field ff = bf.IsScalar() ? bf : bf["config"];
+    if (bf.IsMap()) bf.CheckKeys({"config", "set"});
+    std::string path = ff.AsString();
+    if (!std::filesystem::path(path).is_absolute() && !dir.empty())
+      path = (std::filesystem::path(dir) / path).string();
+    try {
+      p.base = YAML::Clone(LoadYamlFile(path, {}).Node());
+    } catch (const ConfigError& e) {
+      ff.FailMessage(std::string("cannot read the base config: ") + e.what());
+    }
+    p.base_source = path;
+    const Field set = bf.IsMap() ? bf["set"] : Field(YAML::Node(), "", nullptr);
+    if (bf.IsMap() && set.IsDefined()) {
+      if (!set.IsMap()) set.Fail("a map {dotted.config.path: value}");
+      for (const auto& key : set.Keys()) {
+        try {
+          ApplyOverride(p.base, key + "=" + FlowText(set[key].Node()));
+        } catch (const ConfigError& e) {
+          set[key].FailMessage(std::string("cannot apply to the base config: ") + e.what());
+        }
+      }
+    }
+  } else if (bf.IsMap()) {
+    p.base = YAML::Clone(bf.Node());
+    p.base_source = p.source;
+  } else {
+    bf.Fail(
+        "a simulate config: a file name (relative to the problem file), {config: FILE, set: "
+        "{path: value}} or an inline map");
+  }
+  SimulationConfig base_config;
+  try {
+    base_config = ParseSimulationConfig(
+        Field(p.base, "", std::make_shared<const std::string>(p.base_source)));
+  } catch (const ConfigError& e) {
+    if (p.base_source == p.source) throw;
+    bf.FailMessage(std::string("the base config is invalid: ") + e.what());
+  }
+  for (const auto& o : base_config.plant->Outputs()) {
+    p.output_names.push_back(o.name);
+    p.output_units.push_back(o.unit);
+  }
+  for (const auto& in : base_config.plant->Inputs()) {
+    p.input_names.push_back(in.name);
+    p.input_units.push_back(base_config.plant->Coordinates()[in.dof].force_unit);
+  }
+
+  // --- scenarios ---------------------------------------------------------------------------
+  p.scenarios = ParseScenarios(root["scenarios"], p.base);
+
+  // --- variables ---------------------------------------------------------------------------
+  const Field vf = root["variables"];
+  if (!vf.IsSequence() || vf.Size() == 0) vf.Fail("a non-empty list of decision variables");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < vf.Size(); ++i) {
+    const Field f = vf.At(i);
+    if (!f.IsMap()) f.Fail("a map {name, path, complement_path, lower, upper, x0, scale}");
+    f.CheckKeys({"name", "path", "complement_path", "lower", "upper", "x0", "scale"});
+    DesignVariable v;
+    v.where = f.Where();
+    v.paths = StringOrList(f["path"]);
+    v.name = f.String("name", v.paths[0]);
+    if (!names.insert(v.name).second) f["name"].Fail("a name not used by another variable");
+    if (f["complement_path"].IsDefined()) v.complement_paths = StringOrList(f["complement_path"]);
+    const std::string scale = f.String("scale", "linear");
+    if (scale == "log")
+      v.log_scale = true;
+    else if (scale != "linear")
+      f["scale"].Fail("linear or log (the optimiser works on log10)");
+    v.lower = f["lower"].AsDouble();
+    v.upper = f["upper"].AsDouble();
+    if (!std::isfinite(v.lower)) f["lower"].Fail("a finite number");
+    if (!std::isfinite(v.upper) || !(v.upper > v.lower))
+      f["upper"].Fail("a finite number > lower (" + NumberText(v.lower) + ")");
+    if (v.log_scale && !(v.lower > 0)) f["lower"].Fail("> 0 with scale: log");
+    if (f["x0"].IsDefined()) {
+      v.x0 = f["x0"].AsDouble();
+    } else {
+      const YAML::Node at = NodeAt(p.base, v.paths[0]);
+      double x0 = std::numeric_limits<double>::quiet_NaN();
+      try {
+        if (at && at.IsScalar()) x0 = at.as<double>();
+      } catch (const YAML::Exception&) {
+      }
+      if (!std::isfinite(x0))
+        f.FailMessage("no x0, and the base config has no number at " + v.paths[0] +
+                      " to start from; give x0");
+      v.x0 = x0;
+    }
+    if (!(v.x0 >= v.lower && v.x0 <= v.upper))
+      (f["x0"].IsDefined() ? f["x0"] : f)
+          .Fail("x0 within [lower, upper] = [" + NumberText(v.lower) + ", " + NumberText(v.upper) +
+                "] (x0 = " + NumberText(v.x0) + ")");
+    p.variables.push_back(std::move(v));
+  }
+  // Every variable path must be accepted by the base (and by every scenario): try the baseline.
+  for (std::size_t i = 0; i < p.variables.size(); ++i) {
+    std::vector<double> probe = p.BaselineValues();
+    try {
+      const SimulationConfig c = BuildConfig(p, probe, nullptr);
+    } catch (const ConfigError& e) {
+      vf.At(i)["path"].FailMessage(std::string("does not fit the base config (") + e.what() +
+                                   "); check the path against docs/config.md");
+    } catch (const std::invalid_argument& e) {
+      vf.At(i)["path"].FailMessage(std::string("does not fit the base config: ") + e.what());
+    }
+  }
+  for (std::size_t k = 0; k < p.scenarios.size(); ++k) {
+    try {
+      const SimulationConfig c = BuildConfig(p, p.BaselineValues(), &p.scenarios[k]);
+    } catch (const std::invalid_argument& e) {
+      root["scenarios"].FailMessage("scenario '" + p.scenarios[k].name +
+                                    "' does not give a valid config: " + e.what());
+    }
+  }
+
+  // --- objective ---------------------------------------------------------------------------
+  const Field of = root["objective"];
+  if (!of.IsMap()) of.Fail("a map {terms, aggregate, window_s, effort, diverged_value}");
+  of.CheckKeys({"terms", "aggregate", "window_s", "effort", "diverged_value"});
+  DesignObjective& ob = p.objective;
+  const std::string agg = of.String("aggregate", "worst_case");
+  if (agg == "worst_case")
+    ob.worst_case = true;
+  else if (agg == "weighted_mean")
+    ob.worst_case = false;
+  else
+    of["aggregate"].Fail("worst_case or weighted_mean");
+  if (of["window_s"].IsDefined()) {
+    ob.window_s = of["window_s"].AsDoubles();
+    if (ob.window_s.size() != 2 || !(ob.window_s[1] > ob.window_s[0]))
+      of["window_s"].Fail("[start_s, end_s] with end > start");
+  }
+  ob.diverged_value = of.Double("diverged_value", ob.diverged_value);
+  if (!(ob.diverged_value > 0) || !std::isfinite(ob.diverged_value))
+    of["diverged_value"].Fail("> 0, finite");
+  const Field tf = of["terms"];
+  if (!tf.IsSequence() || tf.Size() == 0)
+    tf.Fail("a non-empty list of {output, metric, over, scale, weight}");
+  for (std::size_t i = 0; i < tf.Size(); ++i) {
+    const Field t = tf.At(i);
+    if (!t.IsMap()) t.Fail("a map {output, metric, over, scale, weight}");
+    t.CheckKeys({"output", "metric", "over", "scale", "weight"});
+    ObjectiveTerm term;
+    term.output = t["output"].AsString();
+    bool known = false;
+    for (const auto& n : p.output_names) known |= n == term.output;
+    if (!known) t["output"].Fail("a plant output (" + Join(p.output_names) + ")");
+    term.metric = t["metric"].IsDefined() ? ParseMetric(t["metric"]) : ObjectiveTerm::kMaxAbs;
+    const std::string over = t.String("over", "run");
+    if (over == "window")
+      term.over_window = true;
+    else if (over != "run")
+      t["over"].Fail("run or window");
+    if (term.over_window && ob.window_s.empty())
+      t["over"].FailMessage("over: window needs objective.window_s");
+    term.scale = t.Double("scale", 1.0);
+    if (!(term.scale > 0) || !std::isfinite(term.scale)) t["scale"].Fail("> 0, finite");
+    term.weight = t.Double("weight", 1.0);
+    if (!(term.weight >= 0) || !std::isfinite(term.weight)) t["weight"].Fail(">= 0, finite");
+    ob.terms.push_back(term);
+  }
+  const Field ef = of["effort"];
+  if (ef.IsDefined()) {
+    ef.CheckKeys({"weight", "scale"});
+    ob.effort_weight = ef.Double("weight", 0.0);
+    if (!(ob.effort_weight >= 0)) ef["weight"].Fail(">= 0");
+    ob.effort_scale = ef["scale"].AsDoubles();
+    if (ob.effort_scale.size() == 1)
+      ob.effort_scale.assign(p.input_names.size(), ob.effort_scale[0]);
+    if (ob.effort_scale.size() != p.input_names.size())
+      ef["scale"].Fail("one value per plant input (" + Join(p.input_names) + ")");
+    for (double s : ob.effort_scale)
+      if (!(s > 0)) ef["scale"].Fail("entries > 0 [input unit]");
+  }
+
+  // --- constraints -------------------------------------------------------------------------
+  const Field cf = root["constraints"];
+  cf.CheckKeys({"all_stable", "poles", "peak_command"});
+  p.constraints.all_stable = cf.Bool("all_stable", true);
+  if (cf["peak_command"].IsDefined()) {
+    std::vector<double> lim = cf["peak_command"].AsDoubles();
+    if (lim.size() == 1) lim.assign(p.input_names.size(), lim[0]);
+    if (lim.size() != p.input_names.size())
+      cf["peak_command"].Fail("one limit per plant input (" + Join(p.input_names) + ")");
+    for (double l : lim)
+      if (!(l >= 0)) cf["peak_command"].Fail("entries >= 0 (0 = no limit) [input unit]");
+    p.constraints.peak_command = lim;
+  }
+  const Field pf = cf["poles"];
+  if (pf.IsDefined()) {
+    if (!pf.IsSequence()) pf.Fail("a list of pole constraints");
+    for (std::size_t i = 0; i < pf.Size(); ++i) {
+      const Field f = pf.At(i);
+      if (!f.IsMap()) f.Fail("a map {at_s, mode, ...}");
+      f.CheckKeys({"at_s", "mode", "plant_without_coulomb", "include_actuator_states",
+                   "design_model_plant", "a_star_fraction", "max_abs_rad_s", "min_damping",
+                   "max_adaptation_fraction", "stable"});
+      PoleConstraint pc;
+      pc.where = f.Where();
+      pc.at_s = f["at_s"].AsDoubles();
+      if (pc.at_s.empty()) f["at_s"].Fail("a non-empty list of times [s]");
+      try {
+        pc.options.mode = ParseMode(f.String("mode", "adaptive"), f["mode"].Path());
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(f["mode"].Where() + ": " + e.what());
+      }
+      pc.options.plant_without_coulomb = f.Bool("plant_without_coulomb", false);
+      pc.options.include_actuator_states = f.Bool("include_actuator_states", true);
+      pc.options.design_model_plant = f.Bool("design_model_plant", false);
+      pc.a_star_fraction = f.Double("a_star_fraction", 1.0);
+      if (!(pc.a_star_fraction >= 0)) f["a_star_fraction"].Fail(">= 0");
+      pc.max_abs_rad_s = f.Double("max_abs_rad_s", 0.0);
+      if (!(pc.max_abs_rad_s >= 0)) f["max_abs_rad_s"].Fail(">= 0 rad/s (0 = none)");
+      pc.min_damping = f.Double("min_damping", -1.0);
+      if (!(pc.min_damping <= 1)) f["min_damping"].Fail("<= 1");
+      pc.max_adaptation_fraction = f.Double("max_adaptation_fraction", 0.0);
+      if (!(pc.max_adaptation_fraction >= 0)) f["max_adaptation_fraction"].Fail(">= 0 (0 = none)");
+      pc.stable = f.Bool("stable", false);
+      if (pc.max_abs_rad_s == 0 && pc.min_damping < 0 && pc.max_adaptation_fraction == 0 &&
+          !pc.stable)
+        f.FailMessage(
+            "constrains nothing; give max_abs_rad_s, min_damping, "
+            "max_adaptation_fraction or stable: true");
+      p.constraints.poles.push_back(pc);
+    }
+  }
+
+  // --- optimizer ---------------------------------------------------------------------------
+  const Field zf = root["optimizer"];
+  zf.CheckKeys({"algorithm", "local_algorithm", "max_evaluations", "max_time_s", "x_tol_rel",
+                "f_tol_rel", "num_starts", "seed", "penalty_weight", "constraint_tol",
+                "fd_step_rel", "threads"});
+  OptimizerOptions& o = p.optimizer;
+  o.algorithm = zf.String("algorithm", o.algorithm);
+  o.local_algorithm = zf.String("local_algorithm", o.local_algorithm);
+  o.max_evaluations = zf.Int("max_evaluations", o.max_evaluations);
+  o.max_time_s = zf.Double("max_time_s", o.max_time_s);
+  o.x_tol_rel = zf.Double("x_tol_rel", o.x_tol_rel);
+  o.f_tol_rel = zf.Double("f_tol_rel", o.f_tol_rel);
+  o.num_starts = zf.Int("num_starts", o.num_starts);
+  const int seed = zf.Int("seed", 1);
+  if (seed < 0) zf["seed"].Fail(">= 0");
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.penalty_weight = zf.Double("penalty_weight", o.penalty_weight);
+  o.constraint_tol = zf.Double("constraint_tol", o.constraint_tol);
+  o.fd_step_rel = zf.Double("fd_step_rel", o.fd_step_rel);
+  p.threads = zf.Int("threads", p.threads);
+  if (p.threads < 1) zf["threads"].Fail(">= 1");
+  static const std::set<std::string> kAlgorithms = {
+      "bobyqa", "cobyla", "sbplx", "neldermead", "direct-l", "crs2", "isres", "mlsl", "ipopt"};
+  if (!kAlgorithms.count(o.algorithm))
+    zf["algorithm"].Fail(
+        "one of bobyqa, cobyla, sbplx, neldermead, direct-l, crs2, isres, mlsl, ipopt");
+  if (!kAlgorithms.count(o.local_algorithm) || o.local_algorithm == "mlsl")
+    zf["local_algorithm"].Fail("a local algorithm: bobyqa, cobyla, sbplx, neldermead");
+  if (o.max_evaluations < 1) zf["max_evaluations"].Fail(">= 1");
+  if (!(o.max_time_s >= 0)) zf["max_time_s"].Fail(">= 0 s (0 = no limit)");
+  if (!(o.x_tol_rel >= 0)) zf["x_tol_rel"].Fail(">= 0");
+  if (!(o.f_tol_rel >= 0)) zf["f_tol_rel"].Fail(">= 0");
+  if (o.num_starts < 1) zf["num_starts"].Fail(">= 1");
+  if (!(o.penalty_weight >= 0)) zf["penalty_weight"].Fail(">= 0");
+  if (!(o.constraint_tol >= 0)) zf["constraint_tol"].Fail(">= 0");
+  if (!(o.fd_step_rel > 0)) zf["fd_step_rel"].Fail("> 0");
+  return p;
+}
+
+DesignProblem LoadDesignProblem(const std::string& path,
+                                const std::vector<std::string>& overrides) {
+  DesignProblem p = ParseDesignProblem(LoadYamlFile(path, overrides));
+  p.source = path;
+  return p;
+}
+
+}  // namespace adaptune
