@@ -84,8 +84,9 @@ std::vector<double> DesignEvaluator::ToCoordinates(const std::vector<double>& va
 }
 
 std::vector<double> DesignEvaluator::FromCoordinates(const std::vector<double>& coords) const {
-  std::vector<double> v(coords.size());
-  for (std::size_t i = 0; i < coords.size(); ++i) {
+  // (With the epigraph form the last coordinate is t, not a variable.)
+  std::vector<double> v(problem_.variables.size());
+  for (std::size_t i = 0; i < v.size() && i < coords.size(); ++i) {
     const DesignVariable& var = problem_.variables[i];
     v[i] = std::clamp(var.FromCoordinate(coords[i]), var.lower, var.upper);
   }
@@ -267,12 +268,29 @@ void DesignEvaluator::EvaluateBatch(const std::vector<std::vector<double>>& coor
   std::vector<std::vector<double>> values;
   for (const auto& x : coordinates) values.push_back(FromCoordinates(x));
   const std::vector<DesignPointResult> results = EvaluateValues(values);
+  const bool epigraph = problem_.objective.epigraph;
+  const std::size_t n = problem_.variables.size();
   out->assign(results.size(), Evaluation{});
   for (std::size_t i = 0; i < results.size(); ++i) {
-    (*out)[i].objective = results[i].objective;
-    (*out)[i].constraints = results[i].constraints;
-    (*out)[i].ok = results[i].error.empty();
+    Evaluation& ev = (*out)[i];
+    ev.constraints = results[i].constraints;
+    ev.ok = results[i].error.empty();
+    if (!epigraph) {
+      ev.objective = results[i].objective;
+      continue;
+    }
+    // min t s.t. J_s(x) - t <= 0, the constraints scaled by t's range.
+    const double t = coordinates[i].size() > n ? coordinates[i][n] : results[i].objective;
+    ev.objective = t;
+    for (const auto& s : results[i].scenarios)
+      ev.constraints.push_back((s.value - t) / epigraph_scale_);
+    if (!ev.ok) ev.constraints.resize(NumOptimizerConstraints(), 1.0);
   }
+}
+
+int DesignEvaluator::NumOptimizerConstraints() const {
+  return NumConstraints() +
+         (problem_.objective.epigraph ? static_cast<int>(problem_.scenarios.size()) : 0);
 }
 
 OptimizationProblem DesignEvaluator::MakeOptimizationProblem() const {
@@ -284,8 +302,20 @@ OptimizationProblem DesignEvaluator::MakeOptimizationProblem() const {
     op.x0.push_back(v.ToCoordinate(v.x0));
     op.variable_names.push_back(v.log_scale ? "log10(" + v.name + ")" : v.name);
   }
-  op.num_constraints = NumConstraints();
+  op.num_constraints = NumOptimizerConstraints();
   op.constraint_names = constraint_names_;
+  if (problem_.objective.epigraph) {
+    // t in [0, 2 J(x0)], starting at J(x0).
+    const double j0 = EvaluateValues(problem_.BaselineValues()).objective;
+    epigraph_scale_ = std::max(j0, 1e-12);
+    op.num_variables += 1;
+    op.lower.push_back(0.0);
+    op.upper.push_back(2.0 * epigraph_scale_);
+    op.x0.push_back(j0);
+    op.variable_names.push_back("t (epigraph: worst-case objective)");
+    for (const auto& s : problem_.scenarios)
+      op.constraint_names.push_back("scenario " + s.name + " objective <= t");
+  }
   op.evaluate_batch = [this](const std::vector<std::vector<double>>& points,
                              std::vector<Evaluation>* out) { EvaluateBatch(points, out); };
   return op;

@@ -71,6 +71,8 @@ class DesignEvaluator {
   // The optimiser's batch evaluator: points in optimiser coordinates.
   void EvaluateBatch(const std::vector<std::vector<double>>& coordinates,
                      std::vector<Evaluation>* out) const;
+  // Constraints the optimiser sees: NumConstraints(), plus one per scenario in the epigraph form.
+  int NumOptimizerConstraints() const;
   // The problem in optimiser coordinates, with evaluate_batch bound to this evaluator (which
   // must outlive it).
   OptimizationProblem MakeOptimizationProblem() const;
@@ -79,7 +81,8 @@ class DesignEvaluator {
   void Finish(DesignPointResult* r) const;
   DesignProblem problem_;
   std::vector<std::string> constraint_names_;
-  std::vector<int> peak_inputs_;  // inputs with a peak-command limit
+  std::vector<int> peak_inputs_;         // inputs with a peak-command limit
+  mutable double epigraph_scale_ = 1.0;  // J(x0), set by MakeOptimizationProblem
 };
 
 }  // namespace adaptune

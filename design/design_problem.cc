@@ -346,15 +346,21 @@ DesignProblem ParseDesignProblem(const Field& root) {
     p.variables.push_back(std::move(v));
   }
   // Every variable path must be accepted by the base (and by every scenario): try the baseline.
-  for (std::size_t i = 0; i < p.variables.size(); ++i) {
-    std::vector<double> probe = p.BaselineValues();
+  // One variable at a time first, so that the message names the variable at fault.
+  for (std::size_t i = 0; i <= p.variables.size(); ++i) {
+    DesignProblem probe = p;
+    if (i < p.variables.size()) probe.variables = {p.variables[i]};
     try {
-      const SimulationConfig c = BuildConfig(p, probe, nullptr);
+      const SimulationConfig c = BuildConfig(probe, probe.BaselineValues(), nullptr);
     } catch (const ConfigError& e) {
+      if (i == p.variables.size())
+        vf.FailMessage(std::string("the variables together do not fit the base config: ") +
+                       e.what());
       vf.At(i)["path"].FailMessage(std::string("does not fit the base config (") + e.what() +
                                    "); check the path against docs/config.md");
     } catch (const std::invalid_argument& e) {
-      vf.At(i)["path"].FailMessage(std::string("does not fit the base config: ") + e.what());
+      (i < p.variables.size() ? vf.At(i)["path"] : vf)
+          .FailMessage(std::string("does not fit the base config: ") + e.what());
     }
   }
   for (std::size_t k = 0; k < p.scenarios.size(); ++k) {
@@ -368,8 +374,8 @@ DesignProblem ParseDesignProblem(const Field& root) {
 
   // --- objective ---------------------------------------------------------------------------
   const Field of = root["objective"];
-  if (!of.IsMap()) of.Fail("a map {terms, aggregate, window_s, effort, diverged_value}");
-  of.CheckKeys({"terms", "aggregate", "window_s", "effort", "diverged_value"});
+  if (!of.IsMap()) of.Fail("a map {terms, aggregate, epigraph, window_s, effort, diverged_value}");
+  of.CheckKeys({"terms", "aggregate", "epigraph", "window_s", "effort", "diverged_value"});
   DesignObjective& ob = p.objective;
   const std::string agg = of.String("aggregate", "worst_case");
   if (agg == "worst_case")
@@ -383,6 +389,9 @@ DesignProblem ParseDesignProblem(const Field& root) {
     if (ob.window_s.size() != 2 || !(ob.window_s[1] > ob.window_s[0]))
       of["window_s"].Fail("[start_s, end_s] with end > start");
   }
+  ob.epigraph = of.Bool("epigraph", false);
+  if (ob.epigraph && !ob.worst_case)
+    of["epigraph"].FailMessage("the epigraph form needs aggregate: worst_case");
   ob.diverged_value = of.Double("diverged_value", ob.diverged_value);
   if (!(ob.diverged_value > 0) || !std::isfinite(ob.diverged_value))
     of["diverged_value"].Fail("> 0, finite");

@@ -55,7 +55,11 @@ const char* MetricName(ObjectiveTerm::Metric metric);
 struct DesignObjective {
   std::vector<ObjectiveTerm> terms;  // summed per scenario
   bool worst_case = true;            // aggregate over scenarios: max (true) or weighted mean
-  std::vector<double> window_s;      // [start, end] [s] for terms with over: window; else empty
+  // worst_case only: hand the optimiser the epigraph form  min t  s.t.  J_s(x) <= t  for every
+  // scenario s (one extra coordinate t and one constraint per scenario), which is smooth where
+  // max_s J_s is not; for the constrained algorithms (cobyla, isres, ipopt). Default false.
+  bool epigraph = false;
+  std::vector<double> window_s;  // [start, end] [s] for terms with over: window; else empty
   // Control effort: + effort_weight * sum_i peak|tau_i| / effort_scale_i (per input).
   double effort_weight = 0.0;
   std::vector<double> effort_scale;  // [input unit], one per plant input, > 0

@@ -35,7 +35,7 @@ DesignRunSummary RunDesign(const DesignProblem& problem, const DesignRunOptions&
   OptimizerOptions oo = problem.optimizer;
   oo.progress = options.progress;
   s.optimizer = Minimize(evaluator.MakeOptimizationProblem(), oo);
-  s.optimum_values = s.optimizer.x_best.size() == problem.variables.size()
+  s.optimum_values = s.optimizer.x_best.size() >= problem.variables.size()
                          ? evaluator.FromCoordinates(s.optimizer.x_best)
                          : s.baseline_values;
   s.optimum = evaluator.EvaluateValues(s.optimum_values);
