@@ -1,0 +1,165 @@
+// `adaptune design` end to end: the acceptance problems in data/examples/design_*.yaml, the
+// designed config loading back into simulate and poles, byte-identical output for the same
+// problem and seed, and bad-input messages with exit code 2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "tests/cli/cli_test_util.h"
+#include "tests/run_binary.h"
+
+namespace adaptune::cli::testing {
+namespace {
+
+nlohmann::json ReadJson(const std::filesystem::path& path) {
+  return nlohmann::json::parse(ReadText(path.string()));
+}
+
+// The optimum value of a variable in a design report.
+double Optimum(const nlohmann::json& report, const std::string& name) {
+  for (const auto& v : report.at("variables"))
+    if (v.at("name") == name) return v.at("optimum").get<double>();
+  ADD_FAILURE() << "no variable " << name;
+  return NAN;
+}
+
+TEST(DesignCli, XyFlexWeightingFindsAboutFortyPercentMotor) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "weighting.yaml").string();
+  const CliResult r =
+      RunCli({"design", Example("design_xy_flex_weighting.yaml"), "-o", designed, "--report",
+              (dir / "r.json").string(), "--markdown", (dir / "r.md").string(), "-q"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(Has(r.out, "W_m"));
+  const nlohmann::json rep = ReadJson(dir / "r.json");
+  const double wm = Optimum(rep, "W_m");
+  // Thesis §4.4: the smallest maximum x error at about 40 % motor / 60 % end effector.
+  EXPECT_GT(wm, 0.35);
+  EXPECT_LT(wm, 0.45);
+  // The designed config loads into simulate unchanged and reproduces the report's optimum.
+  CliResult sim;
+  const nlohmann::json j = SimulateJson({designed}, &sim);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const double x_ee = MaxError(j, "x_ee");
+  EXPECT_NEAR(x_ee / 0.01, rep.at("objective").at("optimum").get<double>(), 1e-12);
+  // A cross-check by direct simulation: 10 points either side give larger errors.
+  for (double w : {wm - 0.1, wm + 0.1}) {
+    const nlohmann::json k =
+        SimulateJson({designed, "--set", "controller.motor_weight=" + std::to_string(w), "--set",
+                      "controller.end_effector_weight=" + std::to_string(1 - w)});
+    EXPECT_GT(MaxError(k, "x_ee"), x_ee) << "W_m = " << w;
+  }
+  // ... and into poles.
+  const CliResult poles = RunCli({"poles", designed, "--at", "0.5", "--mode", "pd"});
+  EXPECT_EQ(poles.code, 0) << poles.err;
+  // Provenance and the Markdown report.
+  const std::string text = ReadText(designed);
+  EXPECT_TRUE(Has(text, "problem_sha256: "));
+  EXPECT_TRUE(Has(text, "algorithm: cobyla"));
+  EXPECT_TRUE(Has(ReadText((dir / "r.md").string()), "## Objective history"));
+  EXPECT_GE(rep.at("history").size(), 2u);
+}
+
+TEST(DesignCli, SameProblemAndSeedGiveByteIdenticalConfig) {
+  const auto dir = TestDir();
+  const std::string a = (dir / "a.yaml").string(), b = (dir / "b.yaml").string();
+  // One run in-process, one through the built binary.
+  ASSERT_EQ(RunCli({"design", Example("design_xy_table_5_18.yaml"), "-o", a, "-q", "--set",
+                    "optimizer.max_evaluations=60"})
+                .code,
+            0);
+  const test::ProcessResult p =
+      test::RunBinary("design '" + Example("design_xy_table_5_18.yaml") + "' -o '" + b +
+                      "' -q --set optimizer.max_evaluations=60");
+  ASSERT_EQ(p.code, 0) << p.out;
+  const std::string ta = ReadText(a);
+  EXPECT_FALSE(ta.empty());
+  EXPECT_EQ(ta, ReadText(b));
+}
+
+TEST(DesignCli, BadInputNamesFileAndLineAndExitsTwo) {
+  const auto dir = TestDir();
+  const std::string head = "base: " + Example("xy_flex_4_4_pd_weight_40_60.yaml") + "\n";
+  const std::string objective = "objective: {terms: [{output: x_ee}]}\n";
+  struct Case {
+    std::string name, variables, extra, expect;
+  };
+  const std::vector<Case> cases = {
+      {"unknown_key",
+       "variables:\n  - {name: W_m, path: controller.motor_weight, lower: 0, upper: 1}\n",
+       "optimizer: {algoritm: cobyla}\n", ":5:"},
+      {"bad_path",
+       "variables:\n  - {name: W_m, path: controller.motor_weigth, lower: 0, upper: 1, x0: 0.5}\n",
+       "", ":3:"},
+      {"reversed",
+       "variables:\n  - {name: W_m, path: controller.motor_weight, lower: 1, upper: 0}\n", "",
+       "variables[0].upper = 0; expected a finite number > lower (1)"},
+      {"x0_outside",
+       "variables:\n  - {name: W_m, path: controller.motor_weight, lower: 0, upper: 1, x0: 2}\n",
+       "", "variables[0].x0 = 2; expected x0 within [lower, upper] = [0, 1]"},
+  };
+  for (const Case& c : cases) {
+    const auto file = dir / (c.name + ".yaml");
+    WriteText(file, head + c.variables + objective + c.extra);
+    const test::ProcessResult p = test::RunBinary("design '" + file.string() + "' -q", true);
+    EXPECT_EQ(p.code, 2) << c.name << ": " << p.out;
+    EXPECT_TRUE(Has(p.out, file.string() + ":")) << c.name;
+    EXPECT_TRUE(Has(p.out, c.expect)) << c.name;
+  }
+  // The unknown key is named with the known ones; the bad path with the base's message.
+  const CliResult u = RunCli({"design", (dir / "unknown_key.yaml").string(), "-q"});
+  EXPECT_TRUE(Has(u.err, "algoritm"));
+  const CliResult b = RunCli({"design", (dir / "bad_path.yaml").string(), "-q"});
+  EXPECT_TRUE(Has(b.err, "does not fit the base config"));
+  EXPECT_TRUE(Has(b.err, "motor_weigth"));
+}
+
+// Long (about 30 s on 2 cores): 8 cobyla starts, 1600 evaluations of 6 simulations each.
+TEST(DesignCliLong, RtRobotW1BeatsTheHandTunedDesignByFortyPercent) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "rt.yaml").string();
+  const CliResult r = RunCli({"design", Example("design_rt_robot_w1.yaml"), "-o", designed,
+                              "--report", (dir / "r.json").string(), "-q"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json rep = ReadJson(dir / "r.json");
+  // The baseline is the thesis's hand-tuned design; its worst case is est0/plus20.
+  EXPECT_NEAR(rep.at("objective").at("baseline").get<double>(), 0.125552, 1e-6);
+  const double ratio = rep.at("objective").at("ratio").get<double>();
+  RecordProperty("worst_case_ratio", std::to_string(ratio));
+  EXPECT_LE(ratio, 0.60);
+  EXPECT_TRUE(rep.at("optimum").at("feasible").get<bool>());
+  for (const auto& c : rep.at("constraints")) EXPECT_LE(c.at("optimum").get<double>(), 1e-6);
+  // The designed config's own pole check: |lambda| <= 25 rad/s at t = 0.27 s without the lag.
+  const CliResult poles =
+      RunCli({"poles", designed, "--at", "0.27", "--no-actuator-states", "--json"});
+  ASSERT_EQ(poles.code, 0) << poles.err;
+  for (const auto& p : nlohmann::json::parse(poles.out).at("poles"))
+    EXPECT_LE(p.at("natural_frequency_rad_s").get<double>(), 25.0 * (1 + 1e-6));
+}
+
+TEST(DesignCli, XyTableBeatsTheThesisDesignWithinTheChatteringLimit) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "xy.yaml").string();
+  const CliResult r = RunCli({"design", Example("design_xy_table_5_18.yaml"), "-o", designed,
+                              "--report", (dir / "r.json").string(), "-q"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json rep = ReadJson(dir / "r.json");
+  EXPECT_LT(rep.at("objective").at("ratio").get<double>(), 0.5);
+  for (const char* w : {"omega0_x_rad_s", "omega0_y_rad_s"})
+    EXPECT_LE(Optimum(rep, w), 2 * M_PI * 5 + 1e-12) << w;
+  // Cross-check by simulation: the third-cycle mean |e| of both axes, designed vs the thesis's
+  // design (both with the velocity from differences).
+  const auto third_cycle = [](const nlohmann::json& j) {
+    return j.at("metrics").at("x").at("window").at("mean_abs_error").get<double>() +
+           j.at("metrics").at("y").at("window").at("mean_abs_error").get<double>();
+  };
+  const double designed_mae = third_cycle(SimulateJson({designed}));
+  const double thesis_mae = third_cycle(SimulateJson(
+      {Example("xy_table_5_18_adaptive.yaml"), "--set", "sampling.velocity=difference"}));
+  EXPECT_LT(designed_mae, thesis_mae);
+  EXPECT_NEAR(thesis_mae / 1e-3, rep.at("objective").at("baseline").get<double>(), 1e-9);
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
