@@ -491,7 +491,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   const Field zf = root["optimizer"];
   zf.CheckKeys({"algorithm", "local_algorithm", "max_evaluations", "max_time_s", "x_tol_rel",
                 "f_tol_rel", "num_starts", "seed", "penalty_weight", "constraint_tol",
-                "fd_step_rel", "threads"});
+                "fd_step_rel", "fd_central", "threads"});
   OptimizerOptions& o = p.optimizer;
   o.algorithm = zf.String("algorithm", o.algorithm);
   o.local_algorithm = zf.String("local_algorithm", o.local_algorithm);
@@ -506,6 +506,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   o.penalty_weight = zf.Double("penalty_weight", o.penalty_weight);
   o.constraint_tol = zf.Double("constraint_tol", o.constraint_tol);
   o.fd_step_rel = zf.Double("fd_step_rel", o.fd_step_rel);
+  o.fd_central = zf.Bool("fd_central", o.fd_central);
   p.threads = zf.Int("threads", p.threads);
   if (p.threads < 1) zf["threads"].Fail(">= 1");
   static const std::set<std::string> kAlgorithms = {
