@@ -80,6 +80,10 @@ std::string DesignedConfigYaml(const DesignProblem& problem, const DesignRunSumm
   if (c.options.mode == ControlMode::kSampled) g["sample_period_s"] = c.options.sample_period_s;
   d["resolved"] = g;
   node["design"] = d;
+  const std::string base_description =
+      node["description"] && node["description"].IsScalar() ? node["description"].Scalar() : "";
+  node["description"] = "designed from " + provenance.problem_file +
+                        (base_description.empty() ? "" : "; base: " + base_description);
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << node;
