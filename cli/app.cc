@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "cli/design.h"
+#include "cli/emit.h"
 #include "cli/observer.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
@@ -47,6 +48,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "design", "controller design: optimise simulated tracking error under pole constraints");
   SetupDesign(*design_cmd, design);
 
+  EmitOptions emit;
+  CLI::App* emit_cmd = app.add_subcommand(
+      "emit", "controller gains of a (designed) config as ros2_control parameters, C header, YAML");
+  SetupEmit(*emit_cmd, emit);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -65,6 +71,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (poles_cmd->parsed()) return RunPoles(poles, out, err);
     if (observer_cmd->parsed()) return RunObserver(observer, out, err);
     if (design_cmd->parsed()) return RunDesign(design, out, err);
+    if (emit_cmd->parsed()) return RunEmit(emit, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

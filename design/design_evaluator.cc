@@ -88,7 +88,10 @@ std::vector<double> DesignEvaluator::FromCoordinates(const std::vector<double>& 
   std::vector<double> v(problem_.variables.size());
   for (std::size_t i = 0; i < v.size() && i < coords.size(); ++i) {
     const DesignVariable& var = problem_.variables[i];
-    v[i] = std::clamp(var.FromCoordinate(coords[i]), var.lower, var.upper);
+    // x0 maps back to itself exactly (10^log10(500) is not 500 in floating point).
+    v[i] = coords[i] == var.ToCoordinate(var.x0)
+               ? var.x0
+               : std::clamp(var.FromCoordinate(coords[i]), var.lower, var.upper);
   }
   return v;
 }
