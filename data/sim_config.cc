@@ -233,9 +233,12 @@ std::unique_ptr<Trajectory> ParseTrajectory(const Field& f, const std::string& b
 }
 
 SimulationConfig ParseSimulationConfig(const Field& root) {
-  // `design`: the provenance block `adaptune design` writes into a designed config (ignored).
-  root.CheckKeys({"description", "plant", "controller", "trajectory", "sampling", "integrator",
-                  "duration_s", "seed", "divergence", "metrics", "log", "design"});
+  std::set<std::string> top = {"description", "plant", "controller", "trajectory", "sampling",
+                               "integrator", "duration_s", "seed", "divergence", "metrics", "log"};
+  // `design`: the provenance block `adaptune design` writes into a designed config (ignored);
+  // known only in files that carry one.
+  if (root.IsMap() && root.Node()["design"]) top.insert("design");
+  root.CheckKeys(top);
   SimulationConfig c;
   c.source = root.File();
   c.description = root.String("description", "");

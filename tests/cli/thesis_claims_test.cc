@@ -99,6 +99,8 @@ TEST(Examples, EveryExampleLoadsAndRuns) {
     if (entry.path().extension() != ".yaml") continue;
     // observer_*.yaml are `adaptune observer` inputs, not simulation configs.
     if (entry.path().filename().string().rfind("observer_", 0) == 0) continue;
+    // design_*.yaml are `adaptune design` problems (tests/cli/design_cli_test.cc).
+    if (entry.path().filename().string().rfind("design_", 0) == 0) continue;
     ++count;
     const std::string path = entry.path().string();
     CliResult r;
