@@ -167,7 +167,14 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
   const auto row = [&](std::vector<std::string> cells, const std::vector<int>& widths) {
     if (md) {
       out << "|";
-      for (const auto& c : cells) out << " " << c << " |";
+      for (const auto& c : cells) {
+        out << " ";
+        for (char ch : c) {
+          if (ch == '|') out << '\\';
+          out << ch;
+        }
+        out << " |";
+      }
       out << "\n";
       return;
     }

@@ -115,6 +115,32 @@ TEST(DesignCli, BadInputNamesFileAndLineAndExitsTwo) {
   EXPECT_TRUE(Has(b.err, "motor_weigth"));
 }
 
+TEST(DesignCli, JsonReportOnStdout) {
+  const CliResult r = RunCli({"design", Example("design_rt_robot_pd_rms_smooth.yaml"), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("optimizer").at("algorithm"), "bobyqa");
+  EXPECT_EQ(j.at("variables").size(), 2u);
+  EXPECT_EQ(j.at("optimum").at("scenarios").at(0).at("name"), "base");
+  EXPECT_LT(j.at("objective").at("optimum").get<double>(),
+            j.at("objective").at("baseline").get<double>());
+  EXPECT_EQ(j.at("history").size(), j.at("optimizer").at("evaluations").get<std::size_t>());
+}
+
+TEST(DesignCli, NoFeasibleDesignExitsOneAndWritesNoConfig) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "never.yaml").string();
+  // |lambda| <= 1 rad/s is out of reach for any gains in the bounds.
+  const CliResult r =
+      RunCli({"design", Example("design_xy_table_5_18.yaml"), "-o", designed, "--report",
+              (dir / "r.json").string(), "-q", "--set", "optimizer.max_evaluations=20", "--set",
+              "constraints.poles.0.max_abs_rad_s=1"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_TRUE(Has(r.err, "no usable feasible design"));
+  EXPECT_FALSE(std::filesystem::exists(designed));
+  EXPECT_FALSE(ReadJson(dir / "r.json").at("objective").at("feasible").get<bool>());
+}
+
 // Long (about 30 s on 2 cores): 8 cobyla starts, 1600 evaluations of 6 simulations each.
 TEST(DesignCliLong, RtRobotW1BeatsTheHandTunedDesignByFortyPercent) {
   const auto dir = TestDir();
