@@ -103,6 +103,19 @@ TEST(DesignProblem, ComplementPathGivesEndEffectorWeight) {
   EXPECT_DOUBLE_EQ(c.options.feedback.end_effector_weight, 0.75);
 }
 
+TEST(DesignProblem, FrictionCompensationFractionOfAPd) {
+  // PD: the frozen estimates are the fraction times the model's friction entries (P4, P5).
+  const DesignProblem p = FromText("base: " + Examples() +
+                                   "rt_robot_ch3_case1_pd.yaml\n"
+                                   "variables:\n"
+                                   "  - {name: f, path: controller.friction_compensation, lower: "
+                                   "0, upper: 1}\n"
+                                   "objective: {terms: [{output: r}]}\n");
+  EXPECT_DOUBLE_EQ(p.variables[0].x0, 0.5);
+  const SimulationConfig c = BuildConfig(p, {0.8}, nullptr);
+  EXPECT_EQ(c.controller_options.a_hat0, (std::vector<double>{0, 0, 0, 0.8 * 20, 0.8 * 5}));
+}
+
 TEST(DesignProblem, BadInputNamesFileLineAndRule) {
   // Unknown key (typo) at the top level and inside a variable.
   ExpectThrowsWith(RtProblem() + "optimiser: {}\n", "problem.yaml:");
