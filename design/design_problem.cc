@@ -256,7 +256,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
     if (!std::filesystem::path(path).is_absolute() && !dir.empty())
       path = (std::filesystem::path(dir) / path).string();
     try {
-      p.base = YAML::Clone(LoadYamlFile(path, {}).Node());
+      p.base = LoadYamlFile(path, {}).Node();  // a fresh document; keeps its marks for messages
     } catch (const ConfigError& e) {
       ff.FailMessage(std::string("cannot read the base config: ") + e.what());
     }
@@ -273,7 +273,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
       }
     }
   } else if (bf.IsMap()) {
-    p.base = YAML::Clone(bf.Node());
+    p.base = bf.Node();  // the problem's own node (not modified): messages keep its lines
     p.base_source = p.source;
   } else {
     bf.Fail(
@@ -282,8 +282,10 @@ DesignProblem ParseDesignProblem(const Field& root) {
   }
   SimulationConfig base_config;
   try {
-    base_config = ParseSimulationConfig(
-        Field(p.base, "", std::make_shared<const std::string>(p.base_source)));
+    // Inline: read as the problem's `base` field, so messages say base.controller... .
+    base_config = from_file ? ParseSimulationConfig(Field(
+                                  p.base, "", std::make_shared<const std::string>(p.base_source)))
+                            : ParseSimulationConfig(bf);
   } catch (const ConfigError& e) {
     if (p.base_source == p.source) throw;
     bf.FailMessage(std::string("the base config is invalid: ") + e.what());

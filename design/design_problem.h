@@ -91,7 +91,7 @@ struct DesignConstraints {
 struct DesignProblem {
   std::string source;       // problem file name
   std::string base_source;  // the base config's file (or the problem file when inline)
-  YAML::Node base;          // the base simulate config (a private copy)
+  YAML::Node base;          // the base simulate config document (not modified after loading)
   std::vector<DesignScenario> scenarios;  // at least one
   std::vector<DesignVariable> variables;  // at least one
   DesignObjective objective;

@@ -3,8 +3,11 @@
 #include "design/design_problem.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "data/sim_config.h"
@@ -140,6 +143,31 @@ TEST(DesignProblem, BadInputNamesFileLineAndRule) {
                    "variables[2].x0 = 4; expected x0 within [lower, upper] = [0.5, 3]");
   // A bad aggregate.
   ExpectThrowsWith(RtProblem("", "aggregate: worst"), "expected worst_case or weighted_mean");
+}
+
+TEST(DesignProblem, BaseErrorsNameTheirOwnFileAndLine) {
+  // Inline base: the path is prefixed with base.
+  ExpectThrowsWith(
+      "base: {plant: {model: rt_robot}, controller: {model: rt_robot, gains: {Kd: 1, Lambda: 1}, "
+      "gamma_inv: [1, 1, 1, 1, 1]}, trajectory: {type: rt_robot_3_10}, duraton_s: 1}\n"
+      "variables: [{path: controller.gamma_inv.0, lower: 1, upper: 10}]\n"
+      "objective: {terms: [{output: r}]}\n",
+      "problem.yaml:1:155: unknown field base.duraton_s; known fields of base:");
+  // A base file with a typo on its line 3, named by the problem's base line.
+  const std::string base = (std::filesystem::temp_directory_path() /
+                            ("adaptune_design_bad_base_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  {
+    std::ofstream out(base);
+    out << "plant: {model: rt_robot}\ncontroller: {model: rt_robot, gains: {Kd: 1, Lambda: 1}, "
+           "gamma_inv: [1, 1, 1, 1, 1]}\ntrajectori: {type: rt_robot_3_10}\n";
+  }
+  ExpectThrowsWith("base: " + base +
+                       "\nvariables: [{path: controller.gamma_inv.0, lower: 1, upper: 10}]\n"
+                       "objective: {terms: [{output: r}]}\n",
+                   "problem.yaml:1:7: base: the base config is invalid: " + base +
+                       ":3:1: unknown field trajectori");
+  std::filesystem::remove(base);
 }
 
 TEST(DesignEvaluator, MatchesTheW1ReferenceAndDirectSimulation) {
