@@ -311,7 +311,6 @@ DesignProblem ParseDesignProblem(const Field& root) {
     if (!f.IsMap()) f.Fail("a map {name, path, complement_path, lower, upper, x0, scale}");
     f.CheckKeys({"name", "path", "complement_path", "lower", "upper", "x0", "scale"});
     DesignVariable v;
-    v.where = f.Where();
     v.paths = StringOrList(f["path"]);
     v.name = f.String("name", v.paths[0]);
     if (!names.insert(v.name).second) f["name"].Fail("a name not used by another variable");
@@ -460,7 +459,6 @@ DesignProblem ParseDesignProblem(const Field& root) {
                    "design_model_plant", "a_star_fraction", "max_abs_rad_s", "min_damping",
                    "max_adaptation_fraction", "stable"});
       PoleConstraint pc;
-      pc.where = f.Where();
       pc.at_s = f["at_s"].AsDoubles();
       if (pc.at_s.empty()) f["at_s"].Fail("a non-empty list of times [s]");
       try {

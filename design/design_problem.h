@@ -27,7 +27,6 @@ struct DesignVariable {
   double upper = 0.0;                         // physical upper bound, > lower
   double x0 = 0.0;                            // initial (baseline) value, within the bounds
   bool log_scale = false;  // the optimiser works on log10(value) (bounds then > 0)
-  std::string where;       // FILE:LINE:COL of the entry, for messages
   // value <-> optimiser coordinate.
   double ToCoordinate(double value) const;
   double FromCoordinate(double coordinate) const;
@@ -78,7 +77,6 @@ struct PoleConstraint {
   // analysis [-]; 0 = not constrained.
   double max_adaptation_fraction = 0.0;
   bool stable = false;  // every non-structural pole has Re < 0
-  std::string where;
 };
 
 struct DesignConstraints {
