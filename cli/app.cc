@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "cli/design.h"
+#include "cli/emit.h"
 #include "cli/observer.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
@@ -41,6 +43,16 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "observer", "steady-state Kalman one-step-ahead observer gains per axis (dlqe)");
   SetupObserver(*observer_cmd, observer);
 
+  DesignOptions design;
+  CLI::App* design_cmd = app.add_subcommand(
+      "design", "controller design: optimise simulated tracking error under pole constraints");
+  SetupDesign(*design_cmd, design);
+
+  EmitOptions emit;
+  CLI::App* emit_cmd = app.add_subcommand(
+      "emit", "controller gains of a (designed) config as ros2_control parameters, C header, YAML");
+  SetupEmit(*emit_cmd, emit);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -58,6 +70,8 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (simulate->parsed()) return RunSimulate(sim, out, err);
     if (poles_cmd->parsed()) return RunPoles(poles, out, err);
     if (observer_cmd->parsed()) return RunObserver(observer, out, err);
+    if (design_cmd->parsed()) return RunDesign(design, out, err);
+    if (emit_cmd->parsed()) return RunEmit(emit, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

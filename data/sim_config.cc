@@ -646,8 +646,14 @@ void ConvertPlantVectorsToSi(YAML::Node root, const Plant& plant, const LengthUn
 }  // namespace
 
 SimulationConfig ParseSimulationConfig(const Field& root) {
-  root.CheckKeys({"description", "plant", "controller", "trajectory", "sampling", "integrator",
-                  "duration_s", "seed", "divergence", "metrics", "log", "observer", "units"});
+  std::set<std::string> top = {"description", "plant",    "controller", "trajectory",
+                               "sampling",    "integrator", "duration_s", "seed",
+                               "divergence",  "metrics",  "log",        "observer",
+                               "units"};
+  // `design`: the provenance block `adaptune design` writes into a designed config (ignored);
+  // known only in files that carry one.
+  if (root.IsMap() && root.Node()["design"]) top.insert("design");
+  root.CheckKeys(top);
   SimulationConfig c;
   c.source = root.File();
   const LengthUnits units = ParseUnits(root["units"]);
