@@ -22,6 +22,7 @@ decltype(auto) VisitRegressor(const std::string& model, const std::string& field
   if (model == MassCoulombRegressor<3>::Name()) return f(MassCoulombRegressor<3>{});
   if (model == EmpsRegressor::Name()) return f(EmpsRegressor{});
   if (model == CartTwoPendulumsRegressor::Name()) return f(CartTwoPendulumsRegressor{});
+  if (model == EmpsAsymmetricRegressor::Name()) return f(EmpsAsymmetricRegressor{});
   std::string known;
   for (const auto& n : RegressorNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument(field + " = '" + model + "'; expected one of " + known);

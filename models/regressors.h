@@ -78,7 +78,9 @@ struct RtRobotRigidRegressor {
 template <int N>
 struct MassCoulombRegressor {
   static constexpr int kAxes = N, kParams = 2 * N;
-  static const char* Name() { return N == 1 ? "mass_coulomb_1" : N == 2 ? "mass_coulomb_2" : "mass_coulomb_3"; }
+  static const char* Name() {
+    return N == 1 ? "mass_coulomb_1" : N == 2 ? "mass_coulomb_2" : "mass_coulomb_3";
+  }
   static ParameterList Parameters() {
     ParameterList p;
     for (int i = 0; i < N; ++i)
@@ -125,6 +127,35 @@ struct EmpsRegressor {
     Y[1] = qd[0];
     Y[2] = Sign(qd[0]);
     Y[3] = T(1);
+  }
+};
+
+// One axis with direction-dependent friction (EMPS benchmark's asymmetric model)
+//   tau = M q'' + (Fv_pos q' + Fc_pos) [q' > 0] + (Fv_neg q' - Fc_neg) [q' < 0],
+// a = (M, Fv_pos, Fc_pos, Fv_neg, Fc_neg); columns [q'', q'(1+s)/2, s(1+s)/2, q'(1-s)/2,
+// s(1-s)/2] with s = sign(q') (so Fc_neg > 0 opposes negative motion). No offset column.
+struct EmpsAsymmetricRegressor {
+  static constexpr int kAxes = 1, kParams = 5;
+  static const char* Name() { return "emps_asymmetric"; }
+  static ParameterList Parameters() {
+    return {{"M", "kg", 95.1, 0, 1e9, "moving mass"},
+            {"Fv_pos", "N s/m", 204.6, 0, 1e9, "viscous friction, q' > 0"},
+            {"Fc_pos", "N", 20.3, 0, 1e9, "Coulomb friction, q' > 0"},
+            {"Fv_neg", "N s/m", 204.6, 0, 1e9, "viscous friction, q' < 0"},
+            {"Fc_neg", "N", 20.3, 0, 1e9, "Coulomb friction, q' < 0"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {false, true, true, true, true}; }
+  static void DesignInertia(const double* a, const double*, double* inertia) { inertia[0] = a[0]; }
+  template <typename T>
+  static void Compute(const T*, const T* qd, const T*, const T* qr_dd, T* Y) {
+    const T s = Sign(qd[0]);
+    const T pos = (T(1) + s) / T(2);
+    const T neg = (T(1) - s) / T(2);
+    Y[0] = qr_dd[0];
+    Y[1] = qd[0] * pos;
+    Y[2] = s * pos;
+    Y[3] = qd[0] * neg;
+    Y[4] = s * neg;
   }
 };
 

@@ -1,0 +1,107 @@
+// The inverse-dynamic-model regression y = X theta built from logged runs: channel map (which
+// logged signal is each axis's position and force/torque, with scale factors), preprocessing
+// (zero-phase Butterworth low-pass, central differences, edge trimming, MATLAB-style decimation)
+// and the model's regressor Y(q, q', q'') (models/regressors.h), stacked over axes and runs.
+#ifndef ADAPTUNE_IDENTIFY_REGRESSION_H_
+#define ADAPTUNE_IDENTIFY_REGRESSION_H_
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "data/logged_run.h"
+#include "models/parameters.h"
+
+namespace adaptune {
+
+// Where one axis's signals are in a logged run. A scale is a number or the name of a scalar
+// stored in the run (e.g. the EMPS drive gain `gtau` in a .mat file); the scalar wins if named.
+struct AxisChannels {
+  std::string position;               // position channel (required); q = position_scale * channel
+  double position_scale = 1.0;        // [m or rad per channel unit], default 1
+  std::string position_scale_scalar;  // name of a run scalar used as position_scale ("" = none)
+  std::string force;               // force/torque channel (required); tau = force_scale * channel
+  double force_scale = 1.0;        // [N or N m per channel unit], default 1
+  std::string force_scale_scalar;  // name of a run scalar used as force_scale ("" = none)
+  std::string unit;  // unit of tau for reports, e.g. "N" or "N m" ("" = model default)
+};
+
+// Which channels of a run feed the regression.
+struct ChannelMap {
+  std::string time = "t";          // time channel [s]; "" = none (then sample_period_s is needed)
+  std::vector<AxisChannels> axes;  // one per axis of the model, in the model's axis order
+};
+
+// Preprocessing of every run, in this order: time window, low-pass of the positions, velocity and
+// acceleration by central differences (MATLAB gradient, applied twice), edge trimming, decimation
+// of every regressor column and the force in parallel (the EMPS benchmark recipe).
+struct PreprocessOptions {
+  bool lowpass = true;    // zero-phase Butterworth (FiltFilt(ButterLowPass)) on the positions
+  int lowpass_order = 4;  // Butterworth order, 1..20; default 4
+  // Cut-off [Hz]; NaN = use lowpass_cutoff_normalised. Must lie below the Nyquist frequency.
+  double lowpass_cutoff_hz = std::numeric_limits<double>::quiet_NaN();
+  double lowpass_cutoff_normalised = 0.2;  // cut-off / Nyquist in (0, 1) when no Hz is given
+  int trim_start = 0;  // samples dropped at the start after differentiation (>= 0); default 0
+  int trim_end = 0;    // samples dropped at the end after differentiation (>= 0); default 0
+  int decimation = 1;  // MATLAB decimate factor r (Chebyshev I 8th order, zero phase); 1 = off
+  // Sample period for the derivatives [s]; 0 = the median spacing of the time channel.
+  double sample_period_s = 0.0;
+  // |q'| at or below this is treated as standstill, sign(q') = 0 [m/s or rad/s]; default 0.
+  double sign_deadband = 0.0;
+
+  // True if every field is in its domain; otherwise false with e.g.
+  // "preprocessing.decimate = 0; expected >= 1" in *why.
+  bool IsValid(std::string* why) const;
+};
+
+// Per-run selection and weight.
+struct RunSelection {
+  double window_start_s = -std::numeric_limits<double>::infinity();  // keep t >= start [s]
+  double window_end_s = std::numeric_limits<double>::infinity();     // keep t <= end [s]
+  double weight = 1.0;  // weight of this run's rows in the joint least squares (> 0)
+};
+
+// The model identified by inverse dynamics: its regressor and display units.
+struct IdentifyModel {
+  std::string name;          // as given: "emps", "emps_asymmetric", "rt_robot", "xy_table", ...
+  std::string regressor;     // the regressor (models/regressor_registry.h) implementing it
+  ParameterList parameters;  // names, units, nominal values
+  int axes = 0;              // number of axes
+  std::vector<std::string> axis_units;  // default unit of each axis's force/torque
+};
+
+// Looks up a model: "xy_table" (mass_coulomb_2 with kg/N units), "emps", "emps_asymmetric",
+// "rt_robot" or any regressor name. Throws std::invalid_argument naming `field` and the known
+// names for an unknown one.
+IdentifyModel FindIdentifyModel(const std::string& name, const std::string& field);
+
+// Names accepted by FindIdentifyModel.
+std::vector<std::string> IdentifyModelNames();
+
+// y = X theta over the selected samples of one or several runs. Rows are grouped by run, then by
+// axis; `row_run` / `row_axis` say where each row came from.
+struct Regression {
+  Eigen::MatrixXd X;       // rows x parameters
+  Eigen::VectorXd y;       // force/torque [axis unit]
+  Eigen::VectorXd weight;  // row weights (the run's weight), > 0
+  std::vector<int> row_run;
+  std::vector<int> row_axis;
+  std::vector<double> sample_period_s;  // per run, the period used for the derivatives
+  std::vector<std::string> warnings;    // e.g. an axis that never moves
+};
+
+// Builds the regression of one run. `run_index` is stored in row_run. Throws
+// std::invalid_argument naming the run's file for a missing channel or scalar, a bad time axis
+// (non-monotonic, non-finite), non-finite samples, a run too short for the filters, trims and
+// decimation, or a channel map whose axis count differs from the model's.
+Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
+                           const ChannelMap& channels, const PreprocessOptions& preprocess,
+                           const RunSelection& selection, int run_index = 0);
+
+// Stacks regressions (rows of all, in order; warnings concatenated).
+Regression StackRegressions(const std::vector<Regression>& parts);
+
+}  // namespace adaptune
+
+#endif  // ADAPTUNE_IDENTIFY_REGRESSION_H_
