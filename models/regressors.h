@@ -78,9 +78,7 @@ struct RtRobotRigidRegressor {
 template <int N>
 struct MassCoulombRegressor {
   static constexpr int kAxes = N, kParams = 2 * N;
-  static const char* Name() {
-    return N == 1 ? "mass_coulomb_1" : N == 2 ? "mass_coulomb_2" : "mass_coulomb_3";
-  }
+  static const char* Name() { return N == 1 ? "mass_coulomb_1" : N == 2 ? "mass_coulomb_2" : "mass_coulomb_3"; }
   static ParameterList Parameters() {
     ParameterList p;
     for (int i = 0; i < N; ++i)
