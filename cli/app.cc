@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "cli/identify.h"
 #include "cli/observer.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
@@ -41,6 +42,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "observer", "steady-state Kalman one-step-ahead observer gains per axis (dlqe)");
   SetupObserver(*observer_cmd, observer);
 
+  IdentifyOptions identify;
+  CLI::App* identify_cmd = app.add_subcommand(
+      "identify", "fit plant parameters to logged runs (inverse dynamic model, Ceres)");
+  SetupIdentify(*identify_cmd, identify);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -58,6 +64,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (simulate->parsed()) return RunSimulate(sim, out, err);
     if (poles_cmd->parsed()) return RunPoles(poles, out, err);
     if (observer_cmd->parsed()) return RunObserver(observer, out, err);
+    if (identify_cmd->parsed()) return RunIdentify(identify, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

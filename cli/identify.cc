@@ -1,0 +1,136 @@
+#include "cli/identify.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/app.h"
+#include "data/atomic_write.h"
+#include "identify/identify_spec.h"
+
+namespace adaptune::cli {
+namespace {
+
+RunSpec CommandLineRun(const std::string& file, bool validation, const std::string& flag) {
+  RunSpec r;
+  r.file_given = file;
+  r.file = ResolveDataPath(file, "", flag);
+  r.label = std::filesystem::path(file).filename().string();
+  r.validation = validation;
+  return r;
+}
+
+void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::ostream& out) {
+  const IdimSummary& s = res.idim;
+  char buf[256];
+  int n_est = 0;
+  for (const auto& r : res.runs) n_est += r.validation ? 0 : 1;
+  out << spec.source << "\n";
+  if (!spec.description.empty()) out << "  " << spec.description << "\n";
+  std::snprintf(buf, sizeof(buf),
+                "  idim, model %s (regressor %s): %d rows from %d run(s), rank %d of %zu free, "
+                "cond %.4g (column-scaled), %.4g (X)\n",
+                spec.model.name.c_str(), spec.model.regressor.c_str(), s.rows, n_est, s.rank,
+                s.fit.free_indices.size(), s.fit.condition_number, s.condition_number_unscaled);
+  out << buf;
+  out << "  status: " << (s.status == IdimStatus::kConverged ? "converged" : s.ceres_termination)
+      << " (" << s.iterations << " Ceres iterations)\n";
+  std::snprintf(buf, sizeof(buf), "  %-10s %17s %13s %9s  %s\n", "parameter", "value", "sigma",
+                "sigma %", "unit");
+  out << buf;
+  for (const auto& p : s.fit.parameters) {
+    std::snprintf(buf, sizeof(buf), "  %-10s %17.10g %13.6g %9.4f  %s%s\n", p.name.c_str(), p.value,
+                  p.sigma, p.SigmaPercent(), p.unit.c_str(),
+                  p.fixed ? " (fixed)" : (p.at_bound ? " (at bound)" : ""));
+    out << buf;
+  }
+  for (const auto& r : res.runs) {
+    for (const auto& q : r.quality) {
+      std::snprintf(buf, sizeof(buf),
+                    "  %-11s %s: relative error %.4f %%, fit %.3f %%, residual rms %.5g %s\n",
+                    r.validation ? "cross-test" : "estimation", q.signal.c_str(),
+                    q.relative_error_pct, q.fit_pct, q.residual_rms, q.unit.c_str());
+      out << buf;
+    }
+  }
+  for (const auto& w : res.warnings) out << "  warning: " << w << "\n";
+  std::snprintf(buf, sizeof(buf),
+                "  time: load %.3g s, preprocess %.3g s, solve %.3g s, validate %.3g s\n",
+                res.load_s, res.preprocess_s, res.solve_s, res.validate_s);
+  out << buf;
+}
+
+}  // namespace
+
+void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
+  app.add_option("spec", o.spec, "identification spec (YAML; schema in docs/identify.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", o.overrides,
+                 "override a spec field, KEY=VALUE with a dotted KEY and a YAML VALUE "
+                 "(repeatable), e.g. --set runs.0.file=/data/DATA_EMPS.mat");
+  app.add_option("--run", o.runs,
+                 "estimation run (.csv or .mat; repeatable): replaces the spec's estimation runs");
+  app.add_option("--validate", o.validate,
+                 "validation run (same channel map; repeatable): cross-test of the fitted model");
+  app.add_option("-o,--output", o.output, "write the fitted-parameter YAML (usable by simulate)");
+  app.add_option("--report", o.report, "write the full report JSON");
+  app.add_flag("--json", o.json, "print the report JSON on stdout instead of the brief report");
+  app.add_option("--expect", o.expect,
+                 "expected parameters (YAML); exit 3 naming every parameter out of tolerance")
+      ->check(CLI::ExistingFile);
+  app.add_option("--rtol", o.rtol,
+                 "relative tolerance for --expect parameters without their own rtol")
+      ->check(CLI::NonNegativeNumber);
+  app.footer(
+      "Example:\n"
+      "  adaptune identify data/examples/identify_emps_idim.yaml -o fitted.yaml \\\n"
+      "      --report report.json --expect data/examples/expected_emps_idim.yaml\n"
+      "Exit codes: 0 ok (also with a reported rank deficiency), 1 solver failure, 2 bad input, "
+      "3 an --expect parameter drifted.");
+}
+
+int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) {
+  IdentifySpec spec = LoadIdentifySpec(o.spec, o.overrides);
+  if (!o.runs.empty()) {
+    std::vector<RunSpec> kept;
+    for (auto& r : spec.runs)
+      if (r.validation) kept.push_back(r);
+    for (const auto& f : o.runs) kept.push_back(CommandLineRun(f, false, "--run"));
+    spec.runs = std::move(kept);
+  }
+  for (const auto& f : o.validate) spec.runs.push_back(CommandLineRun(f, true, "--validate"));
+  std::vector<ExpectedParameter> expected;
+  if (!o.expect.empty()) expected = LoadExpectedParameters(o.expect, o.rtol);
+
+  const IdentificationResult res = RunIdentification(spec);
+  const bool usable = res.idim.IsSolutionUsable();
+  const std::string report = ReportJson(spec, res);
+  try {
+    if (usable && !o.output.empty()) AtomicWriteText(o.output, FittedParametersYaml(spec, res));
+    if (!o.report.empty()) AtomicWriteText(o.report, report);
+  } catch (const std::exception& e) {
+    err << "adaptune identify: cannot write an output: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (o.json)
+    out << report;
+  else
+    PrintBrief(spec, res, out);
+  if (!usable) {
+    err << o.spec << ": the fit failed: " << res.idim.message << "\n";
+    return kExitFailure;
+  }
+  for (const auto& w : res.warnings) err << "warning: " << w << "\n";
+  if (!expected.empty()) {
+    const std::vector<std::string> drift = CheckExpected(res.idim.fit, expected);
+    for (const auto& d : drift) err << o.expect << ": " << d << "\n";
+    if (!drift.empty()) return kExitRegression;
+    if (!o.json)
+      out << "  --expect " << o.expect << ": all " << expected.size()
+          << " parameters within tolerance\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace adaptune::cli

@@ -1,0 +1,27 @@
+// `adaptune identify SPEC.yaml [--set key=value]... [--run FILE]... [--validate FILE]...
+//  [-o fitted.yaml] [--report report.json] [--json] [--expect EXPECTED.yaml [--rtol R]]`
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace adaptune::cli {
+
+struct IdentifyOptions {
+  std::string spec;                    // identification spec (YAML)
+  std::vector<std::string> overrides;  // --set key=value
+  std::vector<std::string> runs;       // --run: replace the spec's estimation runs
+  std::vector<std::string> validate;   // --validate: add validation runs
+  std::string output;                  // -o: fitted-parameter YAML
+  std::string report;                  // --report: report JSON
+  bool json = false;                   // --json: report JSON on stdout
+  std::string expect;                  // --expect: expected-parameter YAML
+  double rtol = -1.0;                  // --rtol: default relative tolerance (< 0 = the file's)
+};
+
+void SetupIdentify(CLI::App& app, IdentifyOptions& options);
+int RunIdentify(const IdentifyOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace adaptune::cli
