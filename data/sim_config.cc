@@ -31,6 +31,36 @@ std::vector<double> NamedValues(const Field& f, const ParameterList& names,
   return values;
 }
 
+// Values of a fitted-parameter file (written by `adaptune identify`, docs/identify.md):
+// `parameters: {NAME: {value: V, ...}}` (or NAME: V). Entries whose NAME is in `names` replace
+// `values`; with `strict`, any other name is an error. `field` is the config key naming the file.
+std::vector<double> ParametersFromFile(const Field& field, const std::string& base_dir,
+                                       const ParameterList& names, std::vector<double> values,
+                                       bool strict) {
+  std::string file = field.AsString();
+  if (!std::filesystem::path(file).is_absolute() && !base_dir.empty())
+    file = (std::filesystem::path(base_dir) / file).string();
+  Field root = [&] {
+    try {
+      return LoadYamlFile(file, {});
+    } catch (const std::runtime_error& e) {
+      field.FailMessage(std::string("cannot read the parameter file: ") + e.what());
+    }
+  }();
+  const Field pf = root["parameters"];
+  if (!pf.IsMap()) pf.Fail("a map {NAME: {value: ...}} of fitted parameters");
+  for (const auto& key : pf.Keys()) {
+    const int i = FindParameter(names, key);
+    if (i < 0) {
+      if (strict) pf[key].FailMessage("unknown parameter; known: " + ParameterNames(names));
+      continue;
+    }
+    const Field e = pf[key];
+    values[static_cast<std::size_t>(i)] = e.IsMap() ? e["value"].AsDouble() : e.AsDouble();
+  }
+  return values;
+}
+
 // One value per axis: a list of NumAxes, or a scalar used for every axis.
 std::vector<double> PerAxis(const Field& f, int axes) {
   std::vector<double> v = f.AsDoubles();
@@ -243,7 +273,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   // --- plant -------------------------------------------------------------------------------
   const Field pf = root["plant"];
   if (!pf.IsMap()) pf.Fail("a map with at least `model`");
-  pf.CheckKeys({"model", "parameters", "friction", "actuators", "sensors", "initial_state"});
+  pf.CheckKeys({"model", "parameters", "parameters_file", "friction", "actuators", "sensors",
+               "initial_state"});
   const std::string model = pf["model"].AsString();
   PlantOptions popt;
   try {
@@ -282,8 +313,11 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     }
   }
   c.plant = MakePlant(model, popt);
-  c.plant_parameters = NamedValues(pf["parameters"], c.plant->Parameters(),
-                                   c.plant->NominalParameters());
+  c.plant_parameters = c.plant->NominalParameters();
+  if (pf["parameters_file"].IsDefined())  // only the names the plant has are taken
+    c.plant_parameters = ParametersFromFile(pf["parameters_file"], base_dir, c.plant->Parameters(),
+                                            c.plant_parameters, false);
+  c.plant_parameters = NamedValues(pf["parameters"], c.plant->Parameters(), c.plant_parameters);
   for (std::size_t i = 0; i < c.plant_parameters.size(); ++i) {
     const auto& info = c.plant->Parameters()[i];
     if (!std::isfinite(c.plant_parameters[i]) || c.plant_parameters[i] < info.lower ||
@@ -334,8 +368,9 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   // --- controller --------------------------------------------------------------------------
   const Field cf = root["controller"];
   if (!cf.IsMap()) cf.Fail("a map with `type` and `model`");
-  cf.CheckKeys({"type", "model", "model_parameters", "gains", "gamma_inv", "initial_estimates",
-                "friction_compensation", "motor_weight", "end_effector_weight"});
+  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "gains",
+                "gamma_inv", "initial_estimates", "friction_compensation", "motor_weight",
+                "end_effector_weight"});
   c.controller_type = cf.String("type", "slotine_li");
   if (c.controller_type != "slotine_li" && c.controller_type != "pd")
     cf["type"].Fail("slotine_li or pd");
@@ -352,8 +387,12 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     cf["model"].Fail("a controller model with " + std::to_string(c.plant->NumAxes()) +
                      " axes for plant " + model + " (" + so.model + " has " +
                      std::to_string(axes) + ")");
+  c.controller_model_parameters = NominalValues(a_info);
+  if (cf["model_parameters_file"].IsDefined())
+    c.controller_model_parameters = ParametersFromFile(cf["model_parameters_file"], base_dir,
+                                                       a_info, c.controller_model_parameters, true);
   c.controller_model_parameters =
-      NamedValues(cf["model_parameters"], a_info, NominalValues(a_info));
+      NamedValues(cf["model_parameters"], a_info, c.controller_model_parameters);
   const Field gf = cf["gains"];
   if (!gf.IsMap()) gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
   gf.CheckKeys({"omega0_rad_s", "beta", "working_point", "Kp", "Kd", "Lambda"});

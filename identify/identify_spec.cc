@@ -191,7 +191,8 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
 
   // --- preprocessing -------------------------------------------------------------------------
   const Field pf = root["preprocessing"];
-  pf.CheckKeys({"sample_period_s", "lowpass", "trim", "decimate", "sign_deadband"});
+  pf.CheckKeys(
+      {"sample_period_s", "lowpass", "trim", "decimate", "sign_deadband", "zoh_force_average"});
   PreprocessOptions& pre = s.preprocess;
   pre.sample_period_s = pf.Double("sample_period_s", 0.0);
   if (!(pre.sample_period_s >= 0.0)) pf["sample_period_s"].Fail(">= 0 (0 = from the time channel)");
@@ -217,6 +218,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   if (pre.trim_end < 0) tf["end_samples"].Fail(">= 0");
   pre.decimation = pf.Int("decimate", 1);
   if (pre.decimation < 1) pf["decimate"].Fail(">= 1 (1 = no decimation)");
+  pre.zoh_force_average = pf.Bool("zoh_force_average", false);
   pre.sign_deadband = pf.Double("sign_deadband", 0.0);
   if (!(pre.sign_deadband >= 0.0)) pf["sign_deadband"].Fail(">= 0");
 
@@ -459,7 +461,8 @@ std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res
                         {"derivatives", "central differences (MATLAB gradient), twice"},
                         {"trim", {{"start_samples", p.trim_start}, {"end_samples", p.trim_end}}},
                         {"decimate", p.decimation},
-                        {"sign_deadband", p.sign_deadband}};
+                        {"sign_deadband", p.sign_deadband},
+                        {"zoh_force_average", p.zoh_force_average}};
   j["idim"] = {
       {"loss", LossName(spec.idim.loss)},
       {"loss_scale", spec.idim.loss_scale},

@@ -236,6 +236,9 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
     tau[j].assign(force[j]->values.begin() + static_cast<std::ptrdiff_t>(first),
                   force[j]->values.begin() + static_cast<std::ptrdiff_t>(last));
     for (double& v : tau[j]) v *= force_scale[j];
+    if (pre.zoh_force_average)
+      for (std::size_t k = tau[j].size() - 1; k >= 1; --k)
+        tau[j][k] = 0.5 * (tau[j][k] + tau[j][k - 1]);
     if (!moves) {
       // Exactly zero derivatives (the filter's rounding would otherwise make sign(q') random).
       q[j] = raw;

@@ -47,6 +47,11 @@ struct PreprocessOptions {
   int decimation = 1;  // MATLAB decimate factor r (Chebyshev I 8th order, zero phase); 1 = off
   // Sample period for the derivatives [s]; 0 = the median spacing of the time channel.
   double sample_period_s = 0.0;
+  // The force is a digital controller's output held constant over each sample period (zero-order
+  // hold): replace tau_k by (tau_{k-1} + tau_k) / 2, the force the central-difference acceleration
+  // at t_k averages over [t_{k-1}, t_{k+1}]. Removes the half-sample lag between force and
+  // acceleration that biases viscous friction by about inertia * Ts / 2 * omega^2. Default false.
+  bool zoh_force_average = false;
   // |q'| at or below this is treated as standstill, sign(q') = 0 [m/s or rad/s]; default 0.
   double sign_deadband = 0.0;
 
