@@ -8,3 +8,9 @@ target_compile_definitions(adaptune-bench PRIVATE
 
 add_executable(bench_simulate simulate_bench.cc)
 target_link_libraries(bench_simulate PRIVATE adaptune_models benchmark::benchmark)
+
+# Stages of `adaptune identify` on the EMPS data (docs/benchmarks.md, "identify idim").
+add_executable(bench_identify identify_bench.cc)
+target_link_libraries(bench_identify PRIVATE adaptune_identify benchmark::benchmark)
+target_compile_definitions(bench_identify PRIVATE
+  ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}")

@@ -1,9 +1,11 @@
 #include "identify/identify_spec.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -290,41 +292,60 @@ IdentifySpec LoadIdentifySpec(const std::string& path, const std::vector<std::st
 
 IdentificationResult RunIdentification(const IdentifySpec& spec) {
   IdentificationResult res;
-  std::vector<LoggedRun> runs;
-  auto t0 = Clock::now();
-  for (const RunSpec& r : spec.runs) {
-    runs.push_back(ReadLoggedRun(r.file));
-    RunOutcome o;
-    o.label = r.label;
-    o.file = r.file;
-    o.validation = r.validation;
-    o.sha256 = Sha256FileHex(r.file);
-    res.runs.push_back(o);
-  }
-  res.load_s = Seconds(t0);
+  // Each run is read, hashed and turned into its regression independently, one task per run
+  // (the runs are independent; errors surface in spec order).
+  struct Prepared {
+    RunOutcome outcome;
+    Regression regression;
+    double load_s = 0.0, preprocess_s = 0.0;
+  };
+  auto prepare = [&spec](std::size_t i, int est_index) {
+    const RunSpec& r = spec.runs[i];
+    Prepared p;
+    auto t = Clock::now();
+    auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
+    const LoggedRun run = ReadLoggedRun(r.file);
+    p.outcome.sha256 = hash.get();
+    p.load_s = Seconds(t);
+    t = Clock::now();
+    p.outcome.label = r.label;
+    p.outcome.file = r.file;
+    p.outcome.validation = r.validation;
+    p.regression =
+        BuildRegression(run, spec.model, spec.channels, spec.preprocess, r.selection, est_index);
+    p.outcome.rows = static_cast<int>(p.regression.X.rows());
+    p.outcome.sample_period_s =
+        p.regression.sample_period_s.empty() ? 0.0 : p.regression.sample_period_s[0];
+    p.preprocess_s = Seconds(t);
+    return p;
+  };
+  std::vector<std::future<Prepared>> tasks;
+  int n_est = 0;
+  for (std::size_t i = 0; i < spec.runs.size(); ++i)
+    tasks.push_back(
+        std::async(std::launch::async, prepare, i, spec.runs[i].validation ? 0 : n_est++));
+  std::vector<Prepared> prepared;
+  for (auto& t : tasks) prepared.push_back(t.get());
 
-  t0 = Clock::now();
   std::vector<Regression> est;
   std::vector<std::string> est_labels;
   std::vector<Regression> val(spec.runs.size());
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
-    const RunSpec& r = spec.runs[i];
-    Regression reg = BuildRegression(runs[i], spec.model, spec.channels, spec.preprocess,
-                                     r.selection, static_cast<int>(est.size()));
-    res.runs[i].rows = static_cast<int>(reg.X.rows());
-    res.runs[i].sample_period_s = reg.sample_period_s.empty() ? 0.0 : reg.sample_period_s[0];
-    res.warnings.insert(res.warnings.end(), reg.warnings.begin(), reg.warnings.end());
-    if (r.validation) {
-      val[i] = std::move(reg);
+    Prepared& p = prepared[i];
+    res.load_s = std::max(res.load_s, p.load_s);
+    res.preprocess_s = std::max(res.preprocess_s, p.preprocess_s);
+    res.runs.push_back(p.outcome);
+    res.warnings.insert(res.warnings.end(), p.regression.warnings.begin(),
+                        p.regression.warnings.end());
+    if (spec.runs[i].validation) {
+      val[i] = std::move(p.regression);
     } else {
-      est_labels.push_back(r.label);
-      est.push_back(std::move(reg));
+      est_labels.push_back(spec.runs[i].label);
+      est.push_back(std::move(p.regression));
     }
   }
+  auto t0 = Clock::now();
   const Regression joint = StackRegressions(est);
-  res.preprocess_s = Seconds(t0);
-
-  t0 = Clock::now();
   std::vector<std::string> units;
   for (const auto& a : spec.channels.axes) units.push_back(a.unit);
   res.idim = SolveIdim(joint, spec.model.parameters, spec.parameters, spec.idim, est_labels, units);

@@ -7,6 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#ifdef ADAPTUNE_HAVE_OPENSSL
+#include <openssl/evp.h>
+#endif
+
 namespace adaptune {
 namespace {
 
@@ -58,9 +62,30 @@ void Compress(std::array<std::uint32_t, 8>& h, const unsigned char* block) {
   h[7] += k;
 }
 
+std::string Hex(const unsigned char* digest) {
+  static const char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(64);
+  for (int i = 0; i < 32; ++i) {
+    out.push_back(kHex[digest[i] >> 4]);
+    out.push_back(kHex[digest[i] & 0xf]);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string Sha256Hex(std::string_view bytes) {
+#ifdef ADAPTUNE_HAVE_OPENSSL
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr) == 1 && len == 32)
+    return Hex(digest);
+#endif
+  return Sha256HexPortable(bytes);
+}
+
+std::string Sha256HexPortable(std::string_view bytes) {
   std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
@@ -76,21 +101,21 @@ std::string Sha256Hex(std::string_view bytes) {
   const std::uint64_t bits = static_cast<std::uint64_t>(n) * 8;
   for (int i = 0; i < 8; ++i) tail[tail_len - 1 - i] = static_cast<unsigned char>(bits >> (8 * i));
   for (std::size_t i = 0; i < tail_len; i += 64) Compress(h, tail + i);
-  static const char kHex[] = "0123456789abcdef";
-  std::string out;
-  out.reserve(64);
-  for (std::uint32_t word : h)
-    for (int shift = 28; shift >= 0; shift -= 4) out.push_back(kHex[(word >> shift) & 0xf]);
-  return out;
+  unsigned char digest[32];
+  for (int i = 0; i < 8; ++i)
+    for (int b = 0; b < 4; ++b)
+      digest[4 * i + b] = static_cast<unsigned char>(h[i] >> (24 - 8 * b));
+  return Hex(digest);
 }
 
 std::string Sha256FileHex(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error(path + ": cannot open the file to compute its SHA-256");
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": read error while computing its SHA-256");
-  return Sha256Hex(contents.str());
+  std::string contents(static_cast<std::size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(contents.data(), static_cast<std::streamsize>(contents.size()));
+  if (!in) throw std::runtime_error(path + ": read error while computing its SHA-256");
+  return Sha256Hex(contents);
 }
 
 }  // namespace adaptune

@@ -100,6 +100,18 @@ TEST(Sha256Test, KnownVectors) {
             "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
 }
 
+TEST(Sha256Test, PortableImplementationAgreesWithTheLibraryOne) {
+  std::string bytes;
+  for (int n = 0; n < 300; ++n) {
+    EXPECT_EQ(Sha256HexPortable(bytes), Sha256Hex(bytes)) << n << " bytes";
+    bytes.push_back(static_cast<char>((n * 37) & 0xff));
+  }
+  EXPECT_EQ(Sha256HexPortable("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(Sha256HexPortable(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
 TEST(Sha256Test, EmpsFileMatchesItsReadme) {
   SKIP_IF_NO_EMPS();
   EXPECT_EQ(Sha256FileHex(kEmps),
