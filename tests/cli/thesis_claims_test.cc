@@ -99,6 +99,11 @@ TEST(Examples, EveryExampleLoadsAndRuns) {
     if (entry.path().extension() != ".yaml") continue;
     // observer_*.yaml are `adaptune observer` inputs, not simulation configs.
     if (entry.path().filename().string().rfind("observer_", 0) == 0) continue;
+    // identify_*.yaml (except the *_sim.yaml data generators) are `adaptune identify` specs and
+    // expected_*.yaml its --expect files.
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("expected_", 0) == 0) continue;
+    if (name.rfind("identify_", 0) == 0 && !name.ends_with("_sim.yaml")) continue;
     ++count;
     const std::string path = entry.path().string();
     CliResult r;
