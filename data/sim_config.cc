@@ -40,13 +40,9 @@ std::vector<double> ParametersFromFile(const Field& field, const std::string& ba
   std::string file = field.AsString();
   if (!std::filesystem::path(file).is_absolute() && !base_dir.empty())
     file = (std::filesystem::path(base_dir) / file).string();
-  Field root = [&] {
-    try {
-      return LoadYamlFile(file, {});
-    } catch (const std::runtime_error& e) {
-      field.FailMessage(std::string("cannot read the parameter file: ") + e.what());
-    }
-  }();
+  if (!std::filesystem::exists(file))
+    field.FailMessage("cannot read the parameter file " + file + ": no such file");
+  const Field root = LoadYamlFile(file, {});
   const Field pf = root["parameters"];
   if (!pf.IsMap()) pf.Fail("a map {NAME: {value: ...}} of fitted parameters");
   for (const auto& key : pf.Keys()) {
