@@ -111,11 +111,30 @@ std::string Sha256HexPortable(std::string_view bytes) {
 std::string Sha256FileHex(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error(path + ": cannot open the file to compute its SHA-256");
+#ifdef ADAPTUNE_HAVE_OPENSSL
+  // Streamed through a small buffer: no copy of the whole file in memory.
+  in.seekg(0);
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  bool ok = ctx != nullptr && EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) == 1;
+  std::array<char, 1 << 16> buffer;
+  while (ok && in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const std::streamsize got = in.gcount();
+    if (got > 0) ok = EVP_DigestUpdate(ctx, buffer.data(), static_cast<std::size_t>(got)) == 1;
+  }
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  ok = ok && in.eof() && !in.bad() && EVP_DigestFinal_ex(ctx, digest, &len) == 1 && len == 32;
+  EVP_MD_CTX_free(ctx);
+  if (!ok) throw std::runtime_error(path + ": read error while computing its SHA-256");
+  return Hex(digest);
+#else
   std::string contents(static_cast<std::size_t>(in.tellg()), '\0');
   in.seekg(0);
   in.read(contents.data(), static_cast<std::streamsize>(contents.size()));
   if (!in) throw std::runtime_error(path + ": read error while computing its SHA-256");
   return Sha256Hex(contents);
+#endif
 }
 
 }  // namespace adaptune
