@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <future>
+#include <mutex>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -304,7 +305,14 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
     Prepared p;
     auto t = Clock::now();
     auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
-    const LoggedRun run = ReadLoggedRun(r.file);
+    LoggedRun run;
+    {
+      // matio (and HDF5 behind it for v7.3 files) is not guaranteed thread-safe: one reader at
+      // a time; hashing and preprocessing still overlap.
+      static std::mutex reader_mutex;
+      const std::lock_guard<std::mutex> lock(reader_mutex);
+      run = ReadLoggedRun(r.file);
+    }
     p.outcome.sha256 = hash.get();
     p.load_s = Seconds(t);
     t = Clock::now();
