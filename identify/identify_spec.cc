@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <future>
-#include <mutex>
 #include <iomanip>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -292,6 +292,12 @@ IdentifySpec LoadIdentifySpec(const std::string& path, const std::vector<std::st
 }
 
 IdentificationResult RunIdentification(const IdentifySpec& spec) {
+  for (std::size_t i = 0; i < spec.runs.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (spec.runs[i].label == spec.runs[k].label)
+        throw std::invalid_argument("runs." + std::to_string(i) + ".label = '" +
+                                    spec.runs[i].label + "' is also the label of runs." +
+                                    std::to_string(k) + "; expected unique labels");
   IdentificationResult res;
   // Each run is read, hashed and turned into its regression independently, one task per run
   // (the runs are independent; errors surface in spec order).
@@ -363,13 +369,11 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
 
   t0 = Clock::now();
   const Eigen::VectorXd theta = ParameterValues(res.idim.fit);
-  int est_index = 0;
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
     if (!spec.runs[i].validation) {
       const std::string prefix = spec.runs[i].label + " axis ";
       for (const auto& q : res.idim.fit.quality)
         if (q.signal.rfind(prefix, 0) == 0) res.runs[i].quality.push_back(q);
-      ++est_index;
       continue;
     }
     const Regression& reg = val[i];

@@ -506,6 +506,10 @@ TEST(IdentifySpecTest, FittedYamlRoundTripsThroughExpectAndDriftIsNamed) {
   const IdentifySpec spec = LoadIdentifySpec(kSourceDir + "/data/examples/identify_emps_idim.yaml",
                                              {"runs.0.file=" + kEmps, "runs.1.file=" + kPulses});
   const IdentificationResult res = RunIdentification(spec);
+  IdentifySpec twice = spec;
+  twice.runs[1].label = twice.runs[0].label;
+  ExpectInvalid([&] { RunIdentification(twice); },
+                {"runs.1.label = 'DATA_EMPS' is also the label of runs.0", "unique"});
   const std::string fitted = TempPath("fitted.yaml");
   AtomicWriteText(fitted, FittedParametersYaml(spec, res));
   const auto same = LoadExpectedParameters(fitted, 1e-12);
