@@ -20,3 +20,9 @@ if(TARGET adaptune_design)
   target_link_libraries(bench_poles PRIVATE adaptune_design benchmark::benchmark)
   target_compile_definitions(bench_poles PRIVATE ADAPTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+# Stages of `adaptune identify` on the EMPS data (docs/benchmarks.md, "identify idim").
+add_executable(bench_identify identify_bench.cc)
+target_link_libraries(bench_identify PRIVATE adaptune_identify benchmark::benchmark)
+target_compile_definitions(bench_identify PRIVATE
+  ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}")

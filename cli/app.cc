@@ -5,6 +5,7 @@
 
 #include "cli/design.h"
 #include "cli/emit.h"
+#include "cli/identify.h"
 #include "cli/observer.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
@@ -53,6 +54,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "emit", "controller gains of a (designed) config as ros2_control parameters, C header, YAML");
   SetupEmit(*emit_cmd, emit);
 
+  IdentifyOptions identify;
+  CLI::App* identify_cmd = app.add_subcommand(
+      "identify", "fit plant parameters to logged runs (inverse dynamic model, Ceres)");
+  SetupIdentify(*identify_cmd, identify);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -72,6 +78,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (observer_cmd->parsed()) return RunObserver(observer, out, err);
     if (design_cmd->parsed()) return RunDesign(design, out, err);
     if (emit_cmd->parsed()) return RunEmit(emit, out, err);
+    if (identify_cmd->parsed()) return RunIdentify(identify, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

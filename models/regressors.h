@@ -128,6 +128,35 @@ struct EmpsRegressor {
   }
 };
 
+// One axis with direction-dependent friction (EMPS benchmark's asymmetric model)
+//   tau = M q'' + (Fv_pos q' + Fc_pos) [q' > 0] + (Fv_neg q' - Fc_neg) [q' < 0],
+// a = (M, Fv_pos, Fc_pos, Fv_neg, Fc_neg); columns [q'', q'(1+s)/2, s(1+s)/2, q'(1-s)/2,
+// s(1-s)/2] with s = sign(q') (so Fc_neg > 0 opposes negative motion). No offset column.
+struct EmpsAsymmetricRegressor {
+  static constexpr int kAxes = 1, kParams = 5;
+  static const char* Name() { return "emps_asymmetric"; }
+  static ParameterList Parameters() {
+    return {{"M", "kg", 95.1, 0, 1e9, "moving mass"},
+            {"Fv_pos", "N s/m", 204.6, 0, 1e9, "viscous friction, q' > 0"},
+            {"Fc_pos", "N", 20.3, 0, 1e9, "Coulomb friction, q' > 0"},
+            {"Fv_neg", "N s/m", 204.6, 0, 1e9, "viscous friction, q' < 0"},
+            {"Fc_neg", "N", 20.3, 0, 1e9, "Coulomb friction, q' < 0"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {false, true, true, true, true}; }
+  static void DesignInertia(const double* a, const double*, double* inertia) { inertia[0] = a[0]; }
+  template <typename T>
+  static void Compute(const T*, const T* qd, const T*, const T* qr_dd, T* Y) {
+    const T s = Sign(qd[0]);
+    const T pos = (T(1) + s) / T(2);
+    const T neg = (T(1) - s) / T(2);
+    Y[0] = qr_dd[0];
+    Y[1] = qd[0] * pos;
+    Y[2] = s * pos;
+    Y[3] = qd[0] * neg;
+    Y[4] = s * neg;
+  }
+};
+
 // Cart + two pendulums (rfpt.md §5.3), a = (m1 L1^2, m1 L1, m1 g L1, m2 L2^2, m2 L2, m2 g L2,
 // Mc + m1 + m2), with C chosen so that H' - 2C is skew (C31 = -m1 L1 cos q1 q1').
 struct CartTwoPendulumsRegressor {
