@@ -9,7 +9,7 @@
 #include "data/logged_run.h"
 #include "identify/idim.h"
 #include "identify/regression.h"
-#include "identify/sha256.h"
+#include "data/sha256.h"
 
 namespace adaptune {
 namespace {

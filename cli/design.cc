@@ -10,7 +10,7 @@
 #include "cli/app.h"
 #include "data/atomic_write.h"
 #include "design/design_run.h"
-#include "design/sha256.h"
+#include "data/sha256.h"
 
 #ifndef ADAPTUNE_VERSION
 #define ADAPTUNE_VERSION "0.0.0"
@@ -315,7 +315,7 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
   if (!o.output.empty()) {
     DesignProvenance prov;
     prov.problem_file = o.problem;
-    prov.problem_sha256 = Sha256HexOfFile(o.problem);
+    prov.problem_sha256 = Sha256FileHex(o.problem);
     prov.tool = std::string("adaptune ") + ADAPTUNE_VERSION;
     AtomicWriteText(o.output, DesignedConfigYaml(problem, s, prov));
   }

@@ -5,11 +5,4 @@ if(ADAPTUNE_IDENTIFY_SOURCES)
   add_library(adaptune_identify STATIC ${ADAPTUNE_IDENTIFY_SOURCES})
   target_include_directories(adaptune_identify PUBLIC ${CMAKE_SOURCE_DIR})
   target_link_libraries(adaptune_identify PUBLIC adaptune_data Ceres::ceres)
-  # OpenSSL's SHA-256 (hardware-accelerated) for the input hashes when installed; otherwise the
-  # portable implementation in sha256.cc.
-  find_package(OpenSSL QUIET)
-  if(OpenSSL_FOUND)
-    target_link_libraries(adaptune_identify PRIVATE OpenSSL::Crypto)
-    target_compile_definitions(adaptune_identify PRIVATE ADAPTUNE_HAVE_OPENSSL=1)
-  endif()
 endif()

@@ -14,7 +14,7 @@
 #include <utility>
 
 #include "data/logged_run.h"
-#include "identify/sha256.h"
+#include "data/sha256.h"
 
 namespace adaptune {
 namespace {

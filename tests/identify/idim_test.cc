@@ -1,5 +1,5 @@
 // Tests of the IDIM identification (identify/idim.h, identify/regression.h,
-// identify/identify_spec.h, identify/sha256.h): SHA-256 test vectors; Ceres against the closed-form
+// identify/identify_spec.h, data/sha256.h): SHA-256 test vectors; Ceres against the closed-form
 // weighted least squares; rank deficiency, fixed parameters, bounds, robust loss;
 // synthesise-then-recover from the project's simulator (RT-robot, actual XY-table); the EMPS
 // benchmark through the spec against identify/emps_ols.h; bad input with its messages.
@@ -21,7 +21,7 @@
 #include "identify/emps_ols.h"
 #include "identify/identify_spec.h"
 #include "identify/regression.h"
-#include "identify/sha256.h"
+#include "data/sha256.h"
 #include "models/simulator.h"
 
 namespace adaptune {

@@ -1,4 +1,4 @@
-#include "identify/sha256.h"
+#include "data/sha256.h"
 
 #include <array>
 #include <cstdint>

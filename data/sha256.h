@@ -1,7 +1,7 @@
 // SHA-256 (FIPS 180-4) of bytes and files, to record in fitted-parameter files which inputs a fit
 // was made from.
-#ifndef ADAPTUNE_IDENTIFY_SHA256_H_
-#define ADAPTUNE_IDENTIFY_SHA256_H_
+#ifndef ADAPTUNE_DATA_SHA256_H_
+#define ADAPTUNE_DATA_SHA256_H_
 
 #include <string>
 #include <string_view>
@@ -21,4 +21,4 @@ std::string Sha256FileHex(const std::string& path);
 
 }  // namespace adaptune
 
-#endif  // ADAPTUNE_IDENTIFY_SHA256_H_
+#endif  // ADAPTUNE_DATA_SHA256_H_
