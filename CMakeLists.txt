@@ -16,6 +16,12 @@ option(ADAPTUNE_BUILD_BENCH "Build the benchmarks" ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(ADAPTUNE_WERROR)
   add_compile_options(-Werror)
+  # GCC 12 at -O3 reports false -Wrestrict positives inside std::string::assign (GCC bug 105329)
+  # whose appearance depends on inlining, even on the length of the source path; keep them as
+  # warnings rather than errors.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-error=restrict)
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

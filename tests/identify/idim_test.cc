@@ -259,13 +259,15 @@ LoggedRun AsymmetricRun(int n) {
 }
 
 ChannelMap AsymmetricMap() {
+  // Strings built as std::string (not assigned from literals): GCC 12 at -O3 reports a false
+  // -Wrestrict on std::string::assign(const char*) here.
   ChannelMap m;
-  m.time = "time";
+  m.time = std::string("time");
   AxisChannels a;
-  a.position = "pos";
+  a.position = std::string("pos");
   a.position_scale = 1e-3;
-  a.force = "u";
-  a.force_scale_scalar = "gain";
+  a.force = std::string("u");
+  a.force_scale_scalar = std::string("gain");
   m.axes.push_back(a);
   return m;
 }
