@@ -34,6 +34,12 @@ nlohmann::json MetricsJson(const ErrorMetrics& m) {
   return {{"max_abs", m.max_abs}, {"mean_abs", m.mean_abs}, {"rms", m.rms}, {"samples", m.samples}};
 }
 
+// "ok", "diverged" or "observer_failed" (the observer design failed; nothing was simulated).
+const char* ScenarioStatus(const ScenarioResult& s) {
+  if (!s.observer_error.empty()) return "observer_failed";
+  return s.status == SimulationStatus::kOk ? "ok" : "diverged";
+}
+
 nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
   nlohmann::json j;
   j["values"] = nlohmann::json::object();
@@ -47,10 +53,13 @@ nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
   j["scenarios"] = nlohmann::json::array();
   for (const auto& s : r.scenarios) {
     nlohmann::json sj = {{"name", s.name},
-                         {"status", s.status == SimulationStatus::kOk ? "ok" : "diverged"},
+                         {"status", ScenarioStatus(s)},
+                         {"observer", s.observer},
                          {"value", Finite(s.value)},
                          {"effort_value", s.effort_value}};
-    if (s.status != SimulationStatus::kOk) {
+    if (!s.observer_error.empty()) {
+      sj["message"] = s.observer_error;
+    } else if (s.status != SimulationStatus::kOk) {
       sj["diverged_at_s"] = Finite(s.diverged_at_s);
       sj["message"] = s.message;
     }
@@ -223,7 +232,7 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
   row({"scenario", "baseline", "optimum"}, w3);
   rule(3);
   const auto value = [](const ScenarioResult& r) {
-    return r.status == SimulationStatus::kOk ? Num(r.value) : std::string("diverged");
+    return r.Ok() ? Num(r.value) : std::string(ScenarioStatus(r));
   };
   for (std::size_t k = 0; k < p.scenarios.size(); ++k)
     row({p.scenarios[k].name, value(s.baseline.scenarios[k]), value(s.optimum.scenarios[k])}, w3);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -49,7 +50,52 @@ void ParallelFor(int n, int threads, const Task& task) {
   for (auto& t : pool) t.join();
 }
 
+// Exact text of a double (hex float), for cache keys.
+void Key(std::string* key, double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a,", v);
+  key->append(buf);
+}
+
+// Everything DesignLoopObserver reads, as text.
+std::string ObserverKey(const ObserverConfig& oc, double sample_period_s) {
+  std::string key = std::to_string(static_cast<int>(oc.type)) + "," +
+                    std::to_string(static_cast<int>(oc.estimate)) + ",";
+  Key(&key, sample_period_s);
+  for (const ObserverAxisConfig& a : oc.axes) {
+    key += "|" + std::to_string(a.dof) + "," + std::to_string(a.input) + ",";
+    for (double v : {a.mass, a.coulomb, a.Q, a.R}) Key(&key, v);
+    for (const auto* list : {&a.K, &a.L, &a.initial_estimate}) {
+      key += std::to_string(list->size()) + ":";
+      for (double v : *list) Key(&key, v);
+    }
+  }
+  return key;
+}
+
 }  // namespace
+
+std::shared_ptr<const LoopObserverDesign> DesignEvaluator::ObserverFor(
+    const SimulationConfig& config) const {
+  const std::string key = ObserverKey(config.observer, config.options.sample_period_s);
+  const std::lock_guard<std::mutex> lock(observer_mutex_);
+  auto it = observers_.find(key);
+  if (it != observers_.end()) return it->second;
+  auto design = std::make_shared<LoopObserverDesign>();
+  try {
+    *design = DesignLoopObserver(config.observer, config.options.sample_period_s);
+  } catch (const std::invalid_argument& e) {
+    design->usable = false;
+    design->message = e.what();
+  }
+  observers_.emplace(key, design);
+  return design;
+}
+
+int DesignEvaluator::NumObserverDesigns() const {
+  const std::lock_guard<std::mutex> lock(observer_mutex_);
+  return static_cast<int>(observers_.size());
+}
 
 DesignEvaluator::DesignEvaluator(const DesignProblem& problem) : problem_(problem) {
   problem_.base = YAML::Clone(problem.base);
@@ -112,6 +158,8 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
   for (int p = 0; p < np; ++p) {
     DesignPointResult& r = results[p];
     r.values = points[p];
+    r.scenarios.resize(ns);
+    for (int s = 0; s < ns; ++s) r.scenarios[s].name = problem_.scenarios[s].name;
     try {
       for (int s = 0; s < ns; ++s)
         sims[p * ns + s] = std::make_unique<SimulationConfig>(
@@ -121,8 +169,19 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
     } catch (const std::invalid_argument& e) {
       r.error = e.what();
     }
-    r.scenarios.resize(ns);
-    for (int s = 0; s < ns; ++s) r.scenarios[s].name = problem_.scenarios[s].name;
+    // The observer exactly as `simulate` runs it (cli/simulate.cc): designed from the config's
+    // `observer:` section and sample period; a failed design fails the scenario.
+    if (r.error.empty())
+      for (int s = 0; s < ns; ++s) {
+        SimulationConfig& c = *sims[p * ns + s];
+        if (c.observer.type == ObserverConfig::Type::kNone) continue;
+        r.scenarios[s].observer = true;
+        const auto design = ObserverFor(c);
+        if (design->usable)
+          c.options.observer = design->spec;
+        else
+          r.scenarios[s].observer_error = "observer: " + design->message;
+      }
     for (std::size_t i = 0; i < problem_.constraints.poles.size(); ++i)
       for (double t : problem_.constraints.poles[i].at_s) {
         PoleCheck pc;
@@ -139,6 +198,11 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
     DesignPointResult& r = results[p];
     if (!r.error.empty()) return;
     if (k < ns) {
+      ScenarioResult& sr = r.scenarios[k];
+      if (!sr.observer_error.empty()) {
+        sr.value = ob.diverged_value;
+        return;
+      }
       const SimulationConfig& c = *sims[p * ns + k];
       SimulationOptions o = c.options;
       if (!ob.window_s.empty()) {
@@ -147,7 +211,6 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
       }
       o.log_every = std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
       const SimulationSummary sum = Simulate(c.Problem(), o);
-      ScenarioResult& sr = r.scenarios[k];
       sr.status = sum.status;
       sr.message = sum.message;
       sr.diverged_at_s = sum.diverged_at_s;
@@ -236,7 +299,7 @@ void DesignEvaluator::Finish(DesignPointResult* r) const {
   if (pb.constraints.all_stable) {
     // -1 when every scenario stays bounded, else the number of diverged scenarios.
     double c = 0.0;
-    for (const auto& s : r->scenarios) c += s.status != SimulationStatus::kOk ? 1.0 : 0.0;
+    for (const auto& s : r->scenarios) c += s.Ok() ? 0.0 : 1.0;
     r->constraints.push_back(c > 0 ? c : -1.0);
   }
   std::size_t k = 0;

@@ -4,10 +4,14 @@
 // poles, peak command) as c_i <= 0 values for the optimiser (design/optimizer.h).
 #pragma once
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "design/design_problem.h"
+#include "design/observer.h"
 #include "design/optimizer.h"
 #include "design/poles.h"
 #include "models/simulator.h"
@@ -18,7 +22,10 @@ namespace adaptune {
 struct ScenarioResult {
   std::string name;
   SimulationStatus status = SimulationStatus::kOk;
-  std::string message;                  // the simulator's (divergence) message
+  std::string message;    // the simulator's (divergence) message
+  bool observer = false;  // an observer was in the loop (the config has one)
+  // Non-empty: the observer design failed (no simulation ran; the scenario counts as failed).
+  std::string observer_error;
   double diverged_at_s = 0.0;           // NaN when not diverged
   std::vector<OutputMetrics> metrics;   // per plant output
   std::vector<double> peak_command;     // max |tau_i| per input [input unit]
@@ -26,6 +33,8 @@ struct ScenarioResult {
   std::vector<double> term_values;      // weight * figure / scale per objective term [-]
   double effort_value = 0.0;            // the effort term [-]
   double value = 0.0;  // sum of the terms and the effort, or objective.diverged_value [-]
+  // The simulation ran and stayed bounded.
+  bool Ok() const { return observer_error.empty() && status == SimulationStatus::kOk; }
 };
 
 // One frozen-time pole analysis of a pole constraint.
@@ -73,16 +82,23 @@ class DesignEvaluator {
                      std::vector<Evaluation>* out) const;
   // Constraints the optimiser sees: NumConstraints(), plus one per scenario in the epigraph form.
   int NumOptimizerConstraints() const;
+  // Observer designs run so far (distinct observer sections and sample periods; each is designed
+  // once and reused by every evaluation that has the same one).
+  int NumObserverDesigns() const;
   // The problem in optimiser coordinates, with evaluate_batch bound to this evaluator (which
   // must outlive it).
   OptimizationProblem MakeOptimizationProblem() const;
 
  private:
   void Finish(DesignPointResult* r) const;
+  // DesignLoopObserver(config.observer, Ts) as `simulate` runs it, cached by its inputs.
+  std::shared_ptr<const LoopObserverDesign> ObserverFor(const SimulationConfig& config) const;
   DesignProblem problem_;
   std::vector<std::string> constraint_names_;
   std::vector<int> peak_inputs_;         // inputs with a peak-command limit
   mutable double epigraph_scale_ = 1.0;  // J(x0), set by MakeOptimizationProblem
+  mutable std::mutex observer_mutex_;
+  mutable std::map<std::string, std::shared_ptr<const LoopObserverDesign>> observers_;
 };
 
 }  // namespace adaptune
