@@ -189,3 +189,56 @@ TEST(DesignCli, XyTableBeatsTheThesisDesignWithinTheChatteringLimit) {
 
 }  // namespace
 }  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+// The run metrics of a design report's scenario equal those `simulate --json` prints, bit for bit.
+void ExpectReportMatchesSimulate(const nlohmann::json& scenario, const nlohmann::json& sim) {
+  for (const auto& m : scenario.at("metrics")) {
+    const std::string out = m.at("output");
+    const nlohmann::json& s = sim.at("metrics").at(out);
+    EXPECT_EQ(m.at("run").at("max_abs").get<double>(), s.at("max_abs_error").get<double>()) << out;
+    EXPECT_EQ(m.at("run").at("mean_abs").get<double>(), s.at("mean_abs_error").get<double>())
+        << out;
+    EXPECT_EQ(m.at("run").at("rms").get<double>(), s.at("rms_error").get<double>()) << out;
+    EXPECT_EQ(m.at("window").at("mean_abs").get<double>(),
+              s.at("window").at("mean_abs_error").get<double>())
+        << out;
+  }
+}
+
+TEST(DesignCli, XyTableWithObserverBeatsTheThesisDesignWithinTheChatteringLimit) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "xy_observer.yaml").string();
+  const CliResult r = RunCli({"design", Example("design_xy_table_5_18_observer.yaml"), "-o",
+                              designed, "--report", (dir / "r.json").string(), "-q"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json rep = ReadJson(dir / "r.json");
+  const double ratio = rep.at("objective").at("ratio").get<double>();
+  EXPECT_LT(ratio, 0.6);
+  for (const char* w : {"omega0_x_rad_s", "omega0_y_rad_s"})
+    EXPECT_LE(Optimum(rep, w), 2 * M_PI * 5 + 1e-12) << w;
+  EXPECT_TRUE(rep.at("optimum").at("scenarios").at(0).at("observer").get<bool>());
+  // The baseline is the thesis's design with the same observer and encoders, and the report's
+  // numbers are those of `simulate` (which designs the same observer) for both points.
+  CliResult sim;
+  const nlohmann::json thesis =
+      SimulateJson({Example("xy_table_5_18_adaptive_observer.yaml")}, &sim);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  ASSERT_TRUE(thesis.contains("observer"));
+  ExpectReportMatchesSimulate(rep.at("baseline").at("scenarios").at(0), thesis);
+  const nlohmann::json optimum = SimulateJson({designed}, &sim);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  ASSERT_TRUE(optimum.contains("observer"));
+  ExpectReportMatchesSimulate(rep.at("optimum").at("scenarios").at(0), optimum);
+  const auto third_cycle = [](const nlohmann::json& j) {
+    return j.at("metrics").at("x").at("window").at("mean_abs_error").get<double>() +
+           j.at("metrics").at("y").at("window").at("mean_abs_error").get<double>();
+  };
+  EXPECT_LT(third_cycle(optimum), third_cycle(thesis));
+  EXPECT_NEAR(third_cycle(optimum) / third_cycle(thesis), ratio, 1e-12);
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
