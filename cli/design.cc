@@ -9,8 +9,8 @@
 
 #include "cli/app.h"
 #include "data/atomic_write.h"
-#include "design/design_run.h"
 #include "data/sha256.h"
+#include "design/design_run.h"
 
 #ifndef ADAPTUNE_VERSION
 #define ADAPTUNE_VERSION "0.0.0"
@@ -130,6 +130,11 @@ nlohmann::json ReportJson(const DesignProblem& p, const DesignRunSummary& s) {
   j["base"] = p.base_source;
   j["scenarios"] = nlohmann::json::array();
   for (const auto& sc : p.scenarios) j["scenarios"].push_back(sc.name);
+  // What each scenario changes (also the values generated from corners or samples).
+  j["scenario_changes"] = nlohmann::json::array();
+  for (const auto& sc : p.scenarios)
+    j["scenario_changes"].push_back(
+        {{"name", sc.name}, {"weight", sc.weight}, {"set", sc.assignments}});
   j["aggregate"] = p.objective.worst_case ? "worst_case" : "weighted_mean";
   const OptimizerSummary& o = s.optimizer;
   j["optimizer"] = {{"algorithm", p.optimizer.algorithm}, {"seed", p.optimizer.seed},

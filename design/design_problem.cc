@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "design/design_scenarios.h"
+
 namespace adaptune {
 namespace {
 
@@ -63,7 +65,7 @@ void ApplyAll(YAML::Node node, const std::vector<std::string>& assignments) {
 // `node` (which is updated).
 DesignScenario ParseScenario(const Field& f, YAML::Node node, const std::string& fallback_name) {
   if (!f.IsMap()) f.Fail("a map {name, set, scale, weight}");
-  f.CheckKeys({"name", "set", "scale", "weight"});
+  f.CheckKeys({"name", "set", "scale", "weight", "corners", "samples"});  // (generators: above)
   DesignScenario s;
   s.name = f.String("name", fallback_name);
   s.weight = f.Double("weight", 1.0);
@@ -107,13 +109,213 @@ DesignScenario ParseScenario(const Field& f, YAML::Node node, const std::string&
   return s;
 }
 
+// Config paths of the parameters a generator perturbs: a list of plant parameter names
+// (plant.parameters.NAME) or a map {NAME: dotted.config.path}.
+std::vector<std::pair<std::string, std::string>> GeneratorTargets(const Field& f,
+                                                                  const SimulationConfig& c) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const ParameterList& known = c.plant->Parameters();
+  std::string names;
+  for (const auto& p : known) names += (names.empty() ? "" : ", ") + p.name;
+  if (f.IsSequence() && f.Size() > 0) {
+    for (std::size_t i = 0; i < f.Size(); ++i) {
+      const std::string name = f.At(i).AsString();
+      bool found = false;
+      for (const auto& p : known) found |= p.name == name;
+      if (!found)
+        f.At(i).FailMessage("plant " + c.plant->Name() + " has no parameter " + name +
+                            " (its parameters: " + names +
+                            "); map the name to a config path instead, e.g. {" + name +
+                            ": plant.friction.x.Fc}");
+      out.emplace_back(name, "plant.parameters." + name);
+    }
+  } else if (f.IsMap() && f.Size() > 0) {
+    for (const auto& key : f.Keys()) out.emplace_back(key, f[key].AsString());
+  } else {
+    f.Fail("a non-empty list of plant parameter names or a map {NAME: dotted.config.path}");
+  }
+  return out;
+}
+
+// The number a generator perturbs: the plant parameter (parsed, so also one from
+// plant.parameters_file or the plant's nominal value), else the config's number at the path.
+double NominalAt(const Field& entry, const YAML::Node& node, const SimulationConfig& c,
+                 const std::string& path) {
+  const std::string prefix = "plant.parameters.";
+  if (path.rfind(prefix, 0) == 0) {
+    const auto& known = c.plant->Parameters();
+    for (std::size_t i = 0; i < known.size(); ++i)
+      if (known[i].name == path.substr(prefix.size())) return c.plant_parameters[i];
+  }
+  const YAML::Node at = NodeAt(node, path);
+  try {
+    if (at && at.IsScalar()) return at.as<double>();
+  } catch (const YAML::Exception&) {
+  }
+  entry.FailMessage("the base config has no number at " + path + " to perturb");
+}
+
+std::string Percent(double v) {
+  std::ostringstream os;
+  os << v << "%";
+  return os.str();
+}
+
+// A generator entry {name, corners: {...} | samples: {...}, weight} (docs/design.md) on top of
+// `node`: the scenarios it stands for.
+std::vector<DesignScenario> ExpandGenerator(const Field& f, const YAML::Node& node,
+                                            const std::string& base_source) {
+  f.CheckKeys({"name", "corners", "samples", "weight"});
+  const bool corners = f["corners"].IsDefined();
+  if (corners == f["samples"].IsDefined())
+    f.FailMessage("a generator has either corners or samples, not both");
+  const double weight = f.Double("weight", 1.0);
+  if (!(weight > 0)) f["weight"].Fail("> 0");
+  const std::string prefix = f["name"].IsDefined() ? f["name"].AsString() + ":" : "";
+  SimulationConfig c;
+  try {
+    c = ParseSimulationConfig(Field(node, "", std::make_shared<const std::string>(base_source)));
+  } catch (const ConfigError& e) {
+    f.FailMessage(std::string("the config to perturb is invalid: ") + e.what());
+  }
+  if (c.length_unit != "m" || c.force_unit != "N")
+    f.FailMessage("generated scenarios write SI values; the base config has units: " +
+                  c.length_unit + "/" + c.force_unit + " (use an SI base)");
+  std::vector<DesignScenario> out;
+  auto assign = [](const std::string& path, double v) { return path + "=" + NumberText(v); };
+  if (corners) {
+    const Field g = f["corners"];
+    if (!g.IsMap()) g.Fail("a map {parameters, percent, mode}");
+    g.CheckKeys({"parameters", "percent", "mode"});
+    const auto targets = GeneratorTargets(g["parameters"], c);
+    const double pct = g["percent"].AsDouble();
+    if (!(pct > 0 && pct < 100)) g["percent"].Fail("a percentage in (0, 100)");
+    const std::string mode = g.String("mode", "all");
+    if (mode != "all" && mode != "uniform")
+      g["mode"].Fail("all (every one of the 2^n corners) or uniform (all +x % and all -x %)");
+    if (mode == "all" && targets.size() > 16)
+      g["parameters"].Fail("at most 16 parameters with mode: all (2^n corners)");
+    std::vector<double> nominal;
+    for (const auto& t : targets) nominal.push_back(NominalAt(g["parameters"], node, c, t.second));
+    for (const auto& signs : CornerSigns(static_cast<int>(targets.size()), mode == "all")) {
+      DesignScenario s;
+      s.weight = weight;
+      s.name = prefix;
+      if (mode == "uniform")
+        s.name += std::string("all") + (signs[0] > 0 ? "+" : "-") + Percent(pct);
+      for (std::size_t i = 0; i < targets.size(); ++i) {
+        if (mode == "all") s.name += targets[i].first + (signs[i] > 0 ? "+" : "-");
+        s.assignments.push_back(
+            assign(targets[i].second, nominal[i] * (1.0 + signs[i] * pct / 100.0)));
+      }
+      out.push_back(std::move(s));
+    }
+    return out;
+  }
+  const Field g = f["samples"];
+  if (!g.IsMap()) g.Fail("a map {from, parameters, count, seed, center}");
+  g.CheckKeys({"from", "parameters", "count", "seed", "center"});
+  std::string file = g["from"].AsString();
+  const std::string dir = std::filesystem::path(g.File()).parent_path().string();
+  if (!std::filesystem::path(file).is_absolute() && !dir.empty())
+    file = (std::filesystem::path(dir) / file).string();
+  ParameterUncertainty u;
+  try {
+    u = LoadParameterUncertainty(file);
+  } catch (const ConfigError& e) {
+    g["from"].FailMessage(std::string("cannot read the identification result: ") + e.what());
+  }
+  const auto targets = GeneratorTargets(g["parameters"], c);
+  const int count = g.Int("count", 0);
+  if (count < 1) g["count"].Fail(">= 1 samples");
+  const int seed = g.Int("seed", 1);
+  if (seed < 0) g["seed"].Fail(">= 0");
+  const std::string center = g.String("center", "fit");
+  if (center != "fit" && center != "base")
+    g["center"].Fail(
+        "fit (draws around the fitted values) or base (the draws' deviations from "
+        "the fit added to the base config's values)");
+  const Eigen::Index n = static_cast<Eigen::Index>(targets.size());
+  Eigen::VectorXd mean(n);
+  Eigen::MatrixXd cov(n, n);
+  std::vector<int> idx;
+  std::string known;
+  for (const auto& name : u.names) known += (known.empty() ? "" : ", ") + name;
+  for (const auto& t : targets) {
+    const int i = u.Index(t.first);
+    if (i < 0)
+      g["parameters"].FailMessage(file + " has no parameter " + t.first + " (it has " + known +
+                                  ")");
+    idx.push_back(i);
+    const std::string& unit = u.units[static_cast<std::size_t>(i)];
+    const std::string prefix_path = "plant.parameters.";
+    if (t.second.rfind(prefix_path, 0) == 0 && !unit.empty())
+      for (const auto& p : c.plant->Parameters())
+        if (p.name == t.second.substr(prefix_path.size()) && p.unit != unit)
+          g["parameters"].FailMessage(t.first + " is in " + unit + " in " + file +
+                                      ", but the plant's " + p.name + " is in " + p.unit);
+  }
+  for (Eigen::Index r = 0; r < n; ++r) {
+    mean(r) = u.value(idx[r]);
+    for (Eigen::Index k = 0; k < n; ++k) cov(r, k) = u.covariance(idx[r], idx[k]);
+    if (!std::isfinite(cov(r, r)))
+      g["parameters"].FailMessage(targets[r].first + " has no variance in " + file +
+                                  " (not identifiable in the fit)");
+  }
+  if (!cov.allFinite())
+    g["parameters"].FailMessage("the covariance of these parameters in " + file +
+                                " has non-finite entries");
+  std::vector<double> nominal;
+  if (center == "base")
+    for (const auto& t : targets) nominal.push_back(NominalAt(g["parameters"], node, c, t.second));
+  std::vector<Eigen::VectorXd> draws;
+  try {
+    draws = DrawNormalSamples(mean, cov, count, static_cast<std::uint64_t>(seed));
+  } catch (const std::invalid_argument& e) {
+    g["parameters"].FailMessage(std::string("cannot sample: ") + e.what());
+  }
+  for (int k = 0; k < count; ++k) {
+    DesignScenario s;
+    s.weight = weight;
+    s.name = (prefix.empty() ? std::string("sample") : prefix) + std::to_string(k);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double v = center == "fit"
+                           ? draws[k](i)
+                           : nominal[static_cast<std::size_t>(i)] + draws[k](i) - mean(i);
+      s.assignments.push_back(assign(targets[i].second, v));
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// One entry of a scenario list or product factor: a scenario, or a generator of several.
+std::vector<DesignScenario> ExpandEntry(const Field& f, YAML::Node node,
+                                        const std::string& fallback_name,
+                                        const std::string& base_source) {
+  if (f.IsMap() && (f["corners"].IsDefined() || f["samples"].IsDefined())) {
+    std::vector<DesignScenario> out = ExpandGenerator(f, node, base_source);
+    for (const auto& s : out)  // checked here so that the message names the generator entry
+      for (const auto& a : s.assignments) {
+        try {
+          ApplyOverride(YAML::Clone(node), a);
+        } catch (const ConfigError& e) {
+          f.FailMessage("scenario " + s.name + ": cannot apply to the base config: " + e.what());
+        }
+      }
+    return out;
+  }
+  return {ParseScenario(f, node, fallback_name)};
+}
+
 std::string Label(const char* prefix, std::size_t i) {
   std::ostringstream os;
   os << prefix << i;
   return os.str();
 }
 
-std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& base) {
+std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& base,
+                                           const std::string& base_source) {
   std::vector<DesignScenario> out;
   if (!f.IsDefined()) {
     out.push_back({"base", {}, 1.0});
@@ -122,7 +324,8 @@ std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& bas
   if (f.IsSequence()) {
     if (f.Size() == 0) f.Fail("a non-empty list of scenarios");
     for (std::size_t i = 0; i < f.Size(); ++i)
-      out.push_back(ParseScenario(f.At(i), YAML::Clone(base), Label("s", i)));
+      for (auto& s : ExpandEntry(f.At(i), YAML::Clone(base), Label("s", i), base_source))
+        out.push_back(std::move(s));
   } else if (f.IsMap()) {
     f.CheckKeys({"product"});
     const Field p = f["product"];
@@ -140,14 +343,16 @@ std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& bas
           ApplyAll(node, prefix.assignments);
           std::ostringstream fallback;
           fallback << "f" << k << "_" << j;
-          DesignScenario s = ParseScenario(factor.At(j), node, fallback.str());
-          DesignScenario merged = prefix;
-          if (!merged.name.empty()) merged.name.push_back('/');
-          merged.name.append(s.name);
-          merged.assignments.insert(merged.assignments.end(), s.assignments.begin(),
-                                    s.assignments.end());
-          merged.weight *= s.weight;
-          next.push_back(std::move(merged));
+          for (const DesignScenario& s :
+               ExpandEntry(factor.At(j), node, fallback.str(), base_source)) {
+            DesignScenario merged = prefix;
+            if (!merged.name.empty()) merged.name.push_back('/');
+            merged.name.append(s.name);
+            merged.assignments.insert(merged.assignments.end(), s.assignments.begin(),
+                                      s.assignments.end());
+            merged.weight *= s.weight;
+            next.push_back(std::move(merged));
+          }
         }
       }
       out = std::move(next);
@@ -300,7 +505,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   }
 
   // --- scenarios ---------------------------------------------------------------------------
-  p.scenarios = ParseScenarios(root["scenarios"], p.base);
+  p.scenarios = ParseScenarios(root["scenarios"], p.base, p.base_source);
 
   // --- variables ---------------------------------------------------------------------------
   const Field vf = root["variables"];

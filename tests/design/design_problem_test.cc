@@ -10,12 +10,12 @@
 #include <fstream>
 #include <string>
 
+#include "data/sha256.h"
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
 #include "design/design_evaluator.h"
 #include "design/design_run.h"
 #include "design/gains.h"
-#include "data/sha256.h"
 
 namespace adaptune {
 namespace {
