@@ -242,3 +242,64 @@ TEST(DesignCli, XyTableWithObserverBeatsTheThesisDesignWithinTheChatteringLimit)
 
 }  // namespace
 }  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+// simulate -> identify -> design: scenarios drawn from the identification's covariance.
+TEST(DesignCli, ScenariosSampledFromAnIdentificationReport) {
+  const auto dir = TestDir();
+  ASSERT_EQ(RunCli({"simulate", Example("identify_xy_table_sim.yaml"), "-o",
+                    (dir / "xy_table_log.csv").string()})
+                .code,
+            0);
+  WriteText(dir / "spec.yaml", ReadText(Example("identify_xy_table_idim.yaml")));
+  const CliResult id =
+      RunCli({"identify", (dir / "spec.yaml").string(), "-o", (dir / "fitted.yaml").string(),
+              "--report", (dir / "report.json").string()});
+  ASSERT_EQ(id.code, 0) << id.err;
+  WriteText(dir / "problem.yaml",
+            "base: " + Example("xy_table_5_18_adaptive_observer.yaml") +
+                "\n"
+                "scenarios:\n"
+                "  - {name: nominal}\n"
+                "  - {samples: {from: report.json, parameters: [P1, P2, P3, P4], count: 6, "
+                "seed: 2}}\n"
+                "variables:\n"
+                "  - {name: w0, path: controller.gains.omega0_rad_s, lower: 6.3, upper: 31.4}\n"
+                "objective:\n"
+                "  window_s: [8, 12]\n"
+                "  terms: [{output: x, metric: mean_abs, over: window, scale: 1.0e-3}]\n"
+                "optimizer: {algorithm: bobyqa, max_evaluations: 4}\n");
+  const auto run = [&](const std::string& name) {
+    const CliResult r = RunCli(
+        {"design", (dir / "problem.yaml").string(), "--report", (dir / name).string(), "-q"});
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    return ReadJson(dir / name);
+  };
+  const nlohmann::json a = run("a.json"), b = run("b.json");
+  EXPECT_EQ(a.at("scenario_changes"), b.at("scenario_changes"));  // seeded
+  const nlohmann::json id_report = ReadJson(dir / "report.json");
+  const nlohmann::json& changes = a.at("scenario_changes");
+  ASSERT_EQ(changes.size(), 7u);
+  EXPECT_EQ(changes.at(1).at("name"), "sample0");
+  EXPECT_EQ(changes.at(6).at("name"), "sample5");
+  // Every draw is a plant parameter within 6 sigma of the fit (about 1e-9 to fail by chance).
+  for (std::size_t k = 1; k < changes.size(); ++k) {
+    const auto& set = changes.at(k).at("set");
+    ASSERT_EQ(set.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::string s = set.at(i);
+      const auto& p = id_report.at("parameters").at(i);
+      const std::string prefix = "plant.parameters." + p.at("name").get<std::string>() + "=";
+      ASSERT_EQ(s.rfind(prefix, 0), 0u) << s;
+      const double v = std::stod(s.substr(prefix.size()));
+      EXPECT_NEAR(v, p.at("value").get<double>(), 6 * p.at("sigma").get<double>()) << s;
+      EXPECT_NE(v, p.at("value").get<double>()) << s;
+    }
+    EXPECT_EQ(a.at("baseline").at("scenarios").at(k).at("status"), "ok");
+  }
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
