@@ -4,8 +4,9 @@
 # y errors over the third cycle (8-12 s), within the thesis's chattering limit: PD bandwidth
 # omega0 <= 5 Hz = 31.4159 rad/s at 125 Hz sampling (the bounds). x0 is the thesis's design:
 # 4 Hz, beta = 0.7, Gamma^-1 (F.2) in SI. The controller measures velocity as the backward
-# difference of the sampled positions (`sampling.velocity: difference`) in place of the rig's
-# one-step-ahead observer, which `simulate` does not model.
+# difference of the sampled positions (`sampling.velocity: difference`), without encoder
+# quantisation. design_xy_table_5_18_observer.yaml is the same problem with the rig's encoders and
+# one-step-ahead observer in the loop.
 description: "XY-table (5.18) x 3: Slotine-Li gains and Gamma^-1 for the third-cycle mean |e|"
 base:
   config: xy_table_5_18_adaptive.yaml
