@@ -303,3 +303,40 @@ TEST(DesignCli, ScenariosSampledFromAnIdentificationReport) {
 
 }  // namespace
 }  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+// Corner scenarios: the robust XY-table problem (reduced budget) beats the thesis design's worst
+// case, and each corner's report numbers are those of `simulate` with the corner's changes.
+TEST(DesignCli, RobustXyTableOverParameterCorners) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "robust.yaml").string();
+  const CliResult r = RunCli({"design", Example("design_xy_table_5_18_observer_robust.yaml"), "-o",
+                              designed, "--report", (dir / "r.json").string(), "-q", "--set",
+                              "optimizer.max_evaluations=120"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json rep = ReadJson(dir / "r.json");
+  EXPECT_EQ(rep.at("scenarios"), (nlohmann::json{"nominal", "all+20%", "all-20%"}));
+  EXPECT_LT(rep.at("objective").at("ratio").get<double>(), 0.8);
+  const nlohmann::json& changes = rep.at("scenario_changes");
+  ASSERT_EQ(changes.size(), 3u);
+  const nlohmann::json& up = changes.at(1).at("set");
+  ASSERT_EQ(up.size(), 4u);
+  EXPECT_EQ(up.at(0), "plant.parameters.P1=55.799999999999997");  // 46.5 kg x 1.2
+  EXPECT_EQ(up.at(3), "plant.parameters.P4=18");                  // 15 N x 1.2
+  for (std::size_t k = 1; k < 3; ++k) {
+    std::vector<std::string> args = {designed};
+    for (const auto& a : changes.at(k).at("set")) {
+      args.push_back("--set");
+      args.push_back(a.get<std::string>());
+    }
+    CliResult sim;
+    const nlohmann::json j = SimulateJson(args, &sim);
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    ExpectReportMatchesSimulate(rep.at("optimum").at("scenarios").at(k), j);
+  }
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
