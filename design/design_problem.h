@@ -1,8 +1,9 @@
 // A controller-design problem (`adaptune design PROBLEM.yaml`, docs/design.md): a base `simulate`
-// config, scenarios (named overrides of the base), decision variables mapped onto config paths,
-// an objective over the scenarios' tracking errors, constraints (stability, closed-loop poles,
-// peak command) and the optimiser's options. Parsed once; the evaluator builds every simulation
-// config from the parsed YAML structure.
+// config, scenarios (named overrides of the base, given or generated: ±x % corners and samples
+// from an identification's covariance, design/design_scenarios.h), decision variables mapped
+// onto config paths, an objective over the scenarios' tracking errors, constraints (stability,
+// closed-loop poles, peak command) and the optimiser's options. Parsed once; the evaluator builds
+// every simulation config from the parsed YAML structure.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -32,7 +33,7 @@ struct DesignVariable {
   double FromCoordinate(double coordinate) const;
 };
 
-// One scenario: overrides of the base applied in order.
+// One scenario: overrides of the base applied in order (a generated scenario's values included).
 struct DesignScenario {
   std::string name;
   // "path=value" assignments (value as YAML flow text), ApplyOverride convention.
