@@ -340,3 +340,37 @@ TEST(DesignCli, RobustXyTableOverParameterCorners) {
 
 }  // namespace
 }  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+TEST(DesignCli, AFailedObserverDesignIsReportedAndNoDesignIsWritten) {
+  const auto dir = TestDir();
+  WriteText(dir / "problem.yaml",
+            "base: " + Example("xy_table_5_18_adaptive_observer.yaml") +
+                "\n"
+                "scenarios:\n"
+                "  - {name: good}\n"
+                "  - {name: bad, set: {observer: {type: gains, axes: {x: {K: [0, 0]}, "
+                "y: {K: [0.5, 10]}}}}}\n"
+                "variables:\n"
+                "  - {name: w0, path: controller.gains.omega0_rad_s, lower: 6.3, upper: 31.4}\n"
+                "objective:\n"
+                "  terms: [{output: x, metric: max_abs}]\n"
+                "optimizer: {algorithm: bobyqa, max_evaluations: 3}\n");
+  const std::string designed = (dir / "none.yaml").string();
+  const CliResult r = RunCli({"design", (dir / "problem.yaml").string(), "--json", "-o", designed});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(designed));
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& bad = j.at("baseline").at("scenarios").at(1);
+  EXPECT_EQ(bad.at("status"), "observer_failed");
+  EXPECT_TRUE(bad.at("observer").get<bool>());
+  EXPECT_NE(bad.at("message").get<std::string>().find("axis 0: predictor A - K C is not stable"),
+            std::string::npos)
+      << bad;
+  EXPECT_EQ(j.at("baseline").at("scenarios").at(0).at("status"), "ok");
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
