@@ -237,10 +237,18 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
   row({"scenario", "baseline", "optimum"}, w3);
   rule(3);
   const auto value = [](const ScenarioResult& r) {
-    return r.Ok() ? Num(r.value) : std::string(ScenarioStatus(r));
+    if (r.Ok()) return Num(r.value);
+    return std::string(r.observer_error.empty() ? "diverged" : "no observer");
   };
   for (std::size_t k = 0; k < p.scenarios.size(); ++k)
     row({p.scenarios[k].name, value(s.baseline.scenarios[k]), value(s.optimum.scenarios[k])}, w3);
+  // Why an observer design failed (the same for every point unless a variable changes it).
+  for (const auto* point : {&s.baseline, &s.optimum})
+    for (const auto& r : point->scenarios)
+      if (!r.observer_error.empty()) {
+        out << (md ? "\n" : "") << "  " << r.name << " ("
+            << (point == &s.baseline ? "baseline" : "optimum") << "): " << r.observer_error << "\n";
+      }
   if (!s.constraint_names.empty()) {
     if (md) out << "\n## Constraints (c <= 0 is feasible)\n\n";
     const std::vector<int> w = {58, 12, 12};
