@@ -9,8 +9,8 @@
 
 #include "cli/app.h"
 #include "data/atomic_write.h"
-#include "design/design_run.h"
 #include "data/sha256.h"
+#include "design/design_run.h"
 
 #ifndef ADAPTUNE_VERSION
 #define ADAPTUNE_VERSION "0.0.0"
@@ -34,6 +34,12 @@ nlohmann::json MetricsJson(const ErrorMetrics& m) {
   return {{"max_abs", m.max_abs}, {"mean_abs", m.mean_abs}, {"rms", m.rms}, {"samples", m.samples}};
 }
 
+// "ok", "diverged" or "observer_failed" (the observer design failed; nothing was simulated).
+const char* ScenarioStatus(const ScenarioResult& s) {
+  if (!s.observer_error.empty()) return "observer_failed";
+  return s.status == SimulationStatus::kOk ? "ok" : "diverged";
+}
+
 nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
   nlohmann::json j;
   j["values"] = nlohmann::json::object();
@@ -47,10 +53,13 @@ nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
   j["scenarios"] = nlohmann::json::array();
   for (const auto& s : r.scenarios) {
     nlohmann::json sj = {{"name", s.name},
-                         {"status", s.status == SimulationStatus::kOk ? "ok" : "diverged"},
+                         {"status", ScenarioStatus(s)},
+                         {"observer", s.observer},
                          {"value", Finite(s.value)},
                          {"effort_value", s.effort_value}};
-    if (s.status != SimulationStatus::kOk) {
+    if (!s.observer_error.empty()) {
+      sj["message"] = s.observer_error;
+    } else if (s.status != SimulationStatus::kOk) {
       sj["diverged_at_s"] = Finite(s.diverged_at_s);
       sj["message"] = s.message;
     }
@@ -121,6 +130,11 @@ nlohmann::json ReportJson(const DesignProblem& p, const DesignRunSummary& s) {
   j["base"] = p.base_source;
   j["scenarios"] = nlohmann::json::array();
   for (const auto& sc : p.scenarios) j["scenarios"].push_back(sc.name);
+  // What each scenario changes (also the values generated from corners or samples).
+  j["scenario_changes"] = nlohmann::json::array();
+  for (const auto& sc : p.scenarios)
+    j["scenario_changes"].push_back(
+        {{"name", sc.name}, {"weight", sc.weight}, {"set", sc.assignments}});
   j["aggregate"] = p.objective.worst_case ? "worst_case" : "weighted_mean";
   const OptimizerSummary& o = s.optimizer;
   j["optimizer"] = {{"algorithm", p.optimizer.algorithm}, {"seed", p.optimizer.seed},
@@ -223,10 +237,18 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
   row({"scenario", "baseline", "optimum"}, w3);
   rule(3);
   const auto value = [](const ScenarioResult& r) {
-    return r.status == SimulationStatus::kOk ? Num(r.value) : std::string("diverged");
+    if (r.Ok()) return Num(r.value);
+    return std::string(r.observer_error.empty() ? "diverged" : "no observer");
   };
   for (std::size_t k = 0; k < p.scenarios.size(); ++k)
     row({p.scenarios[k].name, value(s.baseline.scenarios[k]), value(s.optimum.scenarios[k])}, w3);
+  // Why an observer design failed (the same for every point unless a variable changes it).
+  for (const auto* point : {&s.baseline, &s.optimum})
+    for (const auto& r : point->scenarios)
+      if (!r.observer_error.empty()) {
+        out << (md ? "\n" : "") << "  " << r.name << " ("
+            << (point == &s.baseline ? "baseline" : "optimum") << "): " << r.observer_error << "\n";
+      }
   if (!s.constraint_names.empty()) {
     if (md) out << "\n## Constraints (c <= 0 is feasible)\n\n";
     const std::vector<int> w = {58, 12, 12};

@@ -189,3 +189,188 @@ TEST(DesignCli, XyTableBeatsTheThesisDesignWithinTheChatteringLimit) {
 
 }  // namespace
 }  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+// The run metrics of a design report's scenario equal those `simulate --json` prints, bit for bit.
+void ExpectReportMatchesSimulate(const nlohmann::json& scenario, const nlohmann::json& sim) {
+  for (const auto& m : scenario.at("metrics")) {
+    const std::string out = m.at("output");
+    const nlohmann::json& s = sim.at("metrics").at(out);
+    EXPECT_EQ(m.at("run").at("max_abs").get<double>(), s.at("max_abs_error").get<double>()) << out;
+    EXPECT_EQ(m.at("run").at("mean_abs").get<double>(), s.at("mean_abs_error").get<double>())
+        << out;
+    EXPECT_EQ(m.at("run").at("rms").get<double>(), s.at("rms_error").get<double>()) << out;
+    EXPECT_EQ(m.at("window").at("mean_abs").get<double>(),
+              s.at("window").at("mean_abs_error").get<double>())
+        << out;
+  }
+}
+
+TEST(DesignCli, XyTableWithObserverBeatsTheThesisDesignWithinTheChatteringLimit) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "xy_observer.yaml").string();
+  const CliResult r = RunCli({"design", Example("design_xy_table_5_18_observer.yaml"), "-o",
+                              designed, "--report", (dir / "r.json").string(), "-q"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json rep = ReadJson(dir / "r.json");
+  const double ratio = rep.at("objective").at("ratio").get<double>();
+  EXPECT_LT(ratio, 0.6);
+  for (const char* w : {"omega0_x_rad_s", "omega0_y_rad_s"})
+    EXPECT_LE(Optimum(rep, w), 2 * M_PI * 5 + 1e-12) << w;
+  EXPECT_TRUE(rep.at("optimum").at("scenarios").at(0).at("observer").get<bool>());
+  // The baseline is the thesis's design with the same observer and encoders, and the report's
+  // numbers are those of `simulate` (which designs the same observer) for both points.
+  CliResult sim;
+  const nlohmann::json thesis =
+      SimulateJson({Example("xy_table_5_18_adaptive_observer.yaml")}, &sim);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  ASSERT_TRUE(thesis.contains("observer"));
+  ExpectReportMatchesSimulate(rep.at("baseline").at("scenarios").at(0), thesis);
+  const nlohmann::json optimum = SimulateJson({designed}, &sim);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  ASSERT_TRUE(optimum.contains("observer"));
+  ExpectReportMatchesSimulate(rep.at("optimum").at("scenarios").at(0), optimum);
+  const auto third_cycle = [](const nlohmann::json& j) {
+    return j.at("metrics").at("x").at("window").at("mean_abs_error").get<double>() +
+           j.at("metrics").at("y").at("window").at("mean_abs_error").get<double>();
+  };
+  EXPECT_LT(third_cycle(optimum), third_cycle(thesis));
+  EXPECT_NEAR(third_cycle(optimum) / third_cycle(thesis), ratio, 1e-12);
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+// simulate -> identify -> design: scenarios drawn from the identification's covariance.
+TEST(DesignCli, ScenariosSampledFromAnIdentificationReport) {
+  const auto dir = TestDir();
+  ASSERT_EQ(RunCli({"simulate", Example("identify_xy_table_sim.yaml"), "-o",
+                    (dir / "xy_table_log.csv").string()})
+                .code,
+            0);
+  WriteText(dir / "spec.yaml", ReadText(Example("identify_xy_table_idim.yaml")));
+  const CliResult id =
+      RunCli({"identify", (dir / "spec.yaml").string(), "-o", (dir / "fitted.yaml").string(),
+              "--report", (dir / "report.json").string()});
+  ASSERT_EQ(id.code, 0) << id.err;
+  WriteText(dir / "problem.yaml",
+            "base: " + Example("xy_table_5_18_adaptive_observer.yaml") +
+                "\n"
+                "scenarios:\n"
+                "  - {name: nominal}\n"
+                "  - {samples: {from: report.json, parameters: [P1, P2, P3, P4], count: 6, "
+                "seed: 2}}\n"
+                "variables:\n"
+                "  - {name: w0, path: controller.gains.omega0_rad_s, lower: 6.3, upper: 31.4}\n"
+                "objective:\n"
+                "  window_s: [8, 12]\n"
+                "  terms: [{output: x, metric: mean_abs, over: window, scale: 1.0e-3}]\n"
+                "optimizer: {algorithm: bobyqa, max_evaluations: 4}\n");
+  const auto run = [&](const std::string& name) {
+    const CliResult r = RunCli(
+        {"design", (dir / "problem.yaml").string(), "--report", (dir / name).string(), "-q"});
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    return ReadJson(dir / name);
+  };
+  const nlohmann::json a = run("a.json"), b = run("b.json");
+  EXPECT_EQ(a.at("scenario_changes"), b.at("scenario_changes"));  // seeded
+  const nlohmann::json id_report = ReadJson(dir / "report.json");
+  const nlohmann::json& changes = a.at("scenario_changes");
+  ASSERT_EQ(changes.size(), 7u);
+  EXPECT_EQ(changes.at(1).at("name"), "sample0");
+  EXPECT_EQ(changes.at(6).at("name"), "sample5");
+  // Every draw is a plant parameter within 6 sigma of the fit (about 1e-9 to fail by chance).
+  for (std::size_t k = 1; k < changes.size(); ++k) {
+    const auto& set = changes.at(k).at("set");
+    ASSERT_EQ(set.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::string s = set.at(i);
+      const auto& p = id_report.at("parameters").at(i);
+      const std::string prefix = "plant.parameters." + p.at("name").get<std::string>() + "=";
+      ASSERT_EQ(s.rfind(prefix, 0), 0u) << s;
+      const double v = std::stod(s.substr(prefix.size()));
+      EXPECT_NEAR(v, p.at("value").get<double>(), 6 * p.at("sigma").get<double>()) << s;
+      EXPECT_NE(v, p.at("value").get<double>()) << s;
+    }
+    EXPECT_EQ(a.at("baseline").at("scenarios").at(k).at("status"), "ok");
+  }
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+// Corner scenarios: the robust XY-table problem (reduced budget) beats the thesis design's worst
+// case, and each corner's report numbers are those of `simulate` with the corner's changes.
+TEST(DesignCli, RobustXyTableOverParameterCorners) {
+  const auto dir = TestDir();
+  const std::string designed = (dir / "robust.yaml").string();
+  const CliResult r = RunCli({"design", Example("design_xy_table_5_18_observer_robust.yaml"), "-o",
+                              designed, "--report", (dir / "r.json").string(), "-q", "--set",
+                              "optimizer.max_evaluations=120"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json rep = ReadJson(dir / "r.json");
+  EXPECT_EQ(rep.at("scenarios"), (nlohmann::json{"nominal", "all+20%", "all-20%"}));
+  EXPECT_LT(rep.at("objective").at("ratio").get<double>(), 0.8);
+  const nlohmann::json& changes = rep.at("scenario_changes");
+  ASSERT_EQ(changes.size(), 3u);
+  const nlohmann::json& up = changes.at(1).at("set");
+  ASSERT_EQ(up.size(), 4u);
+  EXPECT_EQ(up.at(0), "plant.parameters.P1=55.799999999999997");  // 46.5 kg x 1.2
+  EXPECT_EQ(up.at(3), "plant.parameters.P4=18");                  // 15 N x 1.2
+  for (std::size_t k = 1; k < 3; ++k) {
+    std::vector<std::string> args = {designed};
+    for (const auto& a : changes.at(k).at("set")) {
+      args.push_back("--set");
+      args.push_back(a.get<std::string>());
+    }
+    CliResult sim;
+    const nlohmann::json j = SimulateJson(args, &sim);
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    ExpectReportMatchesSimulate(rep.at("optimum").at("scenarios").at(k), j);
+  }
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
+
+namespace adaptune::cli::testing {
+namespace {
+
+TEST(DesignCli, AFailedObserverDesignIsReportedAndNoDesignIsWritten) {
+  const auto dir = TestDir();
+  WriteText(dir / "problem.yaml",
+            "base: " + Example("xy_table_5_18_adaptive_observer.yaml") +
+                "\n"
+                "scenarios:\n"
+                "  - {name: good}\n"
+                "  - {name: bad, set: {observer: {type: gains, axes: {x: {K: [0, 0]}, "
+                "y: {K: [0.5, 10]}}}}}\n"
+                "variables:\n"
+                "  - {name: w0, path: controller.gains.omega0_rad_s, lower: 6.3, upper: 31.4}\n"
+                "objective:\n"
+                "  terms: [{output: x, metric: max_abs}]\n"
+                "optimizer: {algorithm: bobyqa, max_evaluations: 3}\n");
+  const std::string designed = (dir / "none.yaml").string();
+  const CliResult r = RunCli({"design", (dir / "problem.yaml").string(), "--json", "-o", designed});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(designed));
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& bad = j.at("baseline").at("scenarios").at(1);
+  EXPECT_EQ(bad.at("status"), "observer_failed");
+  EXPECT_TRUE(bad.at("observer").get<bool>());
+  EXPECT_NE(bad.at("message").get<std::string>().find("axis 0: predictor A - K C is not stable"),
+            std::string::npos)
+      << bad;
+  EXPECT_EQ(j.at("baseline").at("scenarios").at(0).at("status"), "ok");
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
