@@ -7,6 +7,7 @@
 #include "cli/emit.h"
 #include "cli/identify.h"
 #include "cli/observer.h"
+#include "cli/pipeline.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
 #include "data/yaml_reader.h"
@@ -59,6 +60,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "identify", "fit plant parameters to logged runs (inverse dynamic model, Ceres)");
   SetupIdentify(*identify_cmd, identify);
 
+  PipelineOptions pipeline;
+  CLI::App* pipeline_cmd = app.add_subcommand(
+      "pipeline", "logged run -> identify -> design -> emit and poles, in one reproducible run");
+  SetupPipeline(*pipeline_cmd, pipeline);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -79,6 +85,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (design_cmd->parsed()) return RunDesign(design, out, err);
     if (emit_cmd->parsed()) return RunEmit(emit, out, err);
     if (identify_cmd->parsed()) return RunIdentify(identify, out, err);
+    if (pipeline_cmd->parsed()) return RunPipeline(pipeline, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
