@@ -106,6 +106,8 @@ TEST(Examples, EveryExampleLoadsAndRuns) {
     if (name.rfind("identify_", 0) == 0 && !name.ends_with("_sim.yaml")) continue;
     // design_*.yaml are `adaptune design` problems (tests/cli/design_cli_test.cc).
     if (name.rfind("design_", 0) == 0) continue;
+    // pipeline_*.yaml are `adaptune pipeline` files and their --expect files.
+    if (name.rfind("pipeline_", 0) == 0) continue;
     ++count;
     const std::string path = entry.path().string();
     CliResult r;
