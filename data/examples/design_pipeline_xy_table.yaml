@@ -6,7 +6,8 @@
 # both axes, per-axis beta and the friction compensation for the smallest mean |e| of x and y
 # over the third cycle; the plant may carry 20 % more moving mass than identified. Bandwidth
 # within the thesis's chattering limit, 5 Hz at 125 Hz sampling (the bound on omega0 and the
-# pole constraint), damping >= 0.5 on the design model. A small budget (about 2 s).
+# pole constraint), damping >= 0.5 on the design model. A small budget (60 evaluations, under a
+# second).
 #   adaptune design data/examples/design_pipeline_xy_table.yaml -o controller.yaml
 description: "XY-table PD on the fitted model: omega0, beta per axis, friction compensation"
 base:
