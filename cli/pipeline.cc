@@ -35,7 +35,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kStepNames = {"simulate", "identify", "design", "emit", "poles"};
+// The steps, in the order they run.
+const std::vector<std::string>& StepNames() {
+  static const auto* names =
+      new std::vector<std::string>{"simulate", "identify", "design", "emit", "poles"};
+  return *names;
+}
 
 // The fixed output names inside OUTDIR.
 constexpr const char* kFitted = "fitted.yaml";
@@ -47,11 +52,14 @@ constexpr const char* kPoles = "poles.json";
 constexpr const char* kPipelineReport = "pipeline_report.json";
 
 // emit format -> output file name.
-const std::map<std::string, std::string> kEmitFiles = {
-    {"yaml", "controller_gains.yaml"},
-    {"ros2_control", "controller.ros2.yaml"},
-    {"header", "controller.h"},
-};
+const std::map<std::string, std::string>& EmitFiles() {
+  static const auto* files = new std::map<std::string, std::string>{
+      {"yaml", "controller_gains.yaml"},
+      {"ros2_control", "controller.ros2.yaml"},
+      {"header", "controller.h"},
+  };
+  return *files;
+}
 
 std::string LogName(const std::string& format) { return "log." + format; }
 
@@ -61,7 +69,7 @@ std::vector<std::string> AllOutputNames() {
   std::vector<std::string> names = {LogName("csv"),  LogName("mat"), kFitted,
                                     kIdentifyReport, kController,    kDesignReport,
                                     kDesignMarkdown, kPoles,         kPipelineReport};
-  for (const auto& [format, file] : kEmitFiles) names.push_back(file);
+  for (const auto& [format, file] : EmitFiles()) names.push_back(file);
   return names;
 }
 
@@ -119,17 +127,20 @@ struct PipelineSpec {
   bool design_model = false;
   bool sampled = false;
 
-  const StepSpec& Step(const std::string& name) const {
-    return const_cast<PipelineSpec*>(this)->Step(name);
-  }
-  StepSpec& Step(const std::string& name) {
-    if (name == "simulate") return simulate;
-    if (name == "identify") return identify;
-    if (name == "design") return design;
-    if (name == "emit") return emit;
-    return poles;
-  }
+  StepSpec& Step(const std::string& name);
+  const StepSpec& Step(const std::string& name) const;
 };
+
+template <typename Spec>
+auto& StepIn(Spec& spec, const std::string& name) {
+  if (name == "simulate") return spec.simulate;
+  if (name == "identify") return spec.identify;
+  if (name == "design") return spec.design;
+  if (name == "emit") return spec.emit;
+  return spec.poles;
+}
+StepSpec& PipelineSpec::Step(const std::string& name) { return StepIn(*this, name); }
+const StepSpec& PipelineSpec::Step(const std::string& name) const { return StepIn(*this, name); }
 
 std::string Join(const std::vector<std::string>& v, const std::string& sep = ", ") {
   std::string s;
@@ -166,9 +177,9 @@ void SplitOverrides(const std::vector<std::string>& all, std::vector<std::string
       continue;
     }
     const std::string step = o.substr(0, colon);
-    if (std::find(kStepNames.begin(), kStepNames.end(), step) == kStepNames.end())
+    if (std::find(StepNames().begin(), StepNames().end(), step) == StepNames().end())
       throw ConfigError("--set '" + o + "': unknown step '" + step + "'; expected KEY=VALUE or " +
-                        "STEP:KEY=VALUE with STEP one of " + Join(kStepNames));
+                        "STEP:KEY=VALUE with STEP one of " + Join(StepNames()));
     (*steps)[step].push_back(o.substr(colon + 1));
   }
 }
@@ -261,7 +272,7 @@ PipelineSpec LoadPipeline(const PipelineOptions& o) {
     if (s.formats.empty()) em["formats"].Fail("at least one of yaml, ros2_control, header");
     for (std::size_t i = 0; i < s.formats.size(); ++i) {
       const Field fi = em["formats"].IsSequence() ? em["formats"].At(i) : em["formats"];
-      if (!kEmitFiles.count(s.formats[i])) fi.Fail("yaml, ros2_control or header");
+      if (!EmitFiles().count(s.formats[i])) fi.Fail("yaml, ros2_control or header");
       if (std::count(s.formats.begin(), s.formats.end(), s.formats[i]) > 1)
         fi.FailMessage("given twice");
     }
@@ -291,8 +302,8 @@ PipelineSpec LoadPipeline(const PipelineOptions& o) {
     st.overrides.insert(st.overrides.end(), list.begin(), list.end());
   }
   bool any = false;
-  for (const auto& name : kStepNames) any = any || s.Step(name).enabled;
-  if (!any) root.FailMessage("no steps; give at least one of " + Join(kStepNames));
+  for (const auto& name : StepNames()) any = any || s.Step(name).enabled;
+  if (!any) root.FailMessage("no steps; give at least one of " + Join(StepNames()));
   if (!o.expect.empty()) {
     if (!s.identify.enabled)
       throw ConfigError("--expect " + o.expect + ": " + o.pipeline + " has no identify step");
@@ -571,10 +582,10 @@ int EmitStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostream&
     eo.overrides = s.emit.overrides;
     eo.format = format;
     eo.name = s.emit_name;
-    eo.output = p.In(kEmitFiles.at(format));
+    eo.output = p.In(EmitFiles().at(format));
     r.commands.push_back(WithSets(
         {"emit", eo.config, "--format", format, "--name", eo.name, "-o", eo.output}, eo.overrides));
-    r.outputs.push_back(kEmitFiles.at(format));
+    r.outputs.push_back(EmitFiles().at(format));
     const int code = Call(r, [&](std::ostream& err) { return RunEmit(eo, text, err); });
     if (code != kExitOk) return code;
     text << "  " << format << ": " << eo.output << "\n";
