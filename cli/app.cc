@@ -35,6 +35,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "simulate", "closed-loop simulation of a plant under PD or Slotine-Li adaptive control");
   SetupSimulate(*simulate, sim);
 
+  IdentifyOptions identify;
+  CLI::App* identify_cmd = app.add_subcommand(
+      "identify", "fit plant parameters to logged runs (inverse model or output error, Ceres)");
+  SetupIdentify(*identify_cmd, identify);
+
   PolesOptions poles;
   CLI::App* poles_cmd = app.add_subcommand(
       "poles", "frozen-time closed-loop poles at a point of the desired trajectory");
@@ -54,11 +59,6 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   CLI::App* emit_cmd = app.add_subcommand(
       "emit", "controller gains of a (designed) config as ros2_control parameters, C header, YAML");
   SetupEmit(*emit_cmd, emit);
-
-  IdentifyOptions identify;
-  CLI::App* identify_cmd = app.add_subcommand(
-      "identify", "fit plant parameters to logged runs (inverse dynamic model, Ceres)");
-  SetupIdentify(*identify_cmd, identify);
 
   PipelineOptions pipeline;
   CLI::App* pipeline_cmd = app.add_subcommand(
