@@ -24,7 +24,71 @@ RunSpec CommandLineRun(const std::string& file, bool validation, const std::stri
   return r;
 }
 
+void PrintParameters(const ParameterFit& fit, std::ostream& out) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "  %-10s %17s %13s %9s  %s\n", "parameter", "value", "sigma",
+                "sigma %", "unit");
+  out << buf;
+  for (const auto& p : fit.parameters) {
+    std::snprintf(buf, sizeof(buf), "  %-10s %17.10g %13.6g %9.4f  %s%s\n", p.name.c_str(), p.value,
+                  p.sigma, p.SigmaPercent(), p.unit.c_str(),
+                  p.fixed ? " (fixed)" : (p.at_bound ? " (at bound)" : ""));
+    out << buf;
+  }
+}
+
+void PrintBriefOe(const IdentifySpec& spec, const IdentificationResult& res, std::ostream& out) {
+  const OutputErrorSummary& s = res.oe;
+  char buf[320];
+  int n_est = 0, samples = 0;
+  for (const auto& r : res.runs)
+    if (!r.validation) {
+      ++n_est;
+      samples += r.rows;
+    }
+  out << spec.source << "\n";
+  if (!spec.description.empty()) out << "  " << spec.description << "\n";
+  std::snprintf(buf, sizeof(buf),
+                "  oe, plant %s, excitation %s, initial %s: %d samples from %d run(s), %zu free, "
+                "%d residuals, cond %.4g (column-scaled)\n",
+                spec.oe.plant_model.c_str(), OeExcitationName(spec.oe.excitation),
+                spec.oe.initial_from_idim ? "idim" : "given", samples, n_est,
+                s.fit.free_indices.size(), s.num_residuals, s.fit.condition_number);
+  out << buf;
+  if (res.has_idim) {
+    out << "  initial from idim (model " << spec.model.name << "):";
+    for (const auto& p : res.idim.fit.parameters) {
+      std::snprintf(buf, sizeof(buf), " %s %.6g", p.name.c_str(), p.value);
+      out << buf;
+    }
+    out << "\n";
+  }
+  std::snprintf(buf, sizeof(buf), "  status: %s (%d LM iterations), cost %.6g -> %.6g\n",
+                s.termination == ceres::CONVERGENCE      ? "converged"
+                : s.termination == ceres::NO_CONVERGENCE ? "no convergence"
+                                                         : "failed",
+                s.iterations, s.initial_cost, s.final_cost);
+  out << buf;
+  PrintParameters(s.fit, out);
+  for (const auto& r : res.runs) {
+    for (const auto& q : r.quality) {
+      std::snprintf(buf, sizeof(buf),
+                    "  %-11s %s (simulated): relative error %.4f %%, fit %.4f %%, residual rms "
+                    "%.5g %s\n",
+                    r.validation ? "validation" : "estimation", q.signal.c_str(),
+                    q.relative_error_pct, q.fit_pct, q.residual_rms, q.unit.c_str());
+      out << buf;
+    }
+  }
+  for (const auto& w : res.warnings) out << "  warning: " << w << "\n";
+  std::snprintf(buf, sizeof(buf),
+                "  time: load %.3g s, idim %.3g s, solve %.3g s, validate %.3g s\n", res.load_s,
+                res.preprocess_s + res.idim_s, res.solve_s, res.validate_s);
+  out << buf;
+}
+
 void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::ostream& out) {
+  if (res.method == "oe") return PrintBriefOe(spec, res, out);
   const IdimSummary& s = res.idim;
   char buf[256];
   int n_est = 0;
@@ -39,15 +103,7 @@ void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::
   out << buf;
   out << "  status: " << (s.status == IdimStatus::kConverged ? "converged" : s.ceres_termination)
       << " (" << s.iterations << " Ceres iterations)\n";
-  std::snprintf(buf, sizeof(buf), "  %-10s %17s %13s %9s  %s\n", "parameter", "value", "sigma",
-                "sigma %", "unit");
-  out << buf;
-  for (const auto& p : s.fit.parameters) {
-    std::snprintf(buf, sizeof(buf), "  %-10s %17.10g %13.6g %9.4f  %s%s\n", p.name.c_str(), p.value,
-                  p.sigma, p.SigmaPercent(), p.unit.c_str(),
-                  p.fixed ? " (fixed)" : (p.at_bound ? " (at bound)" : ""));
-    out << buf;
-  }
+  PrintParameters(s.fit, out);
   for (const auto& r : res.runs) {
     for (const auto& q : r.quality) {
       std::snprintf(buf, sizeof(buf),
@@ -116,7 +172,7 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
   if (!o.expect.empty()) expected = LoadExpectedParameters(o.expect, o.rtol);
 
   const IdentificationResult res = RunIdentification(spec);
-  const bool usable = res.idim.IsSolutionUsable();
+  const bool usable = res.IsSolutionUsable();
   const std::string report = ReportJson(spec, res);
   try {
     if (usable && !o.output.empty()) AtomicWriteText(o.output, FittedParametersYaml(spec, res));
@@ -130,12 +186,12 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
   else
     PrintBrief(spec, res, out);
   if (!usable) {
-    err << o.spec << ": the fit failed: " << res.idim.message << "\n";
+    err << o.spec << ": the fit failed: " << res.SolverMessage() << "\n";
     return kExitFailure;
   }
   for (const auto& w : res.warnings) err << "warning: " << w << "\n";
   if (!expected.empty()) {
-    const std::vector<std::string> drift = CheckExpected(res.idim.fit, expected);
+    const std::vector<std::string> drift = CheckExpected(res.Fit(), expected);
     for (const auto& d : drift) err << o.expect << ": " << d << "\n";
     if (!drift.empty()) return kExitRegression;
     if (!o.json)

@@ -15,6 +15,7 @@
 
 #include "data/logged_run.h"
 #include "data/sha256.h"
+#include "models/plant.h"
 
 namespace adaptune {
 namespace {
@@ -93,6 +94,792 @@ const char* LossName(IdimLoss l) {
   return "squared";
 }
 
+// --- the oe: section ---------------------------------------------------------------------------
+
+template <class Info>
+std::string NameList(const std::vector<Info>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i.name;
+  return out;
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// `CHANNEL` or `{channel: CHANNEL, scale: NUMBER | SCALAR}`.
+ScaledChannel ReadScaledChannel(const Field& f) {
+  ScaledChannel c;
+  if (f.IsScalar()) {
+    c.channel = f.AsString();
+  } else {
+    if (!f.IsMap()) f.Fail("a channel name or {channel, scale}");
+    f.CheckKeys({"channel", "scale"});
+    c.channel = f["channel"].AsString();
+    ReadScale(f["scale"], &c.scale, &c.scale_scalar);
+  }
+  if (c.channel.empty()) f.Fail("a channel name");
+  return c;
+}
+
+// A map {NAME: CHANNEL | {channel, scale}} over `known` names (plant outputs or inputs).
+std::vector<std::pair<std::string, ScaledChannel>> ReadChannelMap(
+    const Field& f, const std::vector<std::string>& known, const std::string& what) {
+  std::vector<std::pair<std::string, ScaledChannel>> out;
+  if (!f.IsDefined()) return out;
+  if (!f.IsMap() || f.Size() == 0)
+    f.Fail("a map {" + what + " name: channel or {channel, scale}} (" + what +
+           "s: " + JoinNames(known) + ")");
+  for (const auto& key : f.Keys()) {
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      f[key].FailMessage("unknown " + what + "; known: " + JoinNames(known));
+    out.emplace_back(key, ReadScaledChannel(f[key]));
+  }
+  return out;
+}
+
+// A gain of the cascade: a number > 0 or the name of a run scalar.
+void ReadGain(const Field& f, double* value, std::string* scalar) {
+  if (!f.IsDefined()) return;
+  ReadScale(f, value, scalar);
+  if (scalar->empty() && !(*value > 0.0 && std::isfinite(*value)))
+    f.Fail("> 0, or the name of a scalar stored in the run");
+}
+
+OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
+  f.CheckKeys({"plant", "initial", "excitation", "cascade", "channels", "sample_period_s",
+               "initial_state", "estimate_initial_state", "estimate", "options"});
+  if (!f.IsMap()) f.Fail("a map {plant, initial, excitation, channels, estimate, ...}");
+  OeSpec oe;
+
+  // --- plant -----------------------------------------------------------------------------------
+  const Field pf = f["plant"];
+  if (!pf.IsMap()) pf.Fail("a map {model, parameters, friction, actuators}");
+  pf.CheckKeys({"model", "parameters", "friction", "actuators"});
+  oe.plant_model = pf["model"].AsString();
+  try {
+    oe.plant_options = DefaultPlantOptions(oe.plant_model);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(pf["model"].Where() + ": " + e.what());
+  }
+  const std::unique_ptr<Plant> probe = MakePlant(oe.plant_model, oe.plant_options);
+  if (pf["friction"].IsDefined()) {
+    const Field ff = pf["friction"];
+    if (!ff.IsMap()) ff.Fail("a map from coordinate name (" + NameList(probe->Coordinates()) + ")");
+    for (const auto& key : ff.Keys()) {
+      int j = -1;
+      for (std::size_t i = 0; i < probe->Coordinates().size(); ++i)
+        if (probe->Coordinates()[i].name == key) j = static_cast<int>(i);
+      if (j < 0)
+        ff[key].FailMessage("unknown coordinate; known: " + NameList(probe->Coordinates()));
+      const Field e = ff[key];
+      e.CheckKeys({"kind", "names", "smooth_sign_width", "Fc", "Fv", "Fc_neg", "Fv_neg", "Fs", "vs",
+                   "sigma0", "sigma1"});
+      FrictionSpec& fr = oe.plant_options.friction[static_cast<std::size_t>(j)];
+      if (e["kind"].IsDefined()) {
+        FrictionKind kind;
+        try {
+          kind = ParseFrictionKind(e["kind"].AsString(), e["kind"].Path());
+        } catch (const std::invalid_argument& x) {
+          throw ConfigError(e["kind"].Where() + ": " + x.what());
+        }
+        if (kind != fr.kind) fr.names.clear();  // default names belong to the default kind
+        fr.kind = kind;
+      }
+      if (e["names"].IsDefined()) {
+        fr.names = e["names"].AsStrings();
+        if (static_cast<int>(fr.names.size()) != fr.NumParams())
+          e["names"].Fail(std::to_string(fr.NumParams()) + " names, one per parameter of kind " +
+                          FrictionKindName(fr.kind));
+      }
+      fr.smooth_sign_width = e.Double("smooth_sign_width", fr.smooth_sign_width);
+      fr.Fc = e.Double("Fc", fr.Fc);
+      fr.Fv = e.Double("Fv", fr.Fv);
+      fr.Fc_neg = e.Double("Fc_neg", fr.Fc_neg);
+      fr.Fv_neg = e.Double("Fv_neg", fr.Fv_neg);
+      fr.Fs = e.Double("Fs", fr.Fs);
+      fr.vs = e.Double("vs", fr.vs);
+      fr.sigma0 = e.Double("sigma0", fr.sigma0);
+      fr.sigma1 = e.Double("sigma1", fr.sigma1);
+      try {
+        fr.Validate(e.Path());
+      } catch (const std::invalid_argument& x) {
+        throw ConfigError(e.Where() + ": " + x.what());
+      }
+    }
+  }
+  if (pf["actuators"].IsDefined()) {
+    const Field af = pf["actuators"];
+    if (!af.IsMap()) af.Fail("a map from input name (" + NameList(probe->Inputs()) + ")");
+    for (const auto& key : af.Keys()) {
+      int i = -1;
+      for (std::size_t k = 0; k < probe->Inputs().size(); ++k)
+        if (probe->Inputs()[k].name == key) i = static_cast<int>(k);
+      if (i < 0) af[key].FailMessage("unknown input; known: " + NameList(probe->Inputs()));
+      const Field a = af[key];
+      a.CheckKeys({"lag", "omega_rad_s", "zeta", "saturation"});
+      ActuatorSpec& as = oe.plant_options.actuators[static_cast<std::size_t>(i)];
+      as.lag = a.Bool("lag", as.lag);
+      as.omega_rad_s = a.Double("omega_rad_s", as.omega_rad_s);
+      as.zeta = a.Double("zeta", as.zeta);
+      as.saturation = a.Double("saturation", as.saturation);
+      try {
+        as.Validate(a.Path());
+      } catch (const std::invalid_argument& x) {
+        throw ConfigError(a.Where() + ": " + x.what());
+      }
+    }
+  }
+  const std::unique_ptr<Plant> plant = MakePlant(oe.plant_model, oe.plant_options);
+  const ParameterList& params = plant->Parameters();
+  const Field vf = pf["parameters"];
+  if (vf.IsDefined()) {
+    if (!vf.IsMap()) vf.Fail("a map {NAME: value} over " + ParameterNames(params));
+    for (const auto& key : vf.Keys()) {
+      const int i = FindParameter(params, key);
+      if (i < 0)
+        vf[key].FailMessage("unknown parameter of plant " + oe.plant_model +
+                            "; known: " + ParameterNames(params));
+      const double v = vf[key].AsDouble();
+      const auto& info = params[static_cast<std::size_t>(i)];
+      if (!std::isfinite(v) || v < info.lower || v > info.upper) {
+        std::ostringstream rule;
+        rule << "within [" << info.lower << ", " << info.upper << "] " << info.unit;
+        vf[key].Fail(rule.str());
+      }
+      oe.parameter_values[key] = v;
+    }
+  }
+
+  // --- initial, excitation, cascade --------------------------------------------------------------
+  const std::string initial = f.String("initial", "given");
+  if (initial != "idim" && initial != "given") f["initial"].Fail("idim or given");
+  oe.initial_from_idim = initial == "idim";
+  if (oe.initial_from_idim && !spec.has_idim_model)
+    f["initial"].Fail("given (idim needs the top-level model, channels and preprocessing)");
+  const std::string ex = f.String("excitation", "open_loop");
+  if (ex == "open_loop")
+    oe.excitation = OeExcitation::kOpenLoop;
+  else if (ex == "emps_cascade")
+    oe.excitation = OeExcitation::kEmpsCascade;
+  else
+    f["excitation"].Fail("open_loop or emps_cascade");
+  const bool closed = oe.excitation == OeExcitation::kEmpsCascade;
+  if (closed && plant->NumInputs() != 1)
+    f["excitation"].Fail("open_loop (emps_cascade drives a single-input plant; " + oe.plant_model +
+                         " has " + std::to_string(plant->NumInputs()) + ")");
+  const Field gf = f["cascade"];
+  if (gf.IsDefined() && !closed) gf.Fail("absent unless excitation: emps_cascade");
+  gf.CheckKeys({"kp", "kv", "gtau", "saturation_V"});
+  ReadGain(gf["kp"], &oe.kp, &oe.kp_scalar);
+  ReadGain(gf["kv"], &oe.kv, &oe.kv_scalar);
+  ReadGain(gf["gtau"], &oe.gtau, &oe.gtau_scalar);
+  oe.saturation_V = gf.Double("saturation_V", 10.0);
+  if (!(oe.saturation_V >= 0.0) || !std::isfinite(oe.saturation_V))
+    gf["saturation_V"].Fail(">= 0 [V] (0 = no saturation)");
+
+  // --- channels ----------------------------------------------------------------------------------
+  const Field cf = f["channels"];
+  if (!cf.IsMap()) cf.Fail("a map {outputs, inputs | reference, command}");
+  cf.CheckKeys({"outputs", "inputs", "reference", "command"});
+  std::vector<std::string> output_names, input_names;
+  for (const auto& o : plant->Outputs()) output_names.push_back(o.name);
+  for (const auto& i : plant->Inputs()) input_names.push_back(i.name);
+  if (!cf["outputs"].IsDefined())
+    cf["outputs"].Fail("a map {plant output: channel} (outputs: " + JoinNames(output_names) + ")");
+  oe.outputs = ReadChannelMap(cf["outputs"], output_names, "output");
+  if (closed) {
+    if (cf["inputs"].IsDefined())
+      cf["inputs"].Fail("absent with excitation: emps_cascade (the controller makes the input)");
+    if (!cf["reference"].IsDefined())
+      cf["reference"].Fail("the position reference channel (EMPS: qg) for emps_cascade");
+    oe.reference = ReadScaledChannel(cf["reference"]);
+    oe.command = ReadChannelMap(cf["command"], input_names, "input");
+  } else {
+    for (const char* key : {"reference", "command"})
+      if (cf[key].IsDefined()) cf[key].Fail("absent unless excitation: emps_cascade");
+    oe.inputs = ReadChannelMap(cf["inputs"], input_names, "input");
+    if (oe.inputs.size() != input_names.size())
+      cf["inputs"].Fail("a channel for every plant input (" + JoinNames(input_names) + ")");
+  }
+  oe.sample_period_s = f.Double("sample_period_s", 0.0);
+  if (!(oe.sample_period_s >= 0.0) || !std::isfinite(oe.sample_period_s))
+    f["sample_period_s"].Fail(">= 0 [s] (0 = the median spacing of the time channel)");
+  if (oe.sample_period_s == 0.0 && spec.channels.time.empty())
+    f["sample_period_s"].Fail("> 0 when channels.time is \"\" (no time channel)");
+
+  // --- initial state -----------------------------------------------------------------------------
+  const std::vector<std::string>& states = plant->StateNames();
+  const Field sf = f["initial_state"];
+  if (sf.IsDefined()) {
+    if (!sf.IsMap()) sf.Fail("a map {STATE: value | channel | {channel, scale, derivative}}");
+    for (const auto& key : sf.Keys()) {
+      if (std::find(states.begin(), states.end(), key) == states.end())
+        sf[key].FailMessage("unknown state of plant " + oe.plant_model +
+                            "; known: " + JoinNames(states));
+      const Field e = sf[key];
+      InitialStateSource src;
+      src.state = key;
+      double v = 0.0;
+      if (e.IsScalar() && YAML::convert<double>::decode(e.Node(), v)) {
+        src.value = e.AsDouble();
+        if (!std::isfinite(src.value)) e.Fail("finite");
+      } else if (e.IsScalar()) {
+        src.source.channel = e.AsString();
+      } else {
+        if (!e.IsMap()) e.Fail("a number, a channel name or {channel, scale, derivative}");
+        e.CheckKeys({"channel", "scale", "derivative", "half_width_samples"});
+        src.source.channel = e["channel"].AsString();
+        ReadScale(e["scale"], &src.source.scale, &src.source.scale_scalar);
+        src.derivative = e.Int("derivative", 0);
+        if (src.derivative != 0 && src.derivative != 1)
+          e["derivative"].Fail("0 (the value) or 1 (its rate)");
+        src.half_width_samples = e.Int("half_width_samples", 10);
+        if (src.half_width_samples < 1) e["half_width_samples"].Fail(">= 1");
+      }
+      oe.initial_state.push_back(src);
+    }
+  }
+  if (f["estimate_initial_state"].IsDefined()) {
+    oe.estimate_initial_state = f["estimate_initial_state"].AsStrings();
+    for (const auto& n : oe.estimate_initial_state)
+      if (std::find(states.begin(), states.end(), n) == states.end())
+        f["estimate_initial_state"].Fail("state names of plant " + oe.plant_model + " (" +
+                                         JoinNames(states) + "); '" + n + "' is not one");
+  }
+
+  // --- estimate ----------------------------------------------------------------------------------
+  const Field ef = f["estimate"];
+  if (!ef.IsMap() || ef.Size() == 0)
+    ef.Fail("a map {NAME: {initial, lower, upper}} of the parameters to fit (" +
+            ParameterNames(params) + ")");
+  for (const auto& key : ef.Keys()) {
+    const int i = FindParameter(params, key);
+    if (i < 0)
+      ef[key].FailMessage("unknown parameter of plant " + oe.plant_model +
+                          "; known: " + ParameterNames(params));
+    const Field e = ef[key];
+    if (e.IsDefined() && !e.IsMap()) e.Fail("a map {initial, lower, upper} (or {} / null)");
+    e.CheckKeys({"initial", "lower", "upper"});
+    const auto& info = params[static_cast<std::size_t>(i)];
+    OutputErrorParameter p;
+    p.name = key;
+    p.initial = e.Double("initial", p.initial);
+    p.lower = e.Double("lower", info.lower);
+    p.upper = e.Double("upper", info.upper);
+    if (e["initial"].IsDefined() && !std::isfinite(p.initial)) e["initial"].Fail("finite");
+    if (!(p.lower <= p.upper)) e.Fail("lower <= upper");
+    // Where the start is known now (given, or from oe.plant.parameters / the nominal), check it.
+    if (!oe.initial_from_idim || e["initial"].IsDefined()) {
+      const auto it = oe.parameter_values.find(key);
+      const double start = !std::isnan(p.initial)            ? p.initial
+                           : it != oe.parameter_values.end() ? it->second
+                                                             : info.nominal;
+      if (!(start >= p.lower && start <= p.upper)) {
+        std::ostringstream rule;
+        rule << "an initial value within [" << p.lower << ", " << p.upper << "] " << info.unit
+             << " (initial " << start << ")";
+        (e["initial"].IsDefined() ? e["initial"] : e).Fail(rule.str());
+      }
+    }
+    oe.estimate.push_back(p);
+  }
+
+  // --- options -----------------------------------------------------------------------------------
+  const Field of = f["options"];
+  of.CheckKeys({"substeps", "residual_stride", "command_weight", "max_iterations",
+                "function_tolerance", "gradient_tolerance", "parameter_tolerance", "num_threads",
+                "compute_covariance", "null_space_tolerance"});
+  OutputErrorOptions& o = oe.options;
+  o.substeps = of.Int("substeps", o.substeps);
+  o.residual_stride = of.Int("residual_stride", o.residual_stride);
+  o.command_weight = of.Double("command_weight", o.command_weight);
+  o.max_iterations = of.Int("max_iterations", o.max_iterations);
+  o.function_tolerance = of.Double("function_tolerance", o.function_tolerance);
+  o.gradient_tolerance = of.Double("gradient_tolerance", o.gradient_tolerance);
+  o.parameter_tolerance = of.Double("parameter_tolerance", o.parameter_tolerance);
+  o.num_threads = of.Int("num_threads", o.num_threads);
+  o.compute_covariance = of.Bool("compute_covariance", o.compute_covariance);
+  o.null_space_tolerance = of.Double("null_space_tolerance", o.null_space_tolerance);
+  std::string why;
+  if (!o.IsValid(&why)) {
+    const std::string key = why.substr(0, why.find(' '));
+    throw ConfigError(of[key].Where() + ": oe.options." + why);
+  }
+  if (o.command_weight > 0.0 && oe.command.empty())
+    of["command_weight"].Fail("0 unless oe.channels.command names the logged command");
+  return oe;
+}
+// --- method oe ---------------------------------------------------------------------------------
+
+// A run read from its file, hashed.
+struct LoadedRun {
+  LoggedRun run;
+  std::string sha256;
+  double load_s = 0.0;
+};
+
+LoadedRun LoadRun(const RunSpec& r) {
+  LoadedRun l;
+  const auto t = Clock::now();
+  auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
+  {
+    // matio (and HDF5 behind it) is not guaranteed thread-safe: one reader at a time.
+    static std::mutex reader_mutex;
+    const std::lock_guard<std::mutex> lock(reader_mutex);
+    l.run = ReadLoggedRun(r.file);
+  }
+  l.sha256 = hash.get();
+  l.load_s = Seconds(t);
+  return l;
+}
+
+double RunScalar(const LoggedRun& run, const std::string& name, const std::string& field) {
+  const auto it = run.scalars.find(name);
+  if (it == run.scalars.end()) {
+    std::string have;
+    for (const auto& [k, v] : run.scalars) have += (have.empty() ? "" : ", ") + k;
+    throw std::invalid_argument(
+        run.DisplayName() + ": " + field + " = '" + name +
+        "': no such scalar in the run (scalars: " + (have.empty() ? "none" : have) + ")");
+  }
+  return it->second;
+}
+
+// scale * channel over samples [k0, k1).
+std::vector<double> Slice(const LoggedRun& run, const ScaledChannel& c, std::size_t k0,
+                          std::size_t k1, const std::string& field) {
+  const Channel* ch = run.Find(c.channel);
+  if (ch == nullptr) {
+    std::string have;
+    for (const auto& n : run.ChannelNames()) have += (have.empty() ? "" : ", ") + n;
+    throw std::invalid_argument(run.DisplayName() + ": " + field + " = '" + c.channel +
+                                "': no such channel (channels: " + have + ")");
+  }
+  const double scale =
+      c.scale_scalar.empty() ? c.scale : RunScalar(run, c.scale_scalar, field + ".scale");
+  std::vector<double> v(ch->values.begin() + static_cast<std::ptrdiff_t>(k0),
+                        ch->values.begin() + static_cast<std::ptrdiff_t>(k1));
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (!std::isfinite(v[k])) {
+      std::ostringstream m;
+      m << run.DisplayName() << ": " << field << ": channel `" << c.channel << "` at sample "
+        << k0 + k + 1 << " is " << v[k] << "; expected finite";
+      throw std::invalid_argument(m.str());
+    }
+    v[k] *= scale;
+  }
+  return v;
+}
+
+// A cascade gain: given, a named run scalar, the run scalar of the gain's own name, or the
+// benchmark value.
+double Gain(const LoggedRun& run, double value, const std::string& scalar, const char* name,
+            double fallback) {
+  if (!scalar.empty()) return RunScalar(run, scalar, std::string("oe.cascade.") + name);
+  if (!std::isnan(value)) return value;
+  const auto it = run.scalars.find(name);
+  return it == run.scalars.end() ? fallback : it->second;
+}
+
+// The oe problem of some runs (plant, parameters, estimate, excitation) without its runs.
+OutputErrorProblem OeProblemSkeleton(const OeSpec& oe,
+                                     const std::map<std::string, double>& values) {
+  OutputErrorProblem pr;
+  pr.plant_model = oe.plant_model;
+  pr.plant_options = oe.plant_options;
+  pr.parameter_values = values;
+  pr.estimate = oe.estimate;
+  for (const auto& [name, c] : oe.outputs) pr.outputs.push_back(name);
+  pr.excitation = oe.excitation;
+  return pr;
+}
+
+// One spec run as an output-error run: the samples of its window on a uniform grid.
+OutputErrorRun MakeOeRun(const IdentifySpec& spec, const RunSpec& rs, const LoggedRun& run,
+                         const Plant& plant, EmpsCascadeOptions* cascade) {
+  const OeSpec& oe = spec.oe;
+  const std::string& tname = spec.channels.time;
+  if (!tname.empty()) run.Validate(tname);  // time axis and finite samples
+  const std::size_t n = run.NumSamples();
+  std::size_t k0 = 0, k1 = n;
+  double dt = oe.sample_period_s;
+  if (!tname.empty()) {
+    const std::vector<double>& t = run.Get(tname).values;
+    std::vector<double> dts;
+    for (std::size_t k = 1; k < n; ++k) dts.push_back(t[k] - t[k - 1]);
+    if (dt == 0.0 && !dts.empty()) {
+      std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2),
+                       dts.end());
+      dt = dts[dts.size() / 2];
+    }
+    const double tol = 1e-6 * dt;
+    k0 = n;
+    k1 = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (t[k] >= rs.selection.window_start_s - tol && t[k] <= rs.selection.window_end_s + tol) {
+        k0 = std::min(k0, k);
+        k1 = k + 1;
+      }
+    if (k0 >= k1) {
+      std::ostringstream m;
+      m << run.DisplayName() << ": window_s [" << rs.selection.window_start_s << ", "
+        << rs.selection.window_end_s << "] s holds no sample (t from " << t.front() << " to "
+        << t.back() << " s)";
+      throw std::invalid_argument(m.str());
+    }
+  }
+  if (k1 - k0 < 3)
+    throw std::invalid_argument(run.DisplayName() + ": " + std::to_string(k1 - k0) +
+                                " samples in the window; expected at least 3 for oe");
+  OutputErrorRun r;
+  r.name = rs.label;
+  r.sample_period_s = dt;
+  r.weight = rs.selection.weight;
+  for (const auto& [name, c] : oe.outputs)
+    r.measured.push_back(Slice(run, c, k0, k1, "oe.channels.outputs." + name));
+  for (const auto& [name, c] : oe.inputs)
+    r.inputs.push_back(Slice(run, c, k0, k1, "oe.channels.inputs." + name));
+  if (oe.excitation == OeExcitation::kEmpsCascade) {
+    r.reference.push_back(Slice(run, oe.reference, k0, k1, "oe.channels.reference"));
+    for (const auto& [name, c] : oe.command)
+      r.command.push_back(Slice(run, c, k0, k1, "oe.channels.command." + name));
+    const EmpsCascadeOptions def;
+    cascade->kp = Gain(run, oe.kp, oe.kp_scalar, "kp", def.kp);
+    cascade->kv = Gain(run, oe.kv, oe.kv_scalar, "kv", def.kv);
+    cascade->gtau = Gain(run, oe.gtau, oe.gtau_scalar, "gtau", def.gtau);
+    cascade->saturation_V = oe.saturation_V;
+    cascade->sample_period_s = dt;
+  }
+  r.initial_state.assign(static_cast<std::size_t>(plant.NumStates()), 0.0);
+  const auto& states = plant.StateNames();
+  for (const auto& src : oe.initial_state) {
+    const std::size_t i = static_cast<std::size_t>(
+        std::find(states.begin(), states.end(), src.state) - states.begin());
+    if (src.source.channel.empty()) {
+      r.initial_state[i] = src.value;
+      continue;
+    }
+    const std::string field = "oe.initial_state." + src.state;
+    const std::vector<double> all = Slice(run, src.source, 0, n, field);
+    if (src.derivative == 0) {
+      r.initial_state[i] = all[k0];
+    } else {
+      const std::size_t h = static_cast<std::size_t>(src.half_width_samples);
+      const std::size_t a = k0 >= h ? k0 - h : 0, b = std::min(n - 1, k0 + h);
+      r.initial_state[i] = (all[b] - all[a]) / (static_cast<double>(b - a) * dt);
+    }
+  }
+  if (!rs.validation) r.estimate_initial_state = oe.estimate_initial_state;
+  return r;
+}
+
+FitQuality SimulatedQuality(const std::string& signal, const std::string& unit,
+                            const std::vector<double>& y, const std::vector<double>& yhat) {
+  FitQuality q;
+  q.signal = signal;
+  q.unit = unit;
+  q.num_samples = static_cast<int>(y.size());
+  if (y.empty()) return q;
+  double mean = 0.0;
+  for (double v : y) mean += v;
+  mean /= static_cast<double>(y.size());
+  double se = 0, sy = 0, sd = 0;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    const double e = y[k] - yhat[k];
+    se += e * e;
+    sy += y[k] * y[k];
+    sd += (y[k] - mean) * (y[k] - mean);
+  }
+  q.residual_rms = std::sqrt(se / static_cast<double>(y.size()));
+  q.relative_error_pct = sy > 0 ? 100.0 * std::sqrt(se / sy) : std::nan("");
+  q.fit_pct = sd > 0 ? 100.0 * (1.0 - std::sqrt(se / sd)) : std::nan("");
+  return q;
+}
+
+void FillSimulatedOutcome(const OutputErrorRunResult& rec, const std::string& label,
+                          const Plant& plant, RunOutcome* out) {
+  out->state_names = plant.StateNames();
+  out->initial_state = rec.initial_state;
+  out->rows = static_cast<int>(rec.t.size());
+  if (!rec.ok) {
+    out->simulation_message = rec.message;
+    return;
+  }
+  for (std::size_t j = 0; j < rec.outputs.size(); ++j)
+    out->quality.push_back(SimulatedQuality(label + " " + rec.outputs[j], rec.units[j],
+                                            rec.measured[j], rec.simulated[j]));
+}
+
+IdentificationResult RunOutputErrorIdentification(const IdentifySpec& spec) {
+  IdentificationResult res;
+  res.method = "oe";
+  const OeSpec& oe = spec.oe;
+  std::vector<std::future<LoadedRun>> tasks;
+  for (const auto& r : spec.runs) tasks.push_back(std::async(std::launch::async, LoadRun, r));
+  std::vector<LoadedRun> loaded;
+  for (auto& t : tasks) loaded.push_back(t.get());
+  for (std::size_t i = 0; i < spec.runs.size(); ++i) {
+    RunOutcome o;
+    o.label = spec.runs[i].label;
+    o.file = spec.runs[i].file;
+    o.validation = spec.runs[i].validation;
+    o.sha256 = loaded[i].sha256;
+    res.runs.push_back(o);
+    res.load_s = std::max(res.load_s, loaded[i].load_s);
+  }
+
+  // Starting values: the plant's nominal values < the idim fit < oe.plant.parameters.
+  std::map<std::string, double> values;
+  const std::unique_ptr<Plant> plant = MakePlant(oe.plant_model, oe.plant_options);
+  res.oe_problem_plant = plant->Describe();
+  if (oe.initial_from_idim) {
+    auto t = Clock::now();
+    std::vector<Regression> est;
+    std::vector<std::string> labels;
+    int n_est = 0;
+    for (std::size_t i = 0; i < spec.runs.size(); ++i) {
+      if (spec.runs[i].validation) continue;
+      est.push_back(BuildRegression(loaded[i].run, spec.model, spec.channels, spec.preprocess,
+                                    spec.runs[i].selection, n_est++));
+      labels.push_back(spec.runs[i].label);
+    }
+    res.preprocess_s = Seconds(t);
+    t = Clock::now();
+    const Regression joint = StackRegressions(est);
+    std::vector<std::string> units;
+    for (const auto& a : spec.channels.axes) units.push_back(a.unit);
+    res.idim = SolveIdim(joint, spec.model.parameters, spec.parameters, spec.idim, labels, units);
+    res.has_idim = true;
+    res.idim_s = Seconds(t);
+    for (const auto& w : joint.warnings) res.warnings.push_back("idim: " + w);
+    for (const auto& w : res.idim.fit.warnings) res.warnings.push_back("idim: " + w);
+    if (!res.idim.IsSolutionUsable()) {
+      res.oe.termination = ceres::FAILURE;
+      res.oe.message = "the idim fit of oe.initial: idim failed: " + res.idim.message;
+      res.oe.fit.method = "oe";
+      return res;
+    }
+    int matched = 0;
+    for (const auto& p : res.idim.fit.parameters)
+      if (FindParameter(plant->Parameters(), p.name) >= 0) {
+        values[p.name] = p.value;
+        ++matched;
+      }
+    if (matched == 0)
+      throw std::invalid_argument(spec.source + ": oe.initial = idim: no parameter of model " +
+                                  spec.model.name + " (" + ParameterNames(spec.model.parameters) +
+                                  ") is a parameter of plant " + oe.plant_model + " (" +
+                                  ParameterNames(plant->Parameters()) +
+                                  "); name them alike (oe.plant.friction.*.names)");
+  }
+  for (const auto& [k, v] : oe.parameter_values) values[k] = v;
+
+  // The estimation problem.
+  OutputErrorProblem pr = OeProblemSkeleton(oe, values);
+  std::vector<std::size_t> est_index;
+  bool have_cascade = false;
+  std::string cascade_from;
+  for (std::size_t i = 0; i < spec.runs.size(); ++i) {
+    if (spec.runs[i].validation) continue;
+    EmpsCascadeOptions c;
+    pr.runs.push_back(MakeOeRun(spec, spec.runs[i], loaded[i].run, *plant, &c));
+    est_index.push_back(i);
+    if (oe.excitation != OeExcitation::kEmpsCascade) continue;
+    if (!have_cascade) {
+      pr.cascade = c;
+      have_cascade = true;
+      cascade_from = spec.runs[i].file;
+    } else if (c.kp != pr.cascade.kp || c.kv != pr.cascade.kv || c.gtau != pr.cascade.gtau ||
+               c.sample_period_s != pr.cascade.sample_period_s) {
+      throw std::invalid_argument(spec.runs[i].file + ": the cascade gains or period differ from " +
+                                  cascade_from +
+                                  "'s; expected one controller for all estimation runs "
+                                  "(give oe.cascade explicitly)");
+    }
+  }
+  auto t0 = Clock::now();
+  try {
+    res.oe = FitOutputError(pr, oe.options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(spec.source + ": oe." + e.what() +
+                                (oe.initial_from_idim ? " (starting values from idim)" : ""));
+  }
+  res.solve_s = Seconds(t0);
+  res.warnings.insert(res.warnings.end(), res.oe.fit.warnings.begin(), res.oe.fit.warnings.end());
+  for (std::size_t r = 0; r < est_index.size() && r < res.oe.runs.size(); ++r) {
+    RunOutcome& out = res.runs[est_index[r]];
+    out.sample_period_s = pr.runs[r].sample_period_s;
+    FillSimulatedOutcome(res.oe.runs[r], out.label, *plant, &out);
+  }
+  if (!res.oe.IsSolutionUsable()) return res;
+
+  // Validation: every held-out run simulated with the fitted parameters from its given initial
+  // state.
+  t0 = Clock::now();
+  std::vector<double> fitted(plant->Parameters().size());
+  for (std::size_t i = 0; i < fitted.size(); ++i) {
+    const std::string& name = plant->Parameters()[i].name;
+    for (const auto& p : res.oe.fit.parameters)
+      if (p.name == name) fitted[i] = p.value;
+  }
+  for (std::size_t i = 0; i < spec.runs.size(); ++i) {
+    if (!spec.runs[i].validation) continue;
+    OutputErrorProblem vp = OeProblemSkeleton(oe, values);
+    vp.cascade = pr.cascade;
+    vp.runs.push_back(MakeOeRun(spec, spec.runs[i], loaded[i].run, *plant, &vp.cascade));
+    const std::vector<OutputErrorRunResult> sim = SimulateOutputErrorRuns(vp, oe.options, fitted);
+    res.runs[i].sample_period_s = vp.runs[0].sample_period_s;
+    FillSimulatedOutcome(sim[0], spec.runs[i].label, *plant, &res.runs[i]);
+    if (!sim[0].ok)
+      res.warnings.push_back("validation run " + spec.runs[i].label +
+                             ": the simulation failed: " + sim[0].message);
+  }
+  res.validate_s = Seconds(t0);
+  return res;
+}
+nlohmann::json ParametersJson(const ParameterFit& f) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : f.parameters)
+    a.push_back({{"name", p.name},
+                 {"unit", p.unit},
+                 {"value", Jd(p.value)},
+                 {"sigma", Jd(p.sigma)},
+                 {"sigma_pct", Jd(p.SigmaPercent())},
+                 {"initial", Jd(p.initial)},
+                 {"lower", Jd(p.lower)},
+                 {"upper", Jd(p.upper)},
+                 {"fixed", p.fixed},
+                 {"at_bound", p.at_bound},
+                 {"identifiable", p.identifiable}});
+  return a;
+}
+
+const char* TerminationName(ceres::TerminationType t) {
+  switch (t) {
+    case ceres::CONVERGENCE:
+      return "CONVERGENCE";
+    case ceres::NO_CONVERGENCE:
+      return "NO_CONVERGENCE";
+    case ceres::FAILURE:
+      return "FAILURE";
+    case ceres::USER_SUCCESS:
+      return "USER_SUCCESS";
+    case ceres::USER_FAILURE:
+      return "USER_FAILURE";
+  }
+  return "FAILURE";
+}
+
+nlohmann::json ScaledChannelJson(const ScaledChannel& c) {
+  return {
+      {"channel", c.channel},
+      {"scale", c.scale_scalar.empty() ? nlohmann::json(c.scale) : nlohmann::json(c.scale_scalar)}};
+}
+
+std::string OeReportJson(const IdentifySpec& spec, const IdentificationResult& res) {
+  const OutputErrorSummary& s = res.oe;
+  const ParameterFit& f = s.fit;
+  const OeSpec& oe = spec.oe;
+  nlohmann::json j;
+  j["method"] = "oe";
+  j["spec"] = spec.source;
+  j["description"] = spec.description;
+  j["plant"] = oe.plant_model;
+  j["plant_description"] = res.oe_problem_plant;
+  j["excitation"] = OeExcitationName(oe.excitation);
+  j["initial"] = oe.initial_from_idim ? "idim" : "given";
+  j["status"] = s.termination == ceres::CONVERGENCE      ? "converged"
+                : s.termination == ceres::NO_CONVERGENCE ? "no_convergence"
+                                                         : "failed";
+  j["usable"] = s.IsSolutionUsable();
+  j["solver"] = {{"ceres_termination", TerminationName(s.termination)},
+                 {"message", s.message},
+                 {"iterations", s.iterations},
+                 {"initial_cost", Jd(s.initial_cost)},
+                 {"final_cost", Jd(s.final_cost)},
+                 {"residuals", s.num_residuals},
+                 {"time_s", s.time_s}};
+  j["parameters"] = ParametersJson(f);
+  nlohmann::json free_names = nlohmann::json::array();
+  for (int i : f.free_indices) free_names.push_back(f.parameters[static_cast<std::size_t>(i)].name);
+  j["free_parameters"] = free_names;
+  j["covariance"] = MatrixJson(f.covariance);
+  j["correlation"] = MatrixJson(f.correlation);
+  j["condition_number_scaled"] = Jd(f.condition_number);
+  j["noise_variance"] = Jd(f.noise_variance);
+  j["unidentifiable"] = nlohmann::json::array();
+  for (const auto& u : f.unidentifiable)
+    j["unidentifiable"].push_back({{"parameters", u.parameters},
+                                   {"coefficients", u.coefficients},
+                                   {"relative_singular_value", u.singular_value},
+                                   {"description", u.Describe()}});
+  j["quality"] = nlohmann::json::array();
+  for (const auto& q : f.quality) j["quality"].push_back(QualityJson(q));
+  j["runs"] = nlohmann::json::array();
+  j["validation"] = nlohmann::json::array();
+  for (const auto& r : res.runs) {
+    nlohmann::json rj = {{"label", r.label},
+                         {"file", r.file},
+                         {"role", r.validation ? "validation" : "estimation"},
+                         {"sha256", r.sha256},
+                         {"samples", r.rows},
+                         {"sample_period_s", r.sample_period_s}};
+    nlohmann::json x0 = nlohmann::json::object();
+    for (std::size_t i = 0; i < r.state_names.size() && i < r.initial_state.size(); ++i)
+      x0[r.state_names[i]] = Jd(r.initial_state[i]);
+    rj["initial_state"] = x0;
+    if (!r.simulation_message.empty()) rj["simulation_message"] = r.simulation_message;
+    rj["quality"] = nlohmann::json::array();
+    for (const auto& q : r.quality) {
+      rj["quality"].push_back(QualityJson(q));
+      if (r.validation)
+        j["validation"].push_back({{"label", r.label},
+                                   {"signal", q.signal},
+                                   {"unit", q.unit},
+                                   {"fit_pct", Jd(q.fit_pct)},
+                                   {"relative_error_pct", Jd(q.relative_error_pct)},
+                                   {"residual_rms", Jd(q.residual_rms)}});
+    }
+    j["runs"].push_back(rj);
+  }
+  if (res.has_idim) {
+    j["initial_idim"] = {{"model", spec.model.name},
+                         {"usable", res.idim.IsSolutionUsable()},
+                         {"iterations", res.idim.iterations},
+                         {"parameters", ParametersJson(res.idim.fit)}};
+  }
+  j["warnings"] = res.warnings;
+  nlohmann::json ch = {{"time", spec.channels.time}};
+  for (const auto& [n, c] : oe.outputs) ch["outputs"][n] = ScaledChannelJson(c);
+  for (const auto& [n, c] : oe.inputs) ch["inputs"][n] = ScaledChannelJson(c);
+  if (oe.excitation == OeExcitation::kEmpsCascade) {
+    ch["reference"] = ScaledChannelJson(oe.reference);
+    for (const auto& [n, c] : oe.command) ch["command"][n] = ScaledChannelJson(c);
+  }
+  j["channels"] = ch;
+  const OutputErrorOptions& o = oe.options;
+  j["oe"] = {{"substeps", o.substeps},
+             {"residual_stride", o.residual_stride},
+             {"command_weight", o.command_weight},
+             {"max_iterations", o.max_iterations},
+             {"function_tolerance", o.function_tolerance},
+             {"gradient_tolerance", o.gradient_tolerance},
+             {"parameter_tolerance", o.parameter_tolerance},
+             {"num_threads", o.num_threads},
+             {"compute_covariance", o.compute_covariance},
+             {"null_space_tolerance", o.null_space_tolerance},
+             {"estimate_initial_state", oe.estimate_initial_state}};
+  j["timings_s"] = {{"load", res.load_s},
+                    {"preprocess", res.preprocess_s},
+                    {"idim", res.idim_s},
+                    {"solve", res.solve_s},
+                    {"validate", res.validate_s}};
+  return j.dump(2) + "\n";
+}
+
 }  // namespace
 
 std::string ResolveDataPath(const std::string& file, const std::string& spec_dir,
@@ -124,16 +911,16 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   s.source = root.File();
   s.description = root.String("description", "");
   s.method = root.String("method", "idim");
-  if (s.method == "oe")
-    root["method"].Fail(
-        "idim (the output-error method `oe` is reserved; it is not available in "
-        "this version)");
-  if (s.method != "idim") root["method"].Fail("idim or oe");
-  if (root["oe"].IsDefined()) s.oe = YAML::Clone(root["oe"].Node());
-  try {
-    s.model = FindIdentifyModel(root["model"].AsString(), "model");
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(root["model"].Where() + ": " + e.what());
+  if (s.method != "idim" && s.method != "oe") root["method"].Fail("idim or oe");
+  if (s.method == "oe" && !root["oe"].IsDefined())
+    root["oe"].Fail("an `oe:` section (plant, excitation, channels, estimate, ...)");
+  s.has_idim_model = s.method == "idim" || root["model"].IsDefined();
+  if (s.has_idim_model) {
+    try {
+      s.model = FindIdentifyModel(root["model"].AsString(), "model");
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(root["model"].Where() + ": " + e.what());
+    }
   }
   const std::string spec_dir = std::filesystem::path(s.source).parent_path().string();
 
@@ -172,6 +959,18 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
 
   // --- channels ------------------------------------------------------------------------------
   const Field cf = root["channels"];
+  if (!s.has_idim_model) {
+    cf.CheckKeys({"time", "axes"});
+    s.channels.time = cf["time"].IsDefined() ? cf["time"].AsString() : "t";
+    if (cf["axes"].IsDefined())
+      cf["axes"].Fail("absent without `model:` (the idim channel map of oe.initial: idim)");
+    for (const char* key : {"preprocessing", "idim", "parameters"})
+      if (root[key].IsDefined())
+        root[key].Fail(std::string("absent without `model:` (") + key +
+                       " configures the idim fit; the oe parameters are in oe.estimate)");
+    s.oe = ParseOe(root["oe"], s);
+    return s;
+  }
   if (!cf.IsMap()) cf.Fail("a map {time, axes: [{position, force, ...}]}");
   cf.CheckKeys({"time", "axes"});
   s.channels.time = cf["time"].IsDefined() ? cf["time"].AsString() : "t";
@@ -282,6 +1081,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
       if (!std::isfinite(ps.initial)) e["initial"].Fail("finite");
     }
   }
+  if (root["oe"].IsDefined()) s.oe = ParseOe(root["oe"], s);
   return s;
 }
 
@@ -298,6 +1098,7 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
         throw std::invalid_argument("runs." + std::to_string(i) + ".label = '" +
                                     spec.runs[i].label + "' is also the label of runs." +
                                     std::to_string(k) + "; expected unique labels");
+  if (spec.method == "oe") return RunOutputErrorIdentification(spec);
   IdentificationResult res;
   // Each run is read, hashed and turned into its regression independently, one task per run
   // (the runs are independent; errors surface in spec order).
@@ -400,18 +1201,25 @@ std::string FittedParametersYaml(const IdentifySpec& spec, const IdentificationR
   std::ostringstream o;
   o << "# Fitted parameters written by `adaptune identify` (docs/identify.md). Usable by\n"
        "# `adaptune simulate` as controller.model_parameters_file or plant.parameters_file.\n";
-  o << "method: " << res.idim.fit.method << "\n";
-  o << "model: " << spec.model.name << "\n";
-  o << "regressor: " << spec.model.regressor << "\n";
+  const bool oe = res.method == "oe";
+  o << "method: " << res.method << "\n";
+  if (oe) {
+    o << "plant: " << spec.oe.plant_model << "\n";
+    o << "excitation: " << OeExcitationName(spec.oe.excitation) << "\n";
+    o << "initial: " << (spec.oe.initial_from_idim ? "idim" : "given") << "\n";
+  } else {
+    o << "model: " << spec.model.name << "\n";
+    o << "regressor: " << spec.model.regressor << "\n";
+  }
   o << "spec: " << Quoted(spec.source) << "\n";
-  o << "status: " << (res.idim.IsSolutionUsable() ? "ok" : "failed") << "\n";
+  o << "status: " << (res.IsSolutionUsable() ? "ok" : "failed") << "\n";
   o << "inputs:\n";
   for (const auto& r : res.runs)
     o << "  - {file: " << Quoted(r.file)
       << ", role: " << (r.validation ? "validation" : "estimation") << ", sha256: " << r.sha256
       << "}\n";
   o << "parameters:\n";
-  for (const auto& p : res.idim.fit.parameters) {
+  for (const auto& p : res.Fit().parameters) {
     o << "  " << p.name << ": {value: " << Yd(p.value) << ", sigma: " << Yd(p.sigma)
       << ", sigma_pct: " << Yd(p.SigmaPercent()) << ", unit: " << Quoted(p.unit)
       << ", lower: " << Yd(p.lower) << ", upper: " << Yd(p.upper)
@@ -422,6 +1230,7 @@ std::string FittedParametersYaml(const IdentifySpec& spec, const IdentificationR
 }
 
 std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res) {
+  if (res.method == "oe") return OeReportJson(spec, res);
   const IdimSummary& s = res.idim;
   const ParameterFit& f = s.fit;
   nlohmann::json j;
@@ -513,7 +1322,7 @@ std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res
 std::vector<ExpectedParameter> LoadExpectedParameters(const std::string& path, double cli_rtol) {
   const Field root = LoadYamlFile(path, {});
   root.CheckKeys({"description", "rtol", "atol", "parameters", "method", "model", "regressor",
-                  "spec", "status", "inputs"});
+                  "plant", "excitation", "initial", "spec", "status", "inputs"});
   const double file_rtol = root.Double("rtol", 1e-3);
   const double file_atol = root.Double("atol", 0.0);
   if (!(file_rtol >= 0.0)) root["rtol"].Fail(">= 0");

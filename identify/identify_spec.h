@@ -7,11 +7,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <limits>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "data/yaml_reader.h"
 #include "identify/idim.h"
+#include "identify/output_error.h"
 #include "identify/regression.h"
 
 namespace adaptune {
@@ -25,17 +29,61 @@ struct RunSpec {
   RunSelection selection;   // time window [s] and weight
 };
 
+// A signal taken from a logged run: scale * channel, the scale a number or a run scalar.
+struct ScaledChannel {
+  std::string channel;       // channel name
+  double scale = 1.0;        // [signal unit per channel unit], default 1
+  std::string scale_scalar;  // name of a run scalar used as the scale ("" = none)
+};
+
+// Where one plant state's initial value comes from (at the first sample of a run's window).
+struct InitialStateSource {
+  std::string state;            // a Plant::StateNames() entry, e.g. "q", "phi1_dot"
+  double value = 0.0;           // the value when `source.channel` is empty [state unit]
+  ScaledChannel source;         // else scale * channel at the first sample (derivative 0) ...
+  int derivative = 0;           // ... or its rate (1): central difference over +-half_width samples
+  int half_width_samples = 10;  // >= 1; one-sided at the ends of the file
+};
+
+// The `oe:` section: the output-error problem built from the spec's runs (docs/identify.md).
+struct OeSpec {
+  std::string plant_model;                         // oe.plant.model (MakePlant name)
+  PlantOptions plant_options;                      // friction and actuators
+  std::map<std::string, double> parameter_values;  // oe.plant.parameters [unit]
+  bool initial_from_idim = false;                  // oe.initial: idim | given
+  OeExcitation excitation = OeExcitation::kOpenLoop;
+  // emps_cascade gains: a number, a run scalar, or NaN/"" = the run scalar of the gain's name when
+  // present, else EmpsCascadeOptions' benchmark value.
+  double kp = std::numeric_limits<double>::quiet_NaN();    // [1/s]
+  double kv = std::numeric_limits<double>::quiet_NaN();    // [V/(m/s)]
+  double gtau = std::numeric_limits<double>::quiet_NaN();  // [N/V]
+  std::string kp_scalar, kv_scalar, gtau_scalar;
+  double saturation_V = 10.0;                                  // [V], 0 = none
+  std::vector<std::pair<std::string, ScaledChannel>> outputs;  // plant output -> channel
+  std::vector<std::pair<std::string, ScaledChannel>> inputs;   // open loop: plant input -> channel
+  ScaledChannel reference;                                     // emps_cascade: qr [m]
+  std::vector<std::pair<std::string, ScaledChannel>> command;  // emps_cascade, optional
+  double sample_period_s = 0.0;                   // [s]; 0 = the median spacing of the time channel
+  std::vector<InitialStateSource> initial_state;  // states not listed start at 0
+  std::vector<std::string> estimate_initial_state;  // per run, for estimation runs
+  std::vector<OutputErrorParameter> estimate;       // the free parameters (initial NaN = default)
+  OutputErrorOptions options;
+};
+
 struct IdentifySpec {
   std::string source;           // spec file ("" for a spec given as text)
   std::string description;      // free text
-  std::string method = "idim";  // "idim"; "oe" is reserved for the output-error method
+  std::string method = "idim";  // "idim" or "oe"
+  // The idim model, channel map, preprocessing, options and parameters: the fit itself for
+  // method idim; for method oe only the starting point of `oe.initial: idim` (then required).
+  bool has_idim_model = true;  // false: an oe spec without `model:`
   IdentifyModel model;
   std::vector<RunSpec> runs;
   ChannelMap channels;
   PreprocessOptions preprocess;
   IdimOptions idim;
   std::vector<ParameterSetup> parameters;  // one per model parameter
-  YAML::Node oe;  // the `oe:` section, passed through unread to the output-error method
+  OeSpec oe;                               // method oe
 };
 
 // Resolves a data file named in a spec: absolute paths as they are; a relative path against the
@@ -56,24 +104,43 @@ struct RunOutcome {
   std::string file;
   bool validation = false;
   std::string sha256;  // of the file's bytes
-  int rows = 0;        // regression rows from this run
+  int rows = 0;        // regression rows (idim) or simulated samples (oe) from this run
   double sample_period_s = 0.0;
-  std::vector<FitQuality> quality;  // per axis (cross-test quality for validation runs)
+  // idim: per axis (cross-test quality for validation runs); oe: per matched output of the
+  // simulated run (validation runs: simulated with the fitted parameters).
+  std::vector<FitQuality> quality;
+  // oe: the initial state the simulation started from (fitted where estimated).
+  std::vector<std::string> state_names;
+  std::vector<double> initial_state;
+  std::string simulation_message;  // oe: why the simulation of this run failed ("" = ok)
 };
 
 struct IdentificationResult {
-  IdimSummary idim;
+  std::string method = "idim";  // "idim" or "oe"
+  IdimSummary idim;       // method idim: the fit; method oe with initial idim: the starting point
+  bool has_idim = false;  // idim ran
+  OutputErrorSummary oe;  // method oe: the fit
+  std::string oe_problem_plant;  // method oe: the plant's Describe() line
+  // The fit of the method; its solver status.
+  const ParameterFit& Fit() const { return method == "oe" ? oe.fit : idim.fit; }
+  bool IsSolutionUsable() const {
+    return method == "oe" ? oe.IsSolutionUsable() : idim.IsSolutionUsable();
+  }
+  std::string SolverMessage() const { return method == "oe" ? oe.message : idim.message; }
   std::vector<RunOutcome> runs;       // in spec order
   std::vector<std::string> warnings;  // preprocessing and fit warnings
   double load_s = 0.0;                // reading the runs and hashing them [s]
   double preprocess_s = 0.0;          // building the regressions [s]
   double solve_s = 0.0;               // the fit [s]
-  double validate_s = 0.0;            // cross-tests [s]
+  double validate_s = 0.0;            // cross-tests / validation simulations [s]
+  double idim_s = 0.0;                // oe with initial idim: the idim fit [s]
 };
 
-// Loads every run, builds the joint regression of the estimation runs, fits it and cross-tests
-// the validation runs. Throws std::invalid_argument (bad data, naming the file) or
-// std::runtime_error (unreadable files); a solver failure is IdimSummary::status.
+// Method idim: loads every run, builds the joint regression of the estimation runs, fits it and
+// cross-tests the validation runs. Method oe: loads every run, (initial idim: fits idim on the
+// estimation runs first), fits the output-error problem of the estimation runs and simulates
+// every validation run with the fitted parameters. Throws std::invalid_argument (bad data, naming
+// the file) or std::runtime_error (unreadable files); a solver failure is IdimSummary::status.
 IdentificationResult RunIdentification(const IdentifySpec& spec);
 
 // The fitted-parameter YAML (docs/identify.md): method, model, regressor, spec, inputs with
