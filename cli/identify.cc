@@ -81,9 +81,14 @@ void PrintBriefOe(const IdentifySpec& spec, const IdentificationResult& res, std
     }
   }
   for (const auto& w : res.warnings) out << "  warning: " << w << "\n";
-  std::snprintf(buf, sizeof(buf),
-                "  time: load %.3g s, idim %.3g s, solve %.3g s, validate %.3g s\n", res.load_s,
-                res.preprocess_s + res.idim_s, res.solve_s, res.validate_s);
+  out << "  time: load ";
+  std::snprintf(buf, sizeof(buf), "%.3g s", res.load_s);
+  out << buf;
+  if (res.has_idim) {
+    std::snprintf(buf, sizeof(buf), ", idim %.3g s", res.preprocess_s + res.idim_s);
+    out << buf;
+  }
+  std::snprintf(buf, sizeof(buf), ", solve %.3g s, validate %.3g s\n", res.solve_s, res.validate_s);
   out << buf;
 }
 

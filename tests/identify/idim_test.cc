@@ -478,8 +478,10 @@ TEST(IdentifySpecTest, BadSpecsNameFileLineAndRule) {
   const std::string dir = kSourceDir + "/data/examples/";
   ExpectInvalid([&] { LoadIdentifySpec(dir + "identify_emps_idim.yaml", {"methd=idim"}); },
                 {"identify_emps_idim.yaml", "methd", "unknown"});
+  ExpectInvalid([&] { LoadIdentifySpec(dir + "identify_emps_idim.yaml", {"method=ls"}); },
+                {"method = ls", "expected idim or oe"});
   ExpectInvalid([&] { LoadIdentifySpec(dir + "identify_emps_idim.yaml", {"method=oe"}); },
-                {"method = oe", "reserved"});
+                {"identify_emps_idim.yaml", "expected an `oe:` section"});
   ExpectInvalid(
       [&] {
         LoadIdentifySpec(dir + "identify_emps_idim.yaml", {"runs.0.file=/nonexistent/x.mat"});
