@@ -379,8 +379,8 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
                                                              : info.nominal;
       if (!(start >= p.lower && start <= p.upper)) {
         std::ostringstream rule;
-        rule << "an initial value within [" << p.lower << ", " << p.upper << "] " << info.unit
-             << " (initial " << start << ")";
+        rule << "an initial value within [" << p.lower << ", " << p.upper << "] " << info.unit;
+        if (!e["initial"].IsDefined()) rule << " (initial " << start << ")";
         (e["initial"].IsDefined() ? e["initial"] : e).Fail(rule.str());
       }
     }
