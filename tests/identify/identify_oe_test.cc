@@ -20,6 +20,7 @@ namespace adaptune {
 namespace {
 
 const std::string kEmps = std::string(ADAPTUNE_SHARED_DATA_DIR) + "/emps/DATA_EMPS.mat";
+const std::string kPulses = std::string(ADAPTUNE_SHARED_DATA_DIR) + "/emps/DATA_EMPS_PULSES.mat";
 
 std::filesystem::path TestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -186,11 +187,12 @@ TEST(IdentifyOeTest, WindowsMakeSegmentsAndInitialStatesAreEstimated) {
 }
 
 TEST(IdentifyOeTest, SpecMatchesTheLibraryEmpsProblem) {
-  if (!std::filesystem::exists(kEmps)) GTEST_SKIP() << "EMPS data not found at " << kEmps;
+  if (!std::filesystem::exists(kEmps) || !std::filesystem::exists(kPulses))
+    GTEST_SKIP() << "EMPS data not found under " << ADAPTUNE_SHARED_DATA_DIR;
   // From the library's starting values, the spec's problem is the library's problem.
   const IdentifySpec spec =
       LoadIdentifySpec(std::string(ADAPTUNE_SOURCE_DIR) + "/data/examples/identify_emps_oe.yaml",
-                       {"runs.0.file=" + kEmps, "oe.initial=given",
+                       {"runs.0.file=" + kEmps, "runs.1.file=" + kPulses, "oe.initial=given",
                         "oe.plant.parameters={M: 95.109, Fv: 203.50, Fc: 20.393, offset: -3.165}"});
   IdentifySpec est = spec;
   est.runs.pop_back();
