@@ -45,12 +45,14 @@ TEST(IdentifyOeCliTest, EmpsClosedLoopFromIdimEndToEnd) {
   const auto dir = TestDir();
   const std::string fitted = (dir / "fitted.yaml").string();
   const std::string report = (dir / "report.json").string();
-  const auto r =
-      test::RunBinary(EmpsOeArgs() + " -o " + Q(fitted) + " --report " + Q(report), true);
+  const auto r = test::RunBinary(EmpsOeArgs() + " -o " + Q(fitted) + " --report " + Q(report) +
+                                     " --expect " + Q(Example("expected_emps_oe.yaml")),
+                                 true);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Has(r.out, "oe, plant emps, excitation emps_cascade, initial idim: 24841 samples"));
   EXPECT_TRUE(Has(r.out, "initial from idim (model emps): M 95.1089 Fv 203.503"));
   EXPECT_TRUE(Has(r.out, "status: converged"));
+  EXPECT_TRUE(Has(r.out, "expected_emps_oe.yaml: all 4 parameters within tolerance"));
   EXPECT_TRUE(HasRegex(r.out, R"(estimation  DATA_EMPS q \(simulated\): relative error 0\.00)"));
   EXPECT_TRUE(HasRegex(r.out, R"(validation  DATA_EMPS_PULSES q \(simulated\): relative error )"));
   const nlohmann::json j = nlohmann::json::parse(ReadText(report));
