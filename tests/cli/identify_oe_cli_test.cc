@@ -122,6 +122,27 @@ TEST(IdentifyOeCliTest, ValidateFlagSimulatesTheHeldOutRun) {
   EXPECT_EQ(j["runs"][1]["role"], "validation");
 }
 
+TEST(IdentifyOeCliTest, EmpsAsymmetricFrictionFromTheAsymmetricIdim) {
+  SKIP_IF_NO_EMPS();
+  const auto r = RunCli({"identify", Example("identify_emps_oe_asymmetric.yaml"), "--set",
+                         "runs.0.file=" + kEmps, "--set", "runs.1.file=" + kPulses, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  // idim's values carried over by name (identify_emps_idim_asymmetric.yaml: M 95.154, ...).
+  EXPECT_NEAR(j["initial_idim"]["parameters"][0]["value"].get<double>(), 95.154, 1e-3);
+  // docs/output_error.md, asymmetric: M 95.02, Fv+ 172.1, Fc+ 19.72, Fv- 244.9, Fc- 20.30,
+  // position RMS 1.439 um (below the symmetric model's 1.764 um).
+  EXPECT_NEAR(Value(j, "M"), 95.02, 0.003 * 95.02);
+  EXPECT_NEAR(Value(j, "Fv_pos"), 172.1, 0.01 * 172.1);
+  EXPECT_NEAR(Value(j, "Fc_pos"), 19.72, 0.01 * 19.72);
+  EXPECT_NEAR(Value(j, "Fv_neg"), 244.9, 0.01 * 244.9);
+  EXPECT_NEAR(Value(j, "Fc_neg"), 20.30, 0.01 * 20.30);
+  EXPECT_EQ(Value(j, "offset"), 0.0);
+  const double rms = j["runs"][0]["quality"][0]["residual_rms"].get<double>();
+  EXPECT_GT(rms, 1.40e-6);
+  EXPECT_LT(rms, 1.48e-6);
+}
+
 std::vector<std::string> XyArgs(const std::string& log) {
   return {"identify", Example("identify_xy_flex_oe.yaml"),
           "--set",    "runs.0.file=" + log,
