@@ -757,6 +757,29 @@ nlohmann::json ParametersJson(const ParameterFit& f) {
   return a;
 }
 
+// The report keys every method shares: parameters, free_parameters, covariance, correlation,
+// condition_number_scaled, noise_variance, unidentifiable, quality (docs/identify.md).
+void AddFitJson(const ParameterFit& f, nlohmann::json* j) {
+  (*j)["parameters"] = ParametersJson(f);
+  nlohmann::json free_names = nlohmann::json::array();
+  for (int i : f.free_indices) free_names.push_back(f.parameters[static_cast<std::size_t>(i)].name);
+  (*j)["free_parameters"] = free_names;
+  (*j)["covariance"] = MatrixJson(f.covariance);
+  (*j)["correlation"] = MatrixJson(f.correlation);
+  (*j)["condition_number_scaled"] = Jd(f.condition_number);
+  (*j)["noise_variance"] = Jd(f.noise_variance);
+  nlohmann::json unidentifiable = nlohmann::json::array();
+  for (const auto& u : f.unidentifiable)
+    unidentifiable.push_back({{"parameters", u.parameters},
+                              {"coefficients", u.coefficients},
+                              {"relative_singular_value", u.singular_value},
+                              {"description", u.Describe()}});
+  (*j)["unidentifiable"] = unidentifiable;
+  nlohmann::json quality = nlohmann::json::array();
+  for (const auto& q : f.quality) quality.push_back(QualityJson(q));
+  (*j)["quality"] = quality;
+}
+
 const char* TerminationName(ceres::TerminationType t) {
   switch (t) {
     case ceres::CONVERGENCE:
@@ -802,22 +825,7 @@ std::string OeReportJson(const IdentifySpec& spec, const IdentificationResult& r
                  {"final_cost", Jd(s.final_cost)},
                  {"residuals", s.num_residuals},
                  {"time_s", s.time_s}};
-  j["parameters"] = ParametersJson(f);
-  nlohmann::json free_names = nlohmann::json::array();
-  for (int i : f.free_indices) free_names.push_back(f.parameters[static_cast<std::size_t>(i)].name);
-  j["free_parameters"] = free_names;
-  j["covariance"] = MatrixJson(f.covariance);
-  j["correlation"] = MatrixJson(f.correlation);
-  j["condition_number_scaled"] = Jd(f.condition_number);
-  j["noise_variance"] = Jd(f.noise_variance);
-  j["unidentifiable"] = nlohmann::json::array();
-  for (const auto& u : f.unidentifiable)
-    j["unidentifiable"].push_back({{"parameters", u.parameters},
-                                   {"coefficients", u.coefficients},
-                                   {"relative_singular_value", u.singular_value},
-                                   {"description", u.Describe()}});
-  j["quality"] = nlohmann::json::array();
-  for (const auto& q : f.quality) j["quality"].push_back(QualityJson(q));
+  AddFitJson(f, &j);
   j["runs"] = nlohmann::json::array();
   j["validation"] = nlohmann::json::array();
   for (const auto& r : res.runs) {
@@ -1249,37 +1257,10 @@ std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res
                  {"initial_cost", Jd(s.initial_cost)},
                  {"final_cost", Jd(s.final_cost)},
                  {"covariance", s.covariance_method}};
-  j["parameters"] = nlohmann::json::array();
-  for (const auto& p : f.parameters)
-    j["parameters"].push_back({{"name", p.name},
-                               {"unit", p.unit},
-                               {"value", Jd(p.value)},
-                               {"sigma", Jd(p.sigma)},
-                               {"sigma_pct", Jd(p.SigmaPercent())},
-                               {"initial", Jd(p.initial)},
-                               {"lower", Jd(p.lower)},
-                               {"upper", Jd(p.upper)},
-                               {"fixed", p.fixed},
-                               {"at_bound", p.at_bound},
-                               {"identifiable", p.identifiable}});
-  nlohmann::json free_names = nlohmann::json::array();
-  for (int i : f.free_indices) free_names.push_back(f.parameters[static_cast<std::size_t>(i)].name);
-  j["free_parameters"] = free_names;
-  j["covariance"] = MatrixJson(f.covariance);
-  j["correlation"] = MatrixJson(f.correlation);
-  j["condition_number_scaled"] = Jd(f.condition_number);
+  AddFitJson(f, &j);
   j["condition_number"] = Jd(s.condition_number_unscaled);
   j["rank"] = s.rank;
   j["rows"] = s.rows;
-  j["noise_variance"] = Jd(f.noise_variance);
-  j["unidentifiable"] = nlohmann::json::array();
-  for (const auto& u : f.unidentifiable)
-    j["unidentifiable"].push_back({{"parameters", u.parameters},
-                                   {"coefficients", u.coefficients},
-                                   {"relative_singular_value", u.singular_value},
-                                   {"description", u.Describe()}});
-  j["quality"] = nlohmann::json::array();
-  for (const auto& q : f.quality) j["quality"].push_back(QualityJson(q));
   j["runs"] = nlohmann::json::array();
   for (const auto& r : res.runs) {
     nlohmann::json rj = {{"label", r.label},
