@@ -733,7 +733,15 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     }
   }
   c.plant = MakePlant(model, popt);
-  if (!units.IsSi()) ConvertPlantVectorsToSi(root.Node(), *c.plant, units, c.source);
+  if (!units.IsSi()) {
+    ConvertPlantVectorsToSi(root.Node(), *c.plant, units, c.source);
+    // The document now holds SI values (the conversion works on the caller's YAML tree): say so,
+    // so that parsing the same tree again (design builds every scenario from its parsed base)
+    // does not convert a second time.
+    YAML::Node u = root.Node()["units"];
+    u["length"] = "m";
+    u["force"] = "N";
+  }
   c.plant_parameters = c.plant->NominalParameters();
   if (pf["parameters_file"].IsDefined())  // only the names the plant has are taken
     c.plant_parameters = ParametersFromFile(pf["parameters_file"], base_dir, c.plant->Parameters(),

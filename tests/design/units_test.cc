@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "data/sim_config.h"
+#include "data/yaml_reader.h"
 #include "design/linearise.h"
 #include "design/observer.h"
 #include "design/poles.h"
@@ -198,6 +199,24 @@ TEST(UnitsTest, CircleCentreAndRadiusGivenInMm) {
     // Torques in mN mm (1e-6 N m): Fc 2e5 mN mm = 0.2 N m; inertias in kg mm^2 (J1 = 500 kg mm^2
     // = 5e-4 kg m^2); the spring k in mN mm/rad (2e5 = 0.2 N m/rad); masses stay kg.
     ExpectVectorsNear(mm.plant_parameters, si.plant_parameters, type);
+  }
+}
+
+// The conversion rewrites the parsed YAML tree to SI; parsing the same tree again (as `design`
+// does for every scenario of its base) must give the same SI values, not convert twice.
+TEST(UnitsTest, ParsingTheSameTreeTwiceConvertsOnce) {
+  const Field root = LoadYamlFile(Example("poles_app_f_x_mm.yaml"), {});
+  const SimulationConfig first = ParseSimulationConfig(root);
+  const SimulationConfig second = ParseSimulationConfig(root);
+  const SimulationConfig fresh = LoadSimulationConfig(Example("poles_app_f_x_mm.yaml"), {});
+  for (const SimulationConfig* c : {&second, &fresh}) {
+    ExpectVectorsNear(c->plant_parameters, first.plant_parameters, "plant parameters");
+    ExpectVectorsNear(c->controller_model_parameters, first.controller_model_parameters,
+                      "controller model parameters");
+    ExpectVectorsNear(c->controller_options.gamma_inv, first.controller_options.gamma_inv,
+                      "gamma_inv");
+    ExpectVectorsNear(c->controller_options.gains.Kp, first.controller_options.gains.Kp, "Kp");
+    ExpectVectorsNear(c->controller_options.gains.Kd, first.controller_options.gains.Kd, "Kd");
   }
 }
 
