@@ -4,9 +4,11 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 namespace adaptune {
@@ -33,7 +35,9 @@ double Figure(const ErrorMetrics& m, ObjectiveTerm::Metric metric, double span_s
   return 0.0;
 }
 
-// Runs task(i) for i in [0, n) on `threads` workers; each task writes only its own slot.
+// Runs task(i) for i in [0, n) on `threads` workers; each task writes only its own slot. An
+// exception thrown by a task is rethrown on the calling thread after all workers have joined
+// (the one of the lowest index, so the outcome does not depend on the thread count).
 template <class Task>
 void ParallelFor(int n, int threads, const Task& task) {
   threads = std::max(1, std::min(threads, n));
@@ -41,13 +45,22 @@ void ParallelFor(int n, int threads, const Task& task) {
     for (int i = 0; i < n; ++i) task(i);
     return;
   }
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
   std::atomic<int> next{0};
   std::vector<std::thread> pool;
   for (int w = 0; w < threads; ++w)
     pool.emplace_back([&] {
-      for (int i; (i = next.fetch_add(1)) < n;) task(i);
+      for (int i; (i = next.fetch_add(1)) < n;) {
+        try {
+          task(i);
+        } catch (...) {
+          errors[static_cast<std::size_t>(i)] = std::current_exception();
+        }
+      }
     });
   for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 // Exact text of a double (hex float), for cache keys.
@@ -222,6 +235,12 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
         double v = std::numeric_limits<double>::infinity();
         for (const auto& m : sum.metrics)
           if (m.name == term.output) {
+            if (term.over_window && m.window.samples == 0 && sum.IsUsable())
+              throw std::invalid_argument(
+                  problem_.source + ": objective.window_s = [" + std::to_string(ob.window_s[0]) +
+                  ", " + std::to_string(ob.window_s[1]) + "] s holds no sample of scenario " +
+                  problem_.scenarios[static_cast<std::size_t>(k)].name + " (" +
+                  std::to_string(o.duration_s) + " s); expected a window inside the run");
             const double span = term.over_window
                                     ? std::min(ob.window_s[1], sum.simulated_s) - ob.window_s[0]
                                     : sum.simulated_s;

@@ -51,7 +51,7 @@ struct OptimizerOptions {
   // isres, mlsl (NLopt global; mlsl runs local_algorithm from its sample points), ipopt
   // (interior point; gradients by finite differences of evaluate_batch).
   std::string algorithm = "bobyqa";
-  std::string local_algorithm = "bobyqa";  // for mlsl and for polishing multistarts
+  std::string local_algorithm = "bobyqa";  // the local optimiser of mlsl
   int max_evaluations = 200;               // total over all starts; > 0
   double max_time_s = 0.0;                 // wall-clock budget [s]; 0 = none; >= 0
   double x_tol_rel = 1e-6;                 // relative step tolerance [-]; >= 0

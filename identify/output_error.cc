@@ -635,7 +635,10 @@ OutputErrorSummary FitOutputError(const OutputErrorProblem& pr, const OutputErro
         if (norms[j] == 0) norms[j] = 1.0;
       const Eigen::MatrixXd Js = Jp * norms.cwiseInverse().asDiagonal();
       Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeFullV);
-      const Eigen::VectorXd sv = svd.singularValues();
+      // Fewer residual rows than free parameters: the missing singular values are zero (the
+      // problem is underdetermined in those directions of the full V).
+      Eigen::VectorXd sv = Eigen::VectorXd::Zero(nf);
+      sv.head(svd.singularValues().size()) = svd.singularValues();
       fit.condition_number =
           sv[nf - 1] > 0 ? sv[0] / sv[nf - 1] : std::numeric_limits<double>::infinity();
       std::vector<char> unident(nf, 0);

@@ -115,6 +115,21 @@ TEST(DesignCli, BadInputNamesFileAndLineAndExitsTwo) {
   EXPECT_TRUE(Has(b.err, "motor_weigth"));
 }
 
+// An objective window after the end of the run scores nothing: it is bad input (exit 2, the
+// message names the window and the run), also when the scenarios run on two threads (an error
+// thrown on a worker thread reaches the caller).
+TEST(DesignCli, ObjectiveWindowOutsideTheRunIsBadInputOnAnyThreadCount) {
+  for (const char* threads : {"optimizer.threads=1", "optimizer.threads=2"}) {
+    const test::ProcessResult p =
+        test::RunBinary("design '" + Example("design_xy_table_5_18.yaml") +
+                            "' -q --set 'objective.window_s=[20, 24]' --set " + threads,
+                        true);
+    EXPECT_EQ(p.code, 2) << threads << ": " << p.out;
+    EXPECT_TRUE(Has(p.out, "objective.window_s = [20.000000, 24.000000] s holds no sample"))
+        << threads << ": " << p.out;
+  }
+}
+
 TEST(DesignCli, JsonReportOnStdout) {
   const CliResult r = RunCli({"design", Example("design_rt_robot_pd_rms_smooth.yaml"), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
