@@ -110,7 +110,7 @@ std::string Sha256HexPortable(std::string_view bytes) {
 
 std::string Sha256FileHex(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw std::runtime_error(path + ": cannot open the file to compute its SHA-256");
+  if (!in) throw std::invalid_argument(path + ": cannot open the file to compute its SHA-256");
 #ifdef ADAPTUNE_HAVE_OPENSSL
   // Streamed through a small buffer: no copy of the whole file in memory.
   in.seekg(0);
@@ -129,7 +129,11 @@ std::string Sha256FileHex(const std::string& path) {
   if (!ok) throw std::runtime_error(path + ": read error while computing its SHA-256");
   return Hex(digest);
 #else
-  std::string contents(static_cast<std::size_t>(in.tellg()), '\0');
+  const std::streamoff size = in.tellg();
+  if (size < 0)
+    throw std::invalid_argument(path +
+                                ": cannot determine the file's size; expected a regular file");
+  std::string contents(static_cast<std::size_t>(size), '\0');
   in.seekg(0);
   in.read(contents.data(), static_cast<std::streamsize>(contents.size()));
   if (!in) throw std::runtime_error(path + ": read error while computing its SHA-256");

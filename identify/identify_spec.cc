@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <future>
 #include <iomanip>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -425,12 +424,7 @@ LoadedRun LoadRun(const RunSpec& r) {
   LoadedRun l;
   const auto t = Clock::now();
   auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
-  {
-    // matio (and HDF5 behind it) is not guaranteed thread-safe: one reader at a time.
-    static std::mutex reader_mutex;
-    const std::lock_guard<std::mutex> lock(reader_mutex);
-    l.run = ReadLoggedRun(r.file);
-  }
+  l.run = ReadLoggedRun(r.file);  // serialises .mat reads itself
   l.sha256 = hash.get();
   l.load_s = Seconds(t);
   return l;
@@ -528,6 +522,24 @@ OutputErrorRun MakeOeRun(const IdentifySpec& spec, const RunSpec& rs, const Logg
       m << run.DisplayName() << ": window_s [" << rs.selection.window_start_s << ", "
         << rs.selection.window_end_s << "] s holds no sample (t from " << t.front() << " to "
         << t.back() << " s)";
+      throw std::invalid_argument(m.str());
+    }
+  } else if (dt > 0.0) {  // no time channel: t_k = k dt, as the inverse model uses
+    const double tol = 1e-6 * dt;
+    k0 = n;
+    k1 = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) * dt;
+      if (t >= rs.selection.window_start_s - tol && t <= rs.selection.window_end_s + tol) {
+        k0 = std::min(k0, k);
+        k1 = k + 1;
+      }
+    }
+    if (k0 >= k1) {
+      std::ostringstream m;
+      m << run.DisplayName() << ": window_s [" << rs.selection.window_start_s << ", "
+        << rs.selection.window_end_s << "] s holds no sample (t = k * " << dt << " s from 0 to "
+        << static_cast<double>(n - 1) * dt << " s)";
       throw std::invalid_argument(m.str());
     }
   }
@@ -1120,14 +1132,8 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
     Prepared p;
     auto t = Clock::now();
     auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
-    LoggedRun run;
-    {
-      // matio (and HDF5 behind it for v7.3 files) is not guaranteed thread-safe: one reader at
-      // a time; hashing and preprocessing still overlap.
-      static std::mutex reader_mutex;
-      const std::lock_guard<std::mutex> lock(reader_mutex);
-      run = ReadLoggedRun(r.file);
-    }
+    // ReadLoggedRun serialises .mat reads; hashing and preprocessing still overlap.
+    LoggedRun run = ReadLoggedRun(r.file);
     p.outcome.sha256 = hash.get();
     p.load_s = Seconds(t);
     t = Clock::now();

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -250,7 +251,7 @@ IdimSummary SolveIdim(const Regression& reg, const ParameterList& parameters,
   ceres::Solve(so, &problem, &cs);
   out.message = cs.BriefReport();
   out.ceres_termination = ceres::TerminationTypeToString(cs.termination_type);
-  out.iterations = static_cast<int>(cs.iterations.size()) - 1;
+  out.iterations = std::max(0, static_cast<int>(cs.iterations.size()) - 1);
   out.initial_cost = cs.initial_cost;
   out.final_cost = cs.final_cost;
   out.status = cs.termination_type == ceres::CONVERGENCE      ? IdimStatus::kConverged
