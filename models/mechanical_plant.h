@@ -122,9 +122,13 @@ class MechanicalPlant final : public Plant {
 
   // xdot = f(t, x, u, p) for any scalar type T (double, ceres::Jet, ...).
   // The arrays must not overlap (xdot is written while x, u, p are read).
+  // `d` (kInputs values, or nullptr = none): external forces/torques on the mechanism along each
+  // input's direction, added to the force the mechanism sees (after any actuator lag, so a lag
+  // does not filter them): generalised force B (u_a + d).
   template <typename T>
   void DerivativesT(const T& /*t*/, const T* __restrict x, const T* __restrict u,
-                    const T* __restrict p, T* __restrict xdot) const {
+                    const T* __restrict p, T* __restrict xdot,
+                    const T* __restrict d = nullptr) const {
     const T* q = x;
     const T* qd = x + kDof;
     Eigen::Matrix<T, kDof, kDof> M;
@@ -142,6 +146,7 @@ class MechanicalPlant final : public Plant {
       } else {
         rhs[input_dof_[i]] += u[i];
       }
+      if (d) rhs[input_dof_[i]] += d[i];
     }
     for (int k = 0; k < num_active_friction_; ++k) {
       const int j = active_friction_[k];

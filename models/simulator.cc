@@ -247,6 +247,21 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
     xfed[i].resize(ax.A.rows());
   }
   std::vector<double> qf(n), qdf(n);
+  // Disturbances: d(t) per input, summed over the specs.
+  const bool has_dist = !o.disturbances.empty();
+  std::vector<bool> dist_on(nu, false);
+  for (std::size_t i = 0; i < o.disturbances.size(); ++i) {
+    const int in = o.disturbances[i].input;
+    if (in < 0 || in >= nu)
+      Fail("disturbances[" + std::to_string(i) + "].input", in,
+           "an input index in [0, " + std::to_string(nu) + ")");
+    dist_on[in] = true;
+  }
+  std::vector<double> dist(nu, 0.0);
+  auto eval_dist = [&](double t, double* d) {
+    for (int i = 0; i < nu; ++i) d[i] = 0.0;
+    for (const auto& ds : o.disturbances) d[ds.input] += ds.Evaluate(t);
+  };
   const std::vector<double> limit = [&] {
     std::vector<double> l;
     for (const auto& act : plant.Actuators()) l.push_back(act.saturation);
@@ -280,6 +295,8 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
   for (const auto& out : outs) add_channel(out.name, out.unit);
   for (const auto& out : outs) add_channel("e_" + out.name, out.unit);
   for (const auto& in : plant.Inputs()) add_channel(in.name + "_cmd", in.unit);
+  for (int i = 0; i < nu; ++i)
+    if (dist_on[i]) add_channel("d_" + plant.Inputs()[i].name, plant.Inputs()[i].unit);
   const bool has_sensors = !o.sensors.empty();
   if (has_sensors)
     for (const auto& c : plant.Coordinates()) add_channel(c.name + "_measured", c.unit);
@@ -335,6 +352,12 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       for (int j = 0; j < ny; ++j) log.columns[c++].push_back(y[j]);
       for (int j = 0; j < ny; ++j) log.columns[c++].push_back(y[j] - qd_task[outs[j].axis]);
       for (int i = 0; i < nu; ++i) log.columns[c++].push_back(tau[i]);
+      if (has_dist) {
+        std::vector<double> dt(nu);
+        eval_dist(t, dt.data());
+        for (int i = 0; i < nu; ++i)
+          if (dist_on[i]) log.columns[c++].push_back(dt[i]);
+      }
       if (has_sensors)
         for (int j = 0; j < n; ++j) log.columns[c++].push_back(qm[j]);
       for (int j = 0; j < ns; ++j) log.columns[c++].push_back(a[j]);
@@ -378,9 +401,14 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       return integral_rate ? static_cast<double>(k) / std::round(rate)
                            : static_cast<double>(k) * Ts;
     };
-    auto f = [&](double /*t*/, const double* xx, double* dx) {
+    auto f = [&](double t, const double* xx, double* dx) {
       ++evals;
-      plant.template DerivativesT<double>(0.0, xx, tau.data(), p.data(), dx);
+      if (has_dist) {
+        eval_dist(t, dist.data());
+        plant.template DerivativesT<double>(0.0, xx, tau.data(), p.data(), dx, dist.data());
+      } else {
+        plant.template DerivativesT<double>(0.0, xx, tau.data(), p.data(), dx);
+      }
     };
     Rk4 rk4(nx);
     std::vector<Accumulator> fb_pos(n), fb_vel(n);
@@ -479,7 +507,12 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
       const ControllerSignals sig{lqc, lqcd, lqdes, lqddes, lqdddes};
       ctrl.Compute(sig, zz + nx, ltau.data(), dz + nx);
       saturate(ltau.data());
-      plant.template DerivativesT<double>(t, zz, ltau.data(), p.data(), dz);
+      if (has_dist) {
+        eval_dist(t, dist.data());
+        plant.template DerivativesT<double>(t, zz, ltau.data(), p.data(), dz, dist.data());
+      } else {
+        plant.template DerivativesT<double>(t, zz, ltau.data(), p.data(), dz);
+      }
     };
     std::vector<double> dz_sample(nx + ns);
     auto refresh_tau = [&](double t) {
@@ -528,6 +561,43 @@ SimulationSummary Run(const PlantT& plant, const SimulationProblem& pr,
 
 }  // namespace
 
+double DisturbanceSpec::Evaluate(double t) const {
+  if (t < start_s) return 0.0;
+  const double tau = t - start_s;
+  switch (shape) {
+    case Shape::kConstant:
+      return value;
+    case Shape::kStep:
+      return t < end_s ? value : 0.0;
+    case Shape::kSine:
+      return offset + amplitude * std::sin(2.0 * M_PI * frequency_hz * tau + phase_rad);
+    case Shape::kPulseTrain: {
+      const double phase = tau - period_s * std::floor(tau / period_s);
+      return phase < duty * period_s ? value : 0.0;
+    }
+  }
+  return 0.0;
+}
+
+void DisturbanceSpec::Validate(const std::string& field) const {
+  auto finite = [&](const char* name, double v) {
+    if (!std::isfinite(v)) Fail(field + "." + name, v, "a finite number");
+  };
+  finite("value", value);
+  finite("amplitude", amplitude);
+  finite("phase_rad", phase_rad);
+  finite("offset", offset);
+  if (!(start_s >= 0) || !std::isfinite(start_s)) Fail(field + ".start_s", start_s, ">= 0");
+  if (shape == Shape::kStep && !(end_s > start_s))
+    Fail(field + ".end_s", end_s, "> start_s (" + std::to_string(start_s) + ")");
+  if (shape == Shape::kSine && (!(frequency_hz >= 0) || !std::isfinite(frequency_hz)))
+    Fail(field + ".frequency_hz", frequency_hz, ">= 0");
+  if (shape == Shape::kPulseTrain) {
+    if (!(period_s > 0) || !std::isfinite(period_s)) Fail(field + ".period_s", period_s, "> 0");
+    if (!(duty > 0 && duty <= 1)) Fail(field + ".duty", duty, "in (0, 1]");
+  }
+}
+
 void SimulationOptions::Validate() const {
   if (!(duration_s > 0) || !std::isfinite(duration_s)) Fail("duration_s", duration_s, "> 0");
   if (!(sample_period_s > 0)) Fail("sampling.period_s", sample_period_s, "> 0");
@@ -546,6 +616,8 @@ void SimulationOptions::Validate() const {
          "motor_weight + end_effector_weight > 0");
   for (std::size_t i = 0; i < sensors.size(); ++i)
     sensors[i].Validate("sensors[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < disturbances.size(); ++i)
+    disturbances[i].Validate("disturbances[" + std::to_string(i) + "]");
 }
 
 SimulationSummary Simulate(const SimulationProblem& problem, const SimulationOptions& options) {

@@ -55,6 +55,33 @@ struct ObserverSpec {
   bool Enabled() const { return !axes.empty(); }
 };
 
+// An external force or torque d(t) on the mechanism along one plant input: added to the force
+// the mechanism sees (B (u_applied + d), after saturation and after any actuator lag), unknown
+// to the controller. Evaluated at the integrator's stage times. Zero before start_s.
+struct DisturbanceSpec {
+  enum class Shape {
+    kConstant,  // d = value for t >= start_s
+    kStep,      // d = value for start_s <= t < end_s
+    kSine,  // d = offset + amplitude sin(2 pi frequency_hz (t - start_s) + phase_rad), t >= start_s
+    kPulseTrain,  // d = value while (t - start_s) mod period_s < duty period_s, t >= start_s
+  };
+  int input = 0;  // plant input index (Plant::Inputs()); the unit is that input's (N or N m)
+  Shape shape = Shape::kConstant;
+  double value = 0.0;    // constant, step, pulse_train level [N or N m]
+  double start_s = 0.0;  // onset [s], >= 0
+  double end_s = std::numeric_limits<double>::infinity();  // step: end [s], > start_s
+  double amplitude = 0.0;                                  // sine amplitude [N or N m]
+  double frequency_hz = 0.0;                               // sine frequency [Hz], >= 0
+  double phase_rad = 0.0;                                  // sine phase at start_s [rad]
+  double offset = 0.0;                                     // sine offset [N or N m]
+  double period_s = 1.0;                                   // pulse_train period [s], > 0
+  double duty = 0.5;  // pulse_train fraction of the period at `value`, in (0, 1]
+  double Evaluate(double t) const;
+  // Throws std::invalid_argument naming `field` (e.g. "disturbances[0]"); the input index is
+  // checked against the plant in Simulate().
+  void Validate(const std::string& field) const;
+};
+
 struct SimulationOptions {
   double duration_s = 1.0;  // simulated time [s], > 0
   ControlMode mode = ControlMode::kSampled;
@@ -87,6 +114,9 @@ struct SimulationOptions {
   // coordinates (after sensors and velocity_from_difference). Empty = off. Checked against the
   // plant in Simulate() (indices, sizes); continuous mode with an observer is invalid.
   ObserverSpec observer;
+  // External disturbances (summed per input); empty = none, and the run is bit-identical to one
+  // without this field. Each present input is logged as d_<input>.
+  std::vector<DisturbanceSpec> disturbances;
   void Validate() const;  // throws std::invalid_argument naming the field
 };
 
