@@ -386,6 +386,89 @@ ObserverConfig ParseObserver(const Field& f, const Plant& plant, const std::vect
   return oc;
 }
 
+// The `disturbances:` list (docs/config.md "disturbances"). Values are SI (the unit is in the
+// key: force_N for a linear input, torque_N_m for a rotary one).
+std::vector<DisturbanceSpec> ParseDisturbances(const Field& f, const Plant& plant, bool si_units) {
+  std::vector<DisturbanceSpec> out;
+  if (!f.IsDefined()) return out;
+  if (!si_units)
+    f.FailMessage(
+        "disturbance values are SI (force_N, torque_N_m); not available with units: mm/mN");
+  if (!f.IsSequence()) f.Fail("a list of {input, shape, ...} entries");
+  const auto& inputs = plant.Inputs();
+  for (std::size_t k = 0; k < f.Size(); ++k) {
+    const Field e = f.At(k);
+    if (!e.IsMap()) e.Fail("a map {input, shape, ...}");
+    DisturbanceSpec d;
+    const Field inf = e["input"];
+    if (!inf.IsDefined()) e.FailMessage("missing input (one of: " + NameList(inputs) + ")");
+    d.input = IndexByName(inputs, inf.AsString());
+    if (d.input < 0) inf.Fail("one of the plant inputs: " + NameList(inputs));
+    const bool rotary = inputs[d.input].unit == "N m";
+    const std::string sfx = rotary ? "_N_m" : "_N";
+    const std::string other = rotary ? "_N" : "_N_m";
+    const std::string level = rotary ? "torque_N_m" : "force_N";
+    const std::string wrong_level = rotary ? "force_N" : "torque_N_m";
+    if (e[wrong_level].IsDefined())
+      e[wrong_level].FailMessage(
+          "input " + inputs[d.input].name + " is " +
+          (rotary ? "rotary (N m); give torque_N_m" : "linear (N); give force_N"));
+    for (const char* base : {"amplitude", "offset"})
+      if (e[std::string(base) + other].IsDefined())
+        e[std::string(base) + other].FailMessage("input " + inputs[d.input].name + " is in " +
+                                                 inputs[d.input].unit + "; give " + base + sfx);
+    const Field sh = e["shape"];
+    const std::string shape = sh.IsDefined() ? sh.AsString() : "";
+    auto need = [&](const std::string& key) {
+      if (!e[key].IsDefined())
+        e.FailMessage("missing " + key + " (shape " + shape + ", input " + inputs[d.input].name +
+                      ")");
+      return e[key].AsDouble();
+    };
+    d.start_s = e.Double("start_s", 0.0);
+    if (shape == "constant") {
+      d.shape = DisturbanceSpec::Shape::kConstant;
+      e.CheckKeys({"input", "shape", level, "start_s"});
+      d.value = need(level);
+    } else if (shape == "step") {
+      d.shape = DisturbanceSpec::Shape::kStep;
+      e.CheckKeys({"input", "shape", level, "start_s", "end_s"});
+      d.value = need(level);
+      d.end_s = need("end_s");
+      if (!(d.end_s > d.start_s)) e["end_s"].Fail("> start_s (" + e["start_s"].ValueText() + ")");
+    } else if (shape == "sine") {
+      d.shape = DisturbanceSpec::Shape::kSine;
+      e.CheckKeys({"input", "shape", "amplitude" + sfx, "frequency_hz", "phase_rad", "offset" + sfx,
+                   "start_s"});
+      d.amplitude = need("amplitude" + sfx);
+      d.frequency_hz = need("frequency_hz");
+      d.phase_rad = e.Double("phase_rad", 0.0);
+      d.offset = e.Double("offset" + sfx, 0.0);
+      if (!(d.frequency_hz >= 0)) e["frequency_hz"].Fail(">= 0");
+    } else if (shape == "pulse_train") {
+      d.shape = DisturbanceSpec::Shape::kPulseTrain;
+      e.CheckKeys({"input", "shape", level, "period_s", "duty", "start_s"});
+      d.value = need(level);
+      d.period_s = need("period_s");
+      d.duty = e.Double("duty", 0.5);
+      if (!(d.period_s > 0)) e["period_s"].Fail("> 0");
+      if (!(d.duty > 0 && d.duty <= 1)) e["duty"].Fail("in (0, 1]");
+    } else if (sh.IsDefined()) {
+      sh.Fail("one of constant, step, sine, pulse_train");
+    } else {
+      e.FailMessage("missing shape (one of constant, step, sine, pulse_train)");
+    }
+    if (!(d.start_s >= 0)) e["start_s"].Fail(">= 0");
+    try {
+      d.Validate(f.Path() + "[" + std::to_string(k) + "]");
+    } catch (const std::invalid_argument& ex) {
+      throw ConfigError(e.Where() + ": " + ex.what());
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
 // --- units: {length: mm, force: mN} -------------------------------------------------------
 // The config's numbers are converted to SI in the YAML document before the strict reader sees
 // them ("convert at the boundary"). Every numeric field is in the config's length/force units
@@ -672,10 +755,9 @@ void ConvertPlantVectorsToSi(YAML::Node root, const Plant& plant, const LengthUn
 }  // namespace
 
 SimulationConfig ParseSimulationConfig(const Field& root) {
-  std::set<std::string> top = {"description", "plant",    "controller", "trajectory",
-                               "sampling",    "integrator", "duration_s", "seed",
-                               "divergence",  "metrics",  "log",        "observer",
-                               "units"};
+  std::set<std::string> top = {"description", "plant",      "controller", "trajectory",  "sampling",
+                               "integrator",  "duration_s", "seed",       "divergence",  "metrics",
+                               "log",         "observer",   "units",      "disturbances"};
   // `design`: the provenance block `adaptune design` writes into a designed config (ignored);
   // known only in files that carry one.
   if (root.IsMap() && root.Node()["design"]) top.insert("design");
@@ -692,7 +774,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const Field pf = root["plant"];
   if (!pf.IsMap()) pf.Fail("a map with at least `model`");
   pf.CheckKeys({"model", "parameters", "parameters_file", "friction", "actuators", "sensors",
-               "initial_state"});
+                "initial_state"});
   const std::string model = pf["model"].AsString();
   PlantOptions popt;
   try {
@@ -790,8 +872,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   // --- controller --------------------------------------------------------------------------
   const Field cf = root["controller"];
   if (!cf.IsMap()) cf.Fail("a map with `type` and `model`");
-  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "gains",
-                "gamma_inv", "initial_estimates", "friction_compensation", "motor_weight",
+  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "gains", "gamma_inv",
+                "initial_estimates", "friction_compensation", "motor_weight",
                 "end_effector_weight"});
   c.controller_type = cf.String("type", "slotine_li");
   if (c.controller_type != "slotine_li" && c.controller_type != "pd")
@@ -807,8 +889,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const int axes = static_cast<int>(RegressorAxes(so.model, "controller.model"));
   if (axes != c.plant->NumAxes())
     cf["model"].Fail("a controller model with " + std::to_string(c.plant->NumAxes()) +
-                     " axes for plant " + model + " (" + so.model + " has " +
-                     std::to_string(axes) + ")");
+                     " axes for plant " + model + " (" + so.model + " has " + std::to_string(axes) +
+                     ")");
   c.controller_model_parameters = NominalValues(a_info);
   if (cf["model_parameters_file"].IsDefined())
     c.controller_model_parameters = ParametersFromFile(cf["model_parameters_file"], base_dir,
@@ -999,6 +1081,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   lf.CheckKeys({"every"});
   o.log_every = lf.Int("every", 1);
   if (o.log_every < 1) lf["every"].Fail(">= 1");
+  o.disturbances = ParseDisturbances(root["disturbances"], *c.plant, units.IsSi());
   if (root["observer"].IsDefined()) {
     std::vector<double> inertia;
     try {
