@@ -54,9 +54,9 @@ TEST_F(BadInput, UnknownTopLevelFieldNamesFieldKnownFieldsAndLine) {
   ExpectBad(r);
   EXPECT_TRUE(Has(r.err, At("controler:") + ": unknown field controler;"));
   EXPECT_TRUE(Has(r.err,
-                  "known fields of the top level: controller, description, divergence, "
-                  "duration_s, integrator, log, metrics, observer, plant, sampling, seed, "
-                  "trajectory, units"));
+                  "known fields of the top level: controller, description, disturbances, "
+                  "divergence, duration_s, integrator, log, metrics, observer, plant, sampling, "
+                  "seed, trajectory, units"));
 }
 
 TEST_F(BadInput, UnknownNestedFieldNamesItsSection) {
