@@ -13,25 +13,13 @@
 
 #include "cli/app.h"
 #include "cli_test_util.h"
+#include "emps_cli_util.h"
 #include "tests/run_binary.h"
 
 namespace adaptune::cli::testing {
 namespace {
 
-const std::string kEmps = std::string(ADAPTUNE_SHARED_DATA_DIR) + "/emps/DATA_EMPS.mat";
-const std::string kPulses = std::string(ADAPTUNE_SHARED_DATA_DIR) + "/emps/DATA_EMPS_PULSES.mat";
-
-#define SKIP_IF_NO_EMPS()                                                     \
-  if (!std::filesystem::exists(kEmps) || !std::filesystem::exists(kPulses)) { \
-    GTEST_SKIP() << "EMPS data not found under " << ADAPTUNE_SHARED_DATA_DIR; \
-  }
-
-std::string Q(const std::string& s) { return "'" + s + "'"; }
-
-std::string EmpsOeArgs() {
-  return "identify " + Q(Example("identify_emps_oe.yaml")) + " --set " + Q("runs.0.file=" + kEmps) +
-         " --set " + Q("runs.1.file=" + kPulses);
-}
+std::string EmpsOeArgs() { return EmpsIdentifyArgs("identify_emps_oe.yaml"); }
 
 double Value(const nlohmann::json& report, const std::string& name) {
   for (const auto& p : report["parameters"])
