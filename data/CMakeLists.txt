@@ -3,7 +3,22 @@ file(GLOB ADAPTUNE_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 add_library(adaptune_data STATIC ${ADAPTUNE_DATA_SOURCES})
 target_include_directories(adaptune_data PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(adaptune_data PUBLIC adaptune_models yaml-cpp nlohmann_json::nlohmann_json
-                      PkgConfig::MATIO)
+                      PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
+
+# matio serves MAT 4 and MAT 7.3 files and is loaded with dlopen on first use (data/mat.h): only
+# its header is used at build time, and its soname is looked up here.
+target_include_directories(adaptune_data PRIVATE ${MATIO_INCLUDE_DIRS})
+find_library(ADAPTUNE_MATIO_LIBRARY NAMES matio HINTS ${MATIO_LIBRARY_DIRS} REQUIRED)
+file(REAL_PATH "${ADAPTUNE_MATIO_LIBRARY}" _matio_real)
+get_filename_component(_matio_file "${_matio_real}" NAME)
+if(_matio_file MATCHES "^(libmatio\\.so\\.[0-9]+)")
+  set(ADAPTUNE_MATIO_SONAME "${CMAKE_MATCH_1}")
+else()
+  set(ADAPTUNE_MATIO_SONAME "libmatio.so")
+endif()
+message(STATUS "matio is loaded at run time as ${ADAPTUNE_MATIO_SONAME}")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/matio_backend.cc PROPERTIES
+                            COMPILE_DEFINITIONS "ADAPTUNE_MATIO_SONAME=\"${ADAPTUNE_MATIO_SONAME}\"")
 
 # OpenSSL's SHA-256 (hardware-accelerated) for the input hashes when installed; otherwise the
 # portable implementation in sha256.cc.

@@ -156,13 +156,7 @@ void LoggedRun::Validate(std::string_view time_channel) const {
 LoggedRun ReadLoggedRun(const std::string& path) {
   const std::string ext = LowerExtension(path);
   if (ext == ".csv") return ReadCsv(path);
-  if (ext == ".mat") {
-    // matio (and HDF5 behind it for v7.3 files) is not guaranteed thread-safe: one .mat reader
-    // at a time in the whole process.
-    static std::mutex mat_mutex;
-    const std::lock_guard<std::mutex> lock(mat_mutex);
-    return ReadMat(path);
-  }
+  if (ext == ".mat") return ReadMat(path);
   ThrowUnknownExtension(path);
 }
 

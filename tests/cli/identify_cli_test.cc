@@ -13,6 +13,7 @@
 #include "cli/app.h"
 #include "cli_test_util.h"
 #include "data/logged_run.h"
+#include "data/mat.h"
 #include "emps_cli_util.h"
 #include "tests/run_binary.h"
 
@@ -62,6 +63,24 @@ TEST(IdentifyCliTest, JsonOnStdoutAndDriftExitsThree) {
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_TRUE(Has(r.out, "Fc = 20.39345274 N; expected 21 +- 0.21 (rtol 0.01, atol 0)"));
   EXPECT_FALSE(Has(r.out, "M = 95"));
+}
+
+// The same EMPS data as MAT 7.3 (HDF5) files go through matio, which the binary loads at run time
+// only for such files; the estimates are the same as from the MATLAB 5 originals.
+TEST(IdentifyCliTest, EmpsAsMat73FilesGiveTheSameEstimates) {
+  SKIP_IF_NO_EMPS();
+  const auto dir = TestDir();
+  const std::string emps73 = (dir / "emps73.mat").string();
+  const std::string pulses73 = (dir / "pulses73.mat").string();
+  WriteMat(ReadMat(kEmps), emps73, {MatVersion::kMat73});
+  WriteMat(ReadMat(kPulses), pulses73, {MatVersion::kMat73});
+  const auto r =
+      test::RunBinary("identify " + Q(Example("identify_emps_idim.yaml")) + " --set " +
+                          Q("runs.0.file=" + emps73) + " --set " + Q("runs.1.file=" + pulses73),
+                      true);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(HasRegex(r.out, R"(M\s+95\.10893511\s+0\.10848\s+0\.1141\s+kg)")) << r.out;
+  EXPECT_TRUE(Has(r.out, "cross-test  DATA_EMPS_PULSES axis 0: relative error 5.9824 %")) << r.out;
 }
 
 TEST(IdentifyCliTest, ValidateFlagAddsACrossTest) {

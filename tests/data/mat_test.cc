@@ -5,10 +5,14 @@
 #include <matio.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <complex>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -63,8 +67,9 @@ std::string MessageOf(F&& f) {
 // Writes variables to a MAT file with matio directly.
 class MatMaker {
  public:
-  explicit MatMaker(const std::string& path, mat_ft version = MAT_FT_MAT5)
-      : mat_(Mat_CreateVer(path.c_str(), nullptr, version)) {
+  explicit MatMaker(const std::string& path, mat_ft version = MAT_FT_MAT5,
+                    matio_compression compression = MAT_COMPRESSION_NONE)
+      : mat_(Mat_CreateVer(path.c_str(), nullptr, version)), compression_(compression) {
     EXPECT_NE(mat_, nullptr) << path;
   }
   ~MatMaker() { Close(); }
@@ -78,7 +83,7 @@ class MatMaker {
     matvar_t* var = Mat_VarCreate(name, c, t, static_cast<int>(dims.size()), dims.data(), data,
                                   flags | MAT_F_DONT_COPY_DATA);
     ASSERT_NE(var, nullptr) << name;
-    EXPECT_EQ(Mat_VarWrite(mat_, var, MAT_COMPRESSION_NONE), 0) << name;
+    EXPECT_EQ(Mat_VarWrite(mat_, var, compression_), 0) << name;
     Mat_VarFree(var);
   }
   void AddText(const char* name, std::string text) {
@@ -88,39 +93,40 @@ class MatMaker {
 
  private:
   mat_t* mat_;
+  matio_compression compression_;
   std::vector<std::string> texts_;
 };
 
-TEST(MatRead, ConvertsNumericTypesAndSkipsOthers) {
-  TempDir dir;
-  const std::string path = dir.File("types.mat");
-  {
-    MatMaker m(path);
-    double t[] = {0, 0.5, 1};
-    float f[] = {1.5f, 2.5f, -3.25f};
-    std::int16_t i16[] = {-7, 0, 32767};
-    std::uint8_t u8[] = {0, 5, 255};
-    std::int64_t i64[] = {-(std::int64_t{1} << 40), 1, 2};
-    std::uint8_t logical[] = {1, 0, 1};
-    double matrix[] = {1, 2, 3, 4, 5, 6};
-    double re[] = {1, 2, 3}, im[] = {4, 5, 6};
-    mat_complex_split_t complex{re, im};
-    double gain = 2.5;
-    std::int32_t count = 12;
-    m.Add("t", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, t);
-    m.Add("single_row", MAT_C_SINGLE, MAT_T_SINGLE, {1, 3}, f);
-    m.Add("i16", MAT_C_INT16, MAT_T_INT16, {3, 1}, i16);
-    m.Add("u8", MAT_C_UINT8, MAT_T_UINT8, {1, 3}, u8);
-    m.Add("i64", MAT_C_INT64, MAT_T_INT64, {3, 1}, i64);
-    m.Add("flag", MAT_C_UINT8, MAT_T_UINT8, {3, 1}, logical, MAT_F_LOGICAL);
-    m.Add("matrix", MAT_C_DOUBLE, MAT_T_DOUBLE, {2, 3}, matrix);
-    m.Add("z", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, &complex, MAT_F_COMPLEX);
-    m.Add("gain", MAT_C_DOUBLE, MAT_T_DOUBLE, {1, 1}, &gain);
-    m.Add("count", MAT_C_INT32, MAT_T_INT32, {1, 1}, &count);
-    m.Add("empty", MAT_C_DOUBLE, MAT_T_DOUBLE, {0, 0}, nullptr);
-    m.AddText("note", "hello");
-  }
-  const LoggedRun run = ReadMat(path);
+// Writes a file with every kind of variable the reader meets (see the test below).
+void MakeTypesFile(const std::string& path, mat_ft version = MAT_FT_MAT5,
+                   matio_compression compression = MAT_COMPRESSION_NONE) {
+  MatMaker m(path, version, compression);
+  double t[] = {0, 0.5, 1};
+  float f[] = {1.5f, 2.5f, -3.25f};
+  std::int16_t i16[] = {-7, 0, 32767};
+  std::uint8_t u8[] = {0, 5, 255};
+  std::int64_t i64[] = {-(std::int64_t{1} << 40), 1, 2};
+  std::uint8_t logical[] = {1, 0, 1};
+  double matrix[] = {1, 2, 3, 4, 5, 6};
+  double re[] = {1, 2, 3}, im[] = {4, 5, 6};
+  mat_complex_split_t complex{re, im};
+  double gain = 2.5;
+  std::int32_t count = 12;
+  m.Add("t", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, t);
+  m.Add("single_row", MAT_C_SINGLE, MAT_T_SINGLE, {1, 3}, f);
+  m.Add("i16", MAT_C_INT16, MAT_T_INT16, {3, 1}, i16);
+  m.Add("u8", MAT_C_UINT8, MAT_T_UINT8, {1, 3}, u8);
+  m.Add("i64", MAT_C_INT64, MAT_T_INT64, {3, 1}, i64);
+  m.Add("flag", MAT_C_UINT8, MAT_T_UINT8, {3, 1}, logical, MAT_F_LOGICAL);
+  m.Add("matrix", MAT_C_DOUBLE, MAT_T_DOUBLE, {2, 3}, matrix);
+  m.Add("z", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, &complex, MAT_F_COMPLEX);
+  m.Add("gain", MAT_C_DOUBLE, MAT_T_DOUBLE, {1, 1}, &gain);
+  m.Add("count", MAT_C_INT32, MAT_T_INT32, {1, 1}, &count);
+  m.Add("empty", MAT_C_DOUBLE, MAT_T_DOUBLE, {0, 0}, nullptr);
+  m.AddText("note", "hello");
+}
+
+void ExpectTypesRun(const LoggedRun& run) {
   EXPECT_EQ(run.ChannelNames(),
             (std::vector<std::string>{"t", "single_row", "i16", "u8", "i64", "flag"}));
   EXPECT_EQ(run.Get("single_row").values, (std::vector<double>{1.5, 2.5, -3.25}));
@@ -132,6 +138,158 @@ TEST(MatRead, ConvertsNumericTypesAndSkipsOthers) {
   EXPECT_EQ(run.scalars.at("gain"), 2.5);
   EXPECT_EQ(run.scalars.at("count"), 12.0);
   for (const Channel& c : run.channels) EXPECT_EQ(c.unit, "") << c.name;
+}
+
+void ExpectSameRun(const LoggedRun& a, const LoggedRun& b) {
+  ASSERT_EQ(a.ChannelNames(), b.ChannelNames());
+  for (std::size_t i = 0; i < a.channels.size(); ++i) {
+    EXPECT_EQ(a.channels[i].unit, b.channels[i].unit) << a.channels[i].name;
+    EXPECT_EQ(a.channels[i].values, b.channels[i].values) << a.channels[i].name;
+  }
+  EXPECT_EQ(a.scalars, b.scalars);
+}
+
+TEST(MatRead, ConvertsNumericTypesAndSkipsOthers) {
+  TempDir dir;
+  const std::string path = dir.File("types.mat");
+  MakeTypesFile(path);
+  ExpectTypesRun(ReadMat(path));
+}
+
+// The own MAT 5 reader and matio agree on files matio wrote, compressed or not, and the other
+// versions (MAT 4 without the complex/char/int64 variables it cannot hold, MAT 7.3) read alike.
+TEST(MatRead, OwnReaderMatchesMatio) {
+  TempDir dir;
+  for (matio_compression c : {MAT_COMPRESSION_NONE, MAT_COMPRESSION_ZLIB}) {
+    const std::string path = dir.File("types.mat");
+    MakeTypesFile(path, MAT_FT_MAT5, c);
+    const LoggedRun own = ReadMat(path);
+    ExpectTypesRun(own);
+    ExpectSameRun(own, ReadMat(path, {MatBackend::kMatio}));
+  }
+  const std::string v73 = dir.File("types73.mat");
+  MakeTypesFile(v73, MAT_FT_MAT73);
+  // HDF5 lists the variables by name, not in the order written.
+  auto by_name = [](LoggedRun run) {
+    std::sort(run.channels.begin(), run.channels.end(),
+              [](const Channel& a, const Channel& b) { return a.name < b.name; });
+    return run;
+  };
+  ExpectSameRun(by_name(ReadMat(dir.File("types.mat"))), by_name(ReadMat(v73)));
+  const std::string v4 = dir.File("v4.mat");
+  {
+    MatMaker m(v4, MAT_FT_MAT4);
+    double t[] = {0, 0.5, 1}, k = 3;
+    m.Add("t", MAT_C_DOUBLE, MAT_T_DOUBLE, {3, 1}, t);
+    m.Add("k", MAT_C_DOUBLE, MAT_T_DOUBLE, {1, 1}, &k);
+  }
+  const LoggedRun run4 = ReadMat(v4);
+  EXPECT_EQ(run4.Get("t").values, (std::vector<double>{0, 0.5, 1}));
+  EXPECT_EQ(run4.scalars.at("k"), 3.0);
+}
+
+TEST(MatRead, EmpsFilesAgreeWithMatio) {
+  for (const char* name : {"DATA_EMPS.mat", "DATA_EMPS_PULSES.mat"}) {
+    const std::string path = std::string(ADAPTUNE_SHARED_DATA_DIR "/emps/") + name;
+    if (!fs::exists(path)) GTEST_SKIP() << path << " not present";
+    const LoggedRun own = ReadMat(path);
+    EXPECT_EQ(own.NumSamples(), 24841u) << name;
+    EXPECT_TRUE(own.scalars.count("gtau")) << name;
+    ExpectSameRun(own, ReadMat(path, {MatBackend::kMatio}));
+  }
+}
+
+// Appends `v` to `out` in big-endian byte order.
+template <typename T>
+void PutBigEndian(T v, std::string* out) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  for (std::size_t i = sizeof(T); i-- > 0;) out->push_back(static_cast<char>(b[i]));
+}
+
+// A MAT 5 file written on a big-endian machine ("MI"), by hand from the format description: a
+// double column `x`, an int16 scalar `k` and a `units` row, with small elements for the short
+// names and data.
+TEST(MatRead, BigEndianFile) {
+  std::string f(116, ' ');
+  f.replace(0, 20, "MATLAB 5.0 MAT-file,");
+  f.append(8, '\0');
+  f += std::string("\x01\x00MI", 4);
+  auto u32 = [&](std::uint32_t v) { PutBigEndian(v, &f); };
+  auto small = [&](std::uint16_t type, std::string data) {
+    PutBigEndian(static_cast<std::uint32_t>(data.size() << 16 | type), &f);
+    data.resize(4, '\0');
+    f += data;
+  };
+  auto header = [&](std::uint32_t nbytes, std::uint32_t cls, std::int32_t rows, std::int32_t cols,
+                    const std::string& name) {
+    u32(14);
+    u32(nbytes);
+    u32(6);
+    u32(8);
+    u32(cls);
+    u32(0);
+    u32(5);
+    u32(8);
+    PutBigEndian(rows, &f);
+    PutBigEndian(cols, &f);
+    if (name.size() <= 4) {
+      small(1, name);
+    } else {
+      u32(1);
+      u32(static_cast<std::uint32_t>(name.size()));
+      f += name;
+      f.append((8 - name.size() % 8) % 8, '\0');
+    }
+  };
+  header(40 + 8 + 16, 6, 2, 1, "x");
+  u32(9);
+  u32(16);
+  PutBigEndian(1.5, &f);
+  PutBigEndian(-2.0, &f);
+  header(40 + 8, 10, 1, 1, "k");
+  std::string k;
+  PutBigEndian(std::int16_t{7}, &k);
+  small(3, k);
+  header(48 + 8 + 8, 4, 1, 4, "units");
+  u32(4);
+  u32(8);
+  for (char c : std::string("x=m;")) PutBigEndian(static_cast<std::uint16_t>(c), &f);
+  TempDir dir;
+  const std::string path = dir.File("big.mat");
+  std::ofstream(path, std::ios::binary) << f;
+  const LoggedRun run = ReadMat(path);
+  EXPECT_EQ(run.Get("x").values, (std::vector<double>{1.5, -2.0}));
+  EXPECT_EQ(run.Get("x").unit, "m");
+  EXPECT_EQ(run.scalars.at("k"), 7.0);
+}
+
+TEST(MatRead, CorruptCompressedDataAndDuplicatesAreErrors) {
+  TempDir dir;
+  LoggedRun run;
+  std::vector<double> t(2000), y(2000);
+  for (int i = 0; i < 2000; ++i) {
+    t[i] = i * 1e-3;
+    y[i] = std::sin(0.01 * i);
+  }
+  run.Add("t", "s", t);
+  run.Add("y", "m", y);
+  const std::string path = dir.File("packed.mat");
+  WriteMat(run, path, {MatVersion::kMat5, true});
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::string broken = bytes;
+  for (std::size_t i = 300; i < 340; ++i) broken[i] = static_cast<char>(~broken[i]);
+  std::ofstream(dir.File("broken.mat"), std::ios::binary) << broken;
+  EXPECT_TRUE(Contains(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("broken.mat")); }),
+                       dir.File("broken.mat") + ": corrupt MAT 5 file: compressed variable 1"));
+  // The same variables twice (the file's elements appended once more).
+  std::ofstream(dir.File("twice.mat"), std::ios::binary) << bytes << bytes.substr(128);
+  EXPECT_EQ(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("twice.mat")); }),
+            dir.File("twice.mat") + ": variable `t` appears twice; expected unique variable names");
 }
 
 TEST(MatRead, UnitsVariableSetsUnitsAndOrder) {
@@ -268,6 +426,33 @@ TEST(MatWrite, RejectsWhatCannotBeRepresented) {
   scalars.scalars["kp"] = 160.18;
   WriteMat(scalars, path);
   EXPECT_EQ(ReadMat(path).scalars.at("kp"), 160.18);
+}
+
+// The own MAT 5 writer and matio's give files that both readers read back alike; the own writer's
+// output does not depend on the time of writing.
+TEST(MatWrite, OwnWriterMatchesMatio) {
+  TempDir dir;
+  LoggedRun run;
+  run.Add("t", "s", {0, 0.001, 0.002, 0.003});
+  run.Add("qm", "m", {1e-3, -2.5e-3, 3.25, 4});
+  run.Add("F", "µN", {1, 2, 3, 4});
+  run.scalars["gtau"] = 35.15;
+  run.scalars["kp"] = 160.18;
+  for (bool compress : {false, true}) {
+    const std::string own = dir.File("own.mat");
+    const std::string by_matio = dir.File("matio.mat");
+    WriteMat(run, own, {MatVersion::kMat5, compress});
+    WriteMat(run, by_matio, {MatVersion::kMat5, compress, MatBackend::kMatio});
+    for (const std::string& path : {own, by_matio}) {
+      ExpectSameRun(run, ReadMat(path));
+      ExpectSameRun(run, ReadMat(path, {MatBackend::kMatio}));
+    }
+    std::ifstream a(own, std::ios::binary);
+    const std::string first((std::istreambuf_iterator<char>(a)), {});
+    WriteMat(run, own, {MatVersion::kMat5, compress});
+    std::ifstream b(own, std::ios::binary);
+    EXPECT_EQ(first, std::string((std::istreambuf_iterator<char>(b)), {}));
+  }
 }
 
 TEST(MatWrite, ConcurrentWritesAndReads) {
