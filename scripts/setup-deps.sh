@@ -12,7 +12,8 @@ packages=(
   libcli11-dev         # cli/: argument parsing
   libyaml-cpp-dev      # configs
   nlohmann-json3-dev   # JSON reports
-  libmatio-dev         # MATLAB .mat I/O
+  zlib1g-dev           # MATLAB 5 .mat files (own reader/writer)
+  libmatio-dev         # MATLAB 4 and 7.3 .mat files (loaded at run time)
   libboost-dev         # Boost.Odeint adaptive integrators (header-only)
   libgtest-dev libgmock-dev
   libbenchmark-dev
