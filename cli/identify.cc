@@ -4,11 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-
 #include "cli/app.h"
+#include "cli/heap.h"
 #include "data/atomic_write.h"
 #include "identify/identify_spec.h"
 
@@ -156,14 +153,7 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
 }
 
 int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) {
-#ifdef __GLIBC__
-  // A short-lived process that allocates many signal-sized (0.1-1 MB) buffers: keep them in one
-  // heap that is reused instead of fresh mmap-ed pages per buffer and per thread arena (about a
-  // third fewer page faults and CPU time on the EMPS run; docs/benchmarks.md).
-  mallopt(M_ARENA_MAX, 1);
-  mallopt(M_MMAP_THRESHOLD, 16 << 20);
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);
-#endif
+  PrepareHeapForSignalBuffers();
   IdentifySpec spec = LoadIdentifySpec(o.spec, o.overrides);
   if (!o.runs.empty()) {
     std::vector<RunSpec> kept;
