@@ -153,10 +153,14 @@ void LoggedRun::Validate(std::string_view time_channel) const {
   }
 }
 
-LoggedRun ReadLoggedRun(const std::string& path) {
+LoggedRun ReadLoggedRun(const std::string& path, const std::vector<std::string>& channels) {
   const std::string ext = LowerExtension(path);
   if (ext == ".csv") return ReadCsv(path);
-  if (ext == ".mat") return ReadMat(path);
+  if (ext == ".mat") {
+    MatReadOptions options;
+    options.channels = channels;
+    return ReadMat(path, options);
+  }
   ThrowUnknownExtension(path);
 }
 

@@ -166,6 +166,14 @@ Role Classify(std::string_view name, Kind kind, bool complex,
   return Role::kSkip;
 }
 
+bool IsWanted(const std::vector<std::string>& wanted, std::string_view name) {
+  if (wanted.empty()) return true;
+  for (const std::string& w : wanted) {
+    if (w == name) return true;
+  }
+  return false;
+}
+
 LoggedRun Assemble(const std::string& path, std::vector<Item> items) {
   LoggedRun run;
   run.source = path;
@@ -335,7 +343,8 @@ LoggedRun ReadMat(const std::string& path, const MatReadOptions& options) {
   bytes.resize(ReadFully(path, fd.get(), bytes.data(), bytes.size()));
   const bool own = options.backend == MatBackend::kAuto &&
                    HeaderVersion(bytes.data(), bytes.size()) == 0x0100 && S_ISREG(st.st_mode);
-  if (!own) return mat_internal::Assemble(path, mat_internal::ReadWithMatio(path));
+  if (!own)
+    return mat_internal::Assemble(path, mat_internal::ReadWithMatio(path, options.channels));
   // The whole file, mapped: no copy, and the page cache fills the mapping in large batches.
   const std::size_t size = static_cast<std::size_t>(st.st_size);
   void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd.get(), 0);
@@ -345,7 +354,8 @@ LoggedRun ReadMat(const std::string& path, const MatReadOptions& options) {
   const std::unique_ptr<void, std::function<void(void*)>> unmap(
       map, [size](void* p) { ::munmap(p, size); });
   return mat_internal::Assemble(
-      path, mat_internal::ReadMat5(path, static_cast<const unsigned char*>(map), size));
+      path,
+      mat_internal::ReadMat5(path, static_cast<const unsigned char*>(map), size, options.channels));
 }
 
 void WriteMat(const LoggedRun& run, const std::string& path, const MatWriteOptions& options) {

@@ -27,6 +27,7 @@
 #define ADAPTUNE_DATA_MAT_H_
 
 #include <string>
+#include <vector>
 
 #include "data/logged_run.h"
 
@@ -50,6 +51,9 @@ enum class MatBackend {
 // Options for ReadMat.
 struct MatReadOptions {
   MatBackend backend = MatBackend::kAuto;
+  // Read only these channels (empty = all); the other vectors are skipped unread. Scalars and
+  // the units variable are always read; a listed name the file lacks is not an error here.
+  std::vector<std::string> channels;
 };
 
 // Options for WriteMat.

@@ -253,8 +253,9 @@ struct Element {
 // notes at the top.
 class MatrixParser {
  public:
-  MatrixParser(const std::string& path, std::size_t index, const ByteOrder& order, Source* source)
-      : path_(path), index_(index), order_(order), source_(*source) {}
+  MatrixParser(const std::string& path, std::size_t index, const ByteOrder& order, Source* source,
+               const std::vector<std::string>& wanted)
+      : path_(path), index_(index), order_(order), source_(*source), wanted_(wanted) {}
 
   Item Parse() {
     Item item;
@@ -301,6 +302,7 @@ class MatrixParser {
     Payload(name, item.name.data(), name.nbytes);
     name_ = item.name;
     item.role = Classify(item.name, numeric ? Kind::kNumeric : Kind::kChar, complex, dims);
+    if (item.role == Role::kChannel && !IsWanted(wanted_, item.name)) item.role = Role::kSkip;
     if (item.role == Role::kSkip) return item;
 
     const Element real = Next(numeric ? "real part" : "text");
@@ -405,12 +407,14 @@ class MatrixParser {
   std::size_t index_;
   ByteOrder order_;
   Source& source_;
+  const std::vector<std::string>& wanted_;
   std::string name_;
 };
 
 }  // namespace
 
-std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, std::size_t size) {
+std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, std::size_t size,
+                           const std::vector<std::string>& wanted) {
   if (size < kHeaderSize) {
     throw std::invalid_argument(path + ": truncated MAT 5 header; expected at least 128 bytes");
   }
@@ -458,10 +462,10 @@ std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, 
     ++count;
     if (type == kMiCompressed) {
       InflateSource source(path, count, order, bytes + element + 8, nbytes);
-      items.push_back(MatrixParser(path, count, order, &source).Parse());
+      items.push_back(MatrixParser(path, count, order, &source, wanted).Parse());
     } else {
       MemorySource source(bytes + element + 8, nbytes);
-      items.push_back(MatrixParser(path, count, order, &source).Parse());
+      items.push_back(MatrixParser(path, count, order, &source, wanted).Parse());
     }
   }
   return items;

@@ -48,7 +48,9 @@ std::u16string CheckWritable(const LoggedRun& run);
 
 // The own MAT 5 (MATLAB 5/7, `-v7`) reader: `bytes` are the whole file at `path`, starting with
 // its 128-byte header. Little- and big-endian files, compressed (miCOMPRESSED) or not.
-std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, std::size_t size);
+// Channels not in `wanted` (when it is not empty) are skipped without being decompressed.
+std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, std::size_t size,
+                           const std::vector<std::string>& wanted);
 
 // Writes `run` as a MAT 5 file to `tmp_path` (whose final name is `path`, used in messages),
 // every variable zlib-compressed when `compress`. `units` from CheckWritable.
@@ -56,7 +58,10 @@ void WriteMat5(const LoggedRun& run, const std::u16string& units, bool compress,
                const std::string& path, const std::string& tmp_path);
 
 // The matio back end (MAT 4, MAT 7.3 and, on request, MAT 5), with libmatio loaded on first use.
-std::vector<Item> ReadWithMatio(const std::string& path);
+std::vector<Item> ReadWithMatio(const std::string& path, const std::vector<std::string>& wanted);
+
+// True unless `wanted` is non-empty and lacks `name`.
+bool IsWanted(const std::vector<std::string>& wanted, std::string_view name);
 void WriteWithMatio(const LoggedRun& run, const std::u16string& units, MatVersion version,
                     bool compress, const std::string& path, const std::string& tmp_path);
 

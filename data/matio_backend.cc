@@ -226,7 +226,7 @@ bool CharText(const MatioApi& matio, const matvar_t& var, std::string* out) {
 
 }  // namespace
 
-std::vector<Item> ReadWithMatio(const std::string& path) {
+std::vector<Item> ReadWithMatio(const std::string& path, const std::vector<std::string>& wanted) {
   const MatioApi& matio = Matio(path, "reading this .mat version");
   auto close = [&matio](mat_t* mat) { matio.Close(mat); };
   auto free_var = [&matio](matvar_t* var) { matio.VarFree(var); };
@@ -252,6 +252,7 @@ std::vector<Item> ReadWithMatio(const std::string& path) {
                         : IsNumericClass(info->class_type) ? Kind::kNumeric
                                                            : Kind::kOther;
       item.role = Classify(item.name, kind, info->isComplex != 0, dims);
+      if (item.role == Role::kChannel && !IsWanted(wanted, item.name)) item.role = Role::kSkip;
       for (std::size_t d : dims) count *= d;
     }
     items.push_back(std::move(item));

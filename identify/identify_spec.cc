@@ -413,6 +413,23 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
 }
 // --- method oe ---------------------------------------------------------------------------------
 
+// Reads `file` with only the channels `map` uses (a .mat file's other vectors are skipped
+// unread); if one of them is missing, reads it whole so that the error lists every channel.
+LoggedRun ReadMappedRun(const std::string& file, const ChannelMap& map) {
+  std::vector<std::string> wanted;
+  if (!map.time.empty()) wanted.push_back(map.time);
+  for (const AxisChannels& a : map.axes) {
+    wanted.push_back(a.position);
+    wanted.push_back(a.force);
+  }
+  for (const std::string& w : wanted)
+    if (w.empty()) return ReadLoggedRun(file);
+  LoggedRun run = ReadLoggedRun(file, wanted);
+  for (const std::string& w : wanted)
+    if (run.Find(w) == nullptr) return ReadLoggedRun(file);
+  return run;
+}
+
 // A run read from its file, hashed.
 struct LoadedRun {
   LoggedRun run;
@@ -424,7 +441,7 @@ LoadedRun LoadRun(const RunSpec& r) {
   LoadedRun l;
   const auto t = Clock::now();
   auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
-  l.run = ReadLoggedRun(r.file);  // serialises .mat reads itself
+  l.run = ReadLoggedRun(r.file);
   l.sha256 = hash.get();
   l.load_s = Seconds(t);
   return l;
@@ -1132,8 +1149,7 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
     Prepared p;
     auto t = Clock::now();
     auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
-    // ReadLoggedRun serialises .mat reads; hashing and preprocessing still overlap.
-    LoggedRun run = ReadLoggedRun(r.file);
+    LoggedRun run = ReadMappedRun(r.file, spec.channels);
     p.outcome.sha256 = hash.get();
     p.load_s = Seconds(t);
     t = Clock::now();

@@ -140,6 +140,12 @@ void ExpectTypesRun(const LoggedRun& run) {
   for (const Channel& c : run.channels) EXPECT_EQ(c.unit, "") << c.name;
 }
 
+MatReadOptions ViaMatio() {
+  MatReadOptions o;
+  o.backend = MatBackend::kMatio;
+  return o;
+}
+
 void ExpectSameRun(const LoggedRun& a, const LoggedRun& b) {
   ASSERT_EQ(a.ChannelNames(), b.ChannelNames());
   for (std::size_t i = 0; i < a.channels.size(); ++i) {
@@ -165,7 +171,7 @@ TEST(MatRead, OwnReaderMatchesMatio) {
     MakeTypesFile(path, MAT_FT_MAT5, c);
     const LoggedRun own = ReadMat(path);
     ExpectTypesRun(own);
-    ExpectSameRun(own, ReadMat(path, {MatBackend::kMatio}));
+    ExpectSameRun(own, ReadMat(path, ViaMatio()));
   }
   const std::string v73 = dir.File("types73.mat");
   MakeTypesFile(v73, MAT_FT_MAT73);
@@ -188,6 +194,21 @@ TEST(MatRead, OwnReaderMatchesMatio) {
   EXPECT_EQ(run4.scalars.at("k"), 3.0);
 }
 
+TEST(MatRead, OnlyTheListedChannelsAreRead) {
+  TempDir dir;
+  const std::string path = dir.File("types.mat");
+  MakeTypesFile(path, MAT_FT_MAT5, MAT_COMPRESSION_ZLIB);
+  for (MatBackend backend : {MatBackend::kAuto, MatBackend::kMatio}) {
+    MatReadOptions options;
+    options.backend = backend;
+    options.channels = {"u8", "t", "absent"};
+    const LoggedRun run = ReadMat(path, options);
+    EXPECT_EQ(run.ChannelNames(), (std::vector<std::string>{"t", "u8"}));
+    EXPECT_EQ(run.Get("u8").values, (std::vector<double>{0, 5, 255}));
+    EXPECT_EQ(run.scalars.size(), 2u);
+  }
+}
+
 TEST(MatRead, EmpsFilesAgreeWithMatio) {
   for (const char* name : {"DATA_EMPS.mat", "DATA_EMPS_PULSES.mat"}) {
     const std::string path = std::string(ADAPTUNE_SHARED_DATA_DIR "/emps/") + name;
@@ -195,7 +216,7 @@ TEST(MatRead, EmpsFilesAgreeWithMatio) {
     const LoggedRun own = ReadMat(path);
     EXPECT_EQ(own.NumSamples(), 24841u) << name;
     EXPECT_TRUE(own.scalars.count("gtau")) << name;
-    ExpectSameRun(own, ReadMat(path, {MatBackend::kMatio}));
+    ExpectSameRun(own, ReadMat(path, ViaMatio()));
   }
 }
 
@@ -445,7 +466,7 @@ TEST(MatWrite, OwnWriterMatchesMatio) {
     WriteMat(run, by_matio, {MatVersion::kMat5, compress, MatBackend::kMatio});
     for (const std::string& path : {own, by_matio}) {
       ExpectSameRun(run, ReadMat(path));
-      ExpectSameRun(run, ReadMat(path, {MatBackend::kMatio}));
+      ExpectSameRun(run, ReadMat(path, ViaMatio()));
     }
     std::ifstream a(own, std::ios::binary);
     const std::string first((std::istreambuf_iterator<char>(a)), {});
