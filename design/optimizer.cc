@@ -1,29 +1,32 @@
 #include "design/optimizer.h"
 
-#include <nlopt.h>
+#include <dlfcn.h>
 
-#include <IpIpoptApplication.hpp>
-#include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <map>
-#include <memory>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <utility>
+
+#include "design/optimizer_backend.h"
 
 namespace adaptune {
 namespace {
 
+using optimizer_internal::kFailedValue;
+using optimizer_internal::NloptStart;
+using optimizer_internal::SolverEvaluator;
+using optimizer_internal::SolverTable;
+using optimizer_internal::StartOutcome;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// What the backends see for a point that could not be evaluated (Evaluation::ok == false or a
-// non-finite value): a large finite number, because some model-based methods (BOBYQA, COBYLA)
-// break down on infinities.
-constexpr double kFailedValue = 1e20;
 
 std::string Num(double v) {
   char buf[32];
@@ -34,23 +37,26 @@ std::string Num(double v) {
 // What the optimiser knows about one algorithm name.
 struct AlgorithmInfo {
   const char* name;
-  nlopt_algorithm nlopt;    // unused for ipopt
+  bool ipopt;               // else NLopt (optimizer_nlopt.cc maps the name to its algorithm)
   bool native_constraints;  // else the quadratic penalty
   bool stochastic;          // seeded through nlopt_srand
   bool local;               // allowed as local_algorithm
 };
 
+// clang-format off
 constexpr AlgorithmInfo kAlgorithms[] = {
-    {"bobyqa", NLOPT_LN_BOBYQA, false, false, true},
-    {"cobyla", NLOPT_LN_COBYLA, true, false, true},
-    {"sbplx", NLOPT_LN_SBPLX, false, false, true},
-    {"neldermead", NLOPT_LN_NELDERMEAD, false, false, true},
-    {"direct-l", NLOPT_GN_DIRECT_L, false, false, false},
-    {"crs2", NLOPT_GN_CRS2_LM, false, true, false},
-    {"isres", NLOPT_GN_ISRES, true, true, false},
-    {"mlsl", NLOPT_G_MLSL_LDS, false, true, false},
-    {"ipopt", NLOPT_NUM_ALGORITHMS, true, false, false},
+    // name        ipopt  native stochastic local
+    {"bobyqa",     false, false, false,     true},
+    {"cobyla",     false, true,  false,     true},
+    {"sbplx",      false, false, false,     true},
+    {"neldermead", false, false, false,     true},
+    {"direct-l",   false, false, false,     false},
+    {"crs2",       false, false, true,      false},
+    {"isres",      false, true,  true,      false},
+    {"mlsl",       false, false, true,      false},
+    {"ipopt",      true,  true,  false,     false},
 };
+// clang-format on
 
 const AlgorithmInfo* FindAlgorithm(const std::string& name) {
   for (const AlgorithmInfo& a : kAlgorithms)
@@ -84,26 +90,26 @@ double MaxViolation(const std::vector<double>& c) {
 // time budget, the history, the best feasible point and the least infeasible one. Points are
 // cached bit for bit, so a backend asking twice for the same x (COBYLA's objective and
 // constraints, Ipopt's value and gradient) costs one evaluation.
-class Evaluator {
+class Evaluator final : public SolverEvaluator {
  public:
   Evaluator(const OptimizationProblem& problem, const OptimizerOptions& options)
       : problem_(problem), options_(options), start_(std::chrono::steady_clock::now()) {
     limit_ = options.max_evaluations;
   }
 
-  double ElapsedS() const {
+  double ElapsedS() const override {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
-  int count() const { return count_; }
+  int count() const override { return count_; }
   int remaining() const { return options_.max_evaluations - count_; }
   // Evaluations beyond `limit` are refused (a start's share of the budget); <= max_evaluations.
   void set_limit(int limit) { limit_ = std::min(limit, options_.max_evaluations); }
-  int limit() const { return limit_; }
+  int limit() const override { return limit_; }
   bool budget_exhausted() const { return count_ >= options_.max_evaluations; }
-  bool limit_reached() const { return count_ >= limit_; }
-  bool time_exhausted() const { return time_exhausted_; }
+  bool limit_reached() const override { return count_ >= limit_; }
+  bool time_exhausted() const override { return time_exhausted_; }
   // True when no further evaluation can be made (share, budget or time).
-  bool MustStop() {
+  bool MustStop() override {
     if (options_.max_time_s > 0 && ElapsedS() >= options_.max_time_s) time_exhausted_ = true;
     return limit_reached() || time_exhausted_;
   }
@@ -111,8 +117,12 @@ class Evaluator {
   // Evaluates the batch (cached points are free, the others go to evaluate_batch as one batch).
   // Returns false and evaluates nothing when the new points would exceed the limit or (unless
   // `ignore_time`, for the start points) the time budget is used up.
+  bool Evaluate(const std::vector<std::vector<double>>& points,
+                std::vector<Evaluation>* out) override {
+    return Evaluate(points, out, /*ignore_time=*/false);
+  }
   bool Evaluate(const std::vector<std::vector<double>>& points, std::vector<Evaluation>* out,
-                bool ignore_time = false) {
+                bool ignore_time) {
     std::vector<std::vector<double>> fresh;
     for (const auto& p : points)
       if (!cache_.count(p) && std::find(fresh.begin(), fresh.end(), p) == fresh.end())
@@ -141,12 +151,12 @@ class Evaluator {
   }
 
   // The objective the unconstrained backends minimise: f + w * sum(max(0, c_i)^2).
-  double Penalised(const Evaluation& e) const {
+  double Penalised(const Evaluation& e) const override {
     if (!e.ok) return kFailedValue;
     return e.objective + options_.penalty_weight * SumSquaredViolation(e.constraints);
   }
-  double Objective(const Evaluation& e) const { return e.ok ? e.objective : kFailedValue; }
-  double Constraint(const Evaluation& e, int i) const {
+  double Objective(const Evaluation& e) const override { return e.ok ? e.objective : kFailedValue; }
+  double Constraint(const Evaluation& e, int i) const override {
     return e.ok ? e.constraints[i] : kFailedValue;
   }
 
@@ -204,416 +214,53 @@ class Evaluator {
   std::vector<OptimizerHistoryEntry> history_;
 };
 
-// How one start ended.
-struct StartOutcome {
-  enum Kind { kConverged, kBudget, kFailed } kind = kFailed;
-  std::string raw_status;
-  std::string detail;  // why it failed, or a note on a usable stop (roundoff, tiny step)
-};
-
 // ---------------------------------------------------------------------------------------------
-// NLopt backend
+// The solver module
 
-// The state shared with NLopt's C callbacks; exceptions thrown by evaluate_batch are parked here
-// (they must not cross the C code) and rethrown once nlopt_optimize has returned.
-struct NloptContext {
-  Evaluator* evaluator = nullptr;
-  nlopt_opt opt = nullptr;  // the outer optimiser (force-stopping it also stops MLSL's local one)
-  bool penalised = false;
-  int n = 0;
-  std::exception_ptr error;
-  Evaluation last;  // the evaluation at the last point, for the constraint callback
-
-  // Evaluates x (a batch of one); false when the budget or the time is used up or an error is
-  // parked, in which case NLopt has been told to stop.
-  bool Eval(const double* x) {
-    if (error) {
-      nlopt_force_stop(opt);
-      return false;
-    }
-    std::vector<std::vector<double>> batch{std::vector<double>(x, x + n)};
-    std::vector<Evaluation> out;
-    try {
-      if (!evaluator->Evaluate(batch, &out)) {
-        nlopt_force_stop(opt);
-        return false;
-      }
-    } catch (...) {
-      error = std::current_exception();
-      nlopt_force_stop(opt);
-      return false;
-    }
-    last = std::move(out[0]);
-    // Stop right after the last allowed evaluation, so NLopt never asks for one more.
-    if (evaluator->MustStop()) nlopt_force_stop(opt);
-    return true;
+// The NLopt and Ipopt backends live in the module adaptune_solvers (design/optimizer_backend.h),
+// loaded here on the first Minimize call and kept for the life of the process (never dlclose'd:
+// both libraries keep global state). Linking them into the programs would make every start of
+// `adaptune simulate`, `identify` or `poles` load libipopt, MUMPS, SCOTCH and libnlopt for
+// nothing (docs/optimizer.md, "How the backends are loaded"). A bare file name is looked up
+// through the RUNPATH of the program (design/CMakeLists.txt sets it to the module's folder);
+// ADAPTUNE_SOLVERS_MODULE, when set, names the file to load instead.
+const SolverTable* LoadSolvers() {
+  const char* env = std::getenv("ADAPTUNE_SOLVERS_MODULE");
+  const std::string file = env && *env ? env : ADAPTUNE_SOLVERS_MODULE_NAME;
+  const std::string what = "the optimiser module " + file +
+                           " (NLopt and Ipopt backends, built as the target adaptune_solvers)";
+  void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    const char* error = ::dlerror();
+    throw std::runtime_error(
+        "cannot load " + what + ": " + (error ? error : "unknown dlopen error") +
+        (env && *env ? std::string()
+                     : "; it is looked up in the program's RUNPATH (the build folder of design/); "
+                       "set ADAPTUNE_SOLVERS_MODULE to its path to load it from elsewhere"));
   }
-};
-
-double NloptObjective(unsigned n, const double* x, double* /*grad*/, void* data) {
-  auto* ctx = static_cast<NloptContext*>(data);
-  (void)n;
-  if (!ctx->Eval(x)) return kFailedValue;
-  return ctx->penalised ? ctx->evaluator->Penalised(ctx->last)
-                        : ctx->evaluator->Objective(ctx->last);
+  void* symbol = ::dlsym(handle, ADAPTUNE_SOLVERS_ENTRY_POINT);
+  if (!symbol) {
+    const char* error = ::dlerror();
+    throw std::runtime_error("cannot use " + what + ": " +
+                             (error ? error : "no symbol " ADAPTUNE_SOLVERS_ENTRY_POINT));
+  }
+  const auto entry = reinterpret_cast<const SolverTable* (*)()>(symbol);
+  const SolverTable* table = entry();
+  if (!table || table->abi_version != optimizer_internal::kSolversAbiVersion ||
+      table->table_size != sizeof(SolverTable))
+    throw std::runtime_error("cannot use " + what + ": its interface version is " +
+                             (table ? std::to_string(table->abi_version) : std::string("unknown")) +
+                             "; expected " +
+                             std::to_string(optimizer_internal::kSolversAbiVersion) +
+                             " (a module from another build; rebuild adaptune_solvers)");
+  return table;
 }
 
-void NloptConstraints(unsigned m, double* result, unsigned /*n*/, const double* x, double* /*grad*/,
-                      void* data) {
-  auto* ctx = static_cast<NloptContext*>(data);
-  bool ok = ctx->Eval(x);  // normally a cache hit: NLopt evaluates f first at the same x
-  for (unsigned i = 0; i < m; ++i)
-    result[i] = ok ? ctx->evaluator->Constraint(ctx->last, static_cast<int>(i)) : kFailedValue;
-}
-
-struct NloptDeleter {
-  void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
-};
-using NloptPtr = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, NloptDeleter>;
-
-StartOutcome RunNlopt(const OptimizationProblem& problem, const OptimizerOptions& options,
-                      const AlgorithmInfo& algo, std::vector<double> x, std::uint64_t seed,
-                      Evaluator* evaluator) {
-  const unsigned n = static_cast<unsigned>(problem.num_variables);
-  NloptPtr opt(nlopt_create(algo.nlopt, n));
-  NloptPtr local;
-  StartOutcome outcome;
-  if (!opt) {
-    outcome.raw_status = "NLOPT_FAILURE";
-    outcome.detail = "nlopt_create failed";
-    return outcome;
-  }
-  NloptContext ctx;
-  ctx.evaluator = evaluator;
-  ctx.opt = opt.get();
-  ctx.n = problem.num_variables;
-  ctx.penalised = !algo.native_constraints && problem.num_constraints > 0;
-  nlopt_set_lower_bounds(opt.get(), problem.lower.data());
-  nlopt_set_upper_bounds(opt.get(), problem.upper.data());
-  nlopt_set_min_objective(opt.get(), NloptObjective, &ctx);
-  if (algo.native_constraints && problem.num_constraints > 0) {
-    std::vector<double> tol(problem.num_constraints, 0.0);
-    nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(problem.num_constraints),
-                                     NloptConstraints, &ctx, tol.data());
-  }
-  nlopt_set_xtol_rel(opt.get(), options.x_tol_rel);
-  nlopt_set_ftol_rel(opt.get(), options.f_tol_rel);
-  if (!options.initial_step.empty()) nlopt_set_initial_step(opt.get(), options.initial_step.data());
-  if (algo.nlopt == NLOPT_G_MLSL_LDS) {
-    const AlgorithmInfo* la = FindAlgorithm(options.local_algorithm);
-    local.reset(nlopt_create(la->nlopt, n));
-    nlopt_set_xtol_rel(local.get(), options.x_tol_rel);
-    nlopt_set_ftol_rel(local.get(), options.f_tol_rel);
-    if (!options.initial_step.empty())
-      nlopt_set_initial_step(local.get(), options.initial_step.data());
-    nlopt_set_local_optimizer(opt.get(), local.get());
-  }
-  if (algo.stochastic) nlopt_srand(static_cast<unsigned long>(seed));
-
-  double f = 0.0;
-  nlopt_result r = nlopt_optimize(opt.get(), x.data(), &f);
-  if (ctx.error) std::rethrow_exception(ctx.error);
-  outcome.raw_status = nlopt_result_to_string(r);
-  switch (r) {
-    case NLOPT_SUCCESS:
-    case NLOPT_STOPVAL_REACHED:
-    case NLOPT_FTOL_REACHED:
-    case NLOPT_XTOL_REACHED:
-      outcome.kind = StartOutcome::kConverged;
-      break;
-    case NLOPT_MAXEVAL_REACHED:
-    case NLOPT_MAXTIME_REACHED:
-      outcome.kind = StartOutcome::kBudget;
-      break;
-    case NLOPT_ROUNDOFF_LIMITED:
-      // NLopt's documentation: the result is usually still useful; no further progress possible.
-      outcome.kind = StartOutcome::kConverged;
-      outcome.detail = "roundoff errors limited progress";
-      break;
-    case NLOPT_FORCED_STOP:
-      if (evaluator->limit_reached() || evaluator->time_exhausted()) {
-        outcome.kind = StartOutcome::kBudget;
-      } else {
-        outcome.kind = StartOutcome::kFailed;
-        outcome.detail = "stopped without reaching a budget";
-      }
-      break;
-    default:
-      outcome.kind = StartOutcome::kFailed;
-      outcome.detail = nlopt_get_errmsg(opt.get()) ? nlopt_get_errmsg(opt.get()) : "";
-      break;
-  }
-  return outcome;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Ipopt backend
-
-// Ipopt sees the problem as min f(x), lower <= x <= upper, -inf <= g(x) = c(x) <= 0. Gradients
-// of f and the dense constraint Jacobian come from one finite-difference batch per point
-// (x and x + h_i e_i, or x +- h_i e_i), h_i = fd_step_rel * (upper_i - lower_i); steps that would
-// leave the bounds are taken backwards (one-sided). The Hessian is Ipopt's limited-memory
-// quasi-Newton approximation. When the budget or the time runs out, evaluations return false and
-// the intermediate callback stops Ipopt.
-class IpoptProblem : public Ipopt::TNLP {
- public:
-  IpoptProblem(const OptimizationProblem& problem, const OptimizerOptions& options,
-               std::vector<double> x0, Evaluator* evaluator)
-      : problem_(problem), options_(options), x0_(std::move(x0)), evaluator_(evaluator) {}
-
-  bool stopped() const { return stopped_; }
-  const std::exception_ptr& error() const { return error_; }
-
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
-    n = problem_.num_variables;
-    m = problem_.num_constraints;
-    nnz_jac_g = n * m;
-    nnz_h_lag = 0;
-    index_style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
-                       Ipopt::Number* g_l, Ipopt::Number* g_u) override {
-    for (Ipopt::Index i = 0; i < n; ++i) x_l[i] = problem_.lower[i], x_u[i] = problem_.upper[i];
-    for (Ipopt::Index i = 0; i < m; ++i) g_l[i] = -2e19, g_u[i] = 0.0;  // below -1e19: no bound
-    return true;
-  }
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
-                          Ipopt::Number*) override {
-    if (!init_x || init_z || init_lambda) return false;
-    std::copy(x0_.begin(), x0_.begin() + n, x);
-    return true;
-  }
-  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) override {
-    const Evaluation* e = At(x);
-    if (!e) return false;
-    obj_value = e->objective;
-    return true;
-  }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m,
-              Ipopt::Number* g) override {
-    const Evaluation* e = At(x);
-    if (!e) return false;
-    std::copy(e->constraints.begin(), e->constraints.begin() + m, g);
-    return true;
-  }
-  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad_f) override {
-    if (!Differentiate(x)) return false;
-    std::copy(grad_f_.begin(), grad_f_.begin() + n, grad_f);
-    return true;
-  }
-  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Index,
-                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
-    if (!values) {  // the dense structure, row-major
-      for (Ipopt::Index i = 0; i < m; ++i)
-        for (Ipopt::Index j = 0; j < n; ++j) iRow[i * n + j] = i, jCol[i * n + j] = j;
-      return true;
-    }
-    if (!Differentiate(x)) return false;
-    std::copy(jac_g_.begin(), jac_g_.end(), values);
-    return true;
-  }
-  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number, Ipopt::Index,
-              const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index*, Ipopt::Index*,
-              Ipopt::Number*) override {
-    return false;  // limited-memory Hessian
-  }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
-    if (evaluator_->MustStop()) stopped_ = true;
-    return !stopped_ && !error_;
-  }
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number*,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-  }  // the Evaluator already holds the best feasible point
-
- private:
-  std::vector<double> Point(const Ipopt::Number* x) const {
-    std::vector<double> p(x, x + problem_.num_variables);
-    for (int i = 0; i < problem_.num_variables; ++i)
-      p[i] = std::clamp(p[i], problem_.lower[i], problem_.upper[i]);
-    return p;
-  }
-
-  // Evaluates a batch; false (and stop) on budget, time or an evaluator exception.
-  bool Batch(const std::vector<std::vector<double>>& points, std::vector<Evaluation>* out) {
-    if (stopped_ || error_) return false;
-    try {
-      if (!evaluator_->Evaluate(points, out)) {
-        stopped_ = true;
-        return false;
-      }
-    } catch (...) {
-      error_ = std::current_exception();
-      return false;
-    }
-    return true;
-  }
-
-  const Evaluation* At(const Ipopt::Number* x) {
-    std::vector<Evaluation> out;
-    if (!Batch({Point(x)}, &out)) return nullptr;
-    value_ = std::move(out[0]);
-    return value_.ok ? &value_ : nullptr;  // false: Ipopt cuts the step back
-  }
-
-  bool Differentiate(const Ipopt::Number* x) {
-    std::vector<double> p = Point(x);
-    if (have_derivatives_ && p == derivative_point_) return true;
-    const int n = problem_.num_variables, m = problem_.num_constraints;
-    const bool central = options_.fd_central;
-    // Per coordinate: the forward and the backward point (the backward one only for central
-    // differences or when the forward step would leave the bounds).
-    std::vector<std::vector<double>> batch{p};
-    std::vector<int> plus(n, -1), minus(n, -1);
-    std::vector<double> h(n);
-    for (int i = 0; i < n; ++i) {
-      h[i] = options_.fd_step_rel * (problem_.upper[i] - problem_.lower[i]);
-      bool can_plus = p[i] + h[i] <= problem_.upper[i];
-      bool can_minus = p[i] - h[i] >= problem_.lower[i];
-      if (can_plus) {
-        plus[i] = static_cast<int>(batch.size());
-        batch.push_back(p);
-        batch.back()[i] = p[i] + h[i];
-      }
-      if (can_minus && (central || plus[i] < 0)) {
-        minus[i] = static_cast<int>(batch.size());
-        batch.push_back(p);
-        batch.back()[i] = p[i] - h[i];
-      }
-    }
-    std::vector<Evaluation> out;
-    if (!Batch(batch, &out)) return false;
-    for (const Evaluation& e : out)
-      if (!e.ok) return false;
-    grad_f_.assign(n, 0.0);
-    jac_g_.assign(static_cast<size_t>(n) * m, 0.0);
-    for (int i = 0; i < n; ++i) {
-      // d = (e_hi - e_lo) / (x_hi - x_lo) with the points actually used.
-      const Evaluation& hi = plus[i] >= 0 ? out[plus[i]] : out[0];
-      const Evaluation& lo = minus[i] >= 0 ? out[minus[i]] : out[0];
-      double dx =
-          (plus[i] >= 0 ? batch[plus[i]][i] : p[i]) - (minus[i] >= 0 ? batch[minus[i]][i] : p[i]);
-      grad_f_[i] = (hi.objective - lo.objective) / dx;
-      for (int j = 0; j < m; ++j)
-        jac_g_[static_cast<size_t>(j) * n + i] = (hi.constraints[j] - lo.constraints[j]) / dx;
-    }
-    derivative_point_ = std::move(p);
-    have_derivatives_ = true;
-    return true;
-  }
-
-  const OptimizationProblem& problem_;
-  const OptimizerOptions& options_;
-  std::vector<double> x0_;
-  Evaluator* evaluator_;
-  bool stopped_ = false;
-  std::exception_ptr error_;
-  Evaluation value_;
-  bool have_derivatives_ = false;
-  std::vector<double> derivative_point_, grad_f_, jac_g_;
-};
-
-const char* IpoptStatusName(Ipopt::ApplicationReturnStatus s) {
-  switch (s) {
-    case Ipopt::Solve_Succeeded:
-      return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level:
-      return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected:
-      return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small:
-      return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates:
-      return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop:
-      return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found:
-      return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded:
-      return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed:
-      return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation:
-      return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded:
-      return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom:
-      return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition:
-      return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option:
-      return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected:
-      return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception:
-      return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown:
-      return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory:
-      return "Insufficient_Memory";
-    case Ipopt::Internal_Error:
-      return "Internal_Error";
-  }
-  return "Unknown_Ipopt_Status";
-}
-
-StartOutcome RunIpopt(const OptimizationProblem& problem, const OptimizerOptions& options,
-                      std::vector<double> x, Evaluator* evaluator) {
-  StartOutcome outcome;
-  Ipopt::SmartPtr<IpoptProblem> nlp = new IpoptProblem(problem, options, std::move(x), evaluator);
-  // No console journalist: nothing below cli/ prints.
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-      new Ipopt::IpoptApplication(/*create_console_out=*/false);
-  Ipopt::SmartPtr<Ipopt::OptionsList> o = app->Options();
-  const int n = problem.num_variables;
-  const int per_gradient = options.fd_central ? 2 * n : n;
-  const int share = evaluator->limit() - evaluator->count();
-  o->SetIntegerValue("print_level", 0);
-  o->SetStringValue("sb", "yes");
-  o->SetStringValue("hessian_approximation", "limited-memory");
-  // Every iteration costs at least one trial point and one finite-difference gradient.
-  o->SetIntegerValue("max_iter", std::max(1, share / (per_gradient + 1)));
-  o->SetNumericValue("tol", std::max(options.f_tol_rel, 1e-12));
-  o->SetNumericValue("acceptable_tol", std::max(options.x_tol_rel, 1e-10));
-  o->SetNumericValue("constr_viol_tol", std::max(options.constraint_tol, 1e-12));
-  o->SetNumericValue("bound_relax_factor", 0.0);
-  if (options.max_time_s > 0)
-    o->SetNumericValue("max_cpu_time", std::max(1e-3, options.max_time_s - evaluator->ElapsedS()));
-  Ipopt::ApplicationReturnStatus status = app->Initialize("");
-  if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
-  if (nlp->error()) std::rethrow_exception(nlp->error());
-  outcome.raw_status = IpoptStatusName(status);
-  if (nlp->stopped() || evaluator->limit_reached() || evaluator->time_exhausted()) {
-    outcome.kind = StartOutcome::kBudget;
-    return outcome;
-  }
-  switch (status) {
-    case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level:
-    case Ipopt::Feasible_Point_Found:
-      outcome.kind = StartOutcome::kConverged;
-      break;
-    case Ipopt::Search_Direction_Becomes_Too_Small:
-      // As precise as the finite differences allow; the point is usable.
-      outcome.kind = StartOutcome::kConverged;
-      outcome.detail = "the search direction became too small";
-      break;
-    case Ipopt::Maximum_Iterations_Exceeded:
-    case Ipopt::Maximum_CpuTime_Exceeded:
-      outcome.kind = StartOutcome::kBudget;
-      break;
-    default:
-      outcome.kind = StartOutcome::kFailed;
-      break;
-  }
-  return outcome;
+// Loaded once per process (a thread-safe static); a failed load throws and is tried again on the
+// next call.
+const SolverTable& Solvers() {
+  static const SolverTable* const table = LoadSolvers();
+  return *table;
 }
 
 // Uniform in [0, 1) from the top 53 bits (the same on every standard library, unlike
@@ -742,6 +389,8 @@ OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOpt
                                     "; expected finite and > 0");
   }
 
+  // Before any evaluation: a missing module is reported at once, not after the start points.
+  const SolverTable& solvers = Solvers();
   OptimizerSummary summary;
   summary.algorithm = options.algorithm;
   Evaluator evaluator(problem, options);
@@ -771,10 +420,19 @@ OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOpt
     const int starts_left = options.num_starts - k;
     evaluator.set_limit(evaluator.count() + std::max(1, evaluator.remaining() / starts_left));
     if (evaluator.MustStop()) break;  // the time budget
-    StartOutcome outcome =
-        algo.nlopt == NLOPT_NUM_ALGORITHMS
-            ? RunIpopt(problem, options, starts[k], &evaluator)
-            : RunNlopt(problem, options, algo, starts[k], options.seed + k, &evaluator);
+    StartOutcome outcome;
+    if (algo.ipopt) {
+      outcome = solvers.run_ipopt(problem, options, starts[k], &evaluator);
+    } else {
+      NloptStart start;
+      start.algorithm = options.algorithm;
+      start.local_algorithm = options.local_algorithm;
+      start.native_constraints = algo.native_constraints;
+      start.stochastic = algo.stochastic;
+      start.seed = options.seed + k;
+      outcome = solvers.run_nlopt(problem, options, start, starts[k], &evaluator);
+    }
+    if (outcome.error) std::rethrow_exception(outcome.error);
     ++summary.num_starts;
     last_raw = outcome.raw_status;
     switch (outcome.kind) {

@@ -105,8 +105,10 @@ struct OptimizerSummary {
   std::string BriefReport() const;  // one line
 };
 
-// Runs the chosen algorithm. Throws std::invalid_argument for an invalid problem or options;
-// solver outcomes are statuses in the summary.
+// Runs the chosen algorithm. Throws std::invalid_argument for an invalid problem or options, and
+// std::runtime_error when the module holding the NLopt and Ipopt backends (adaptune_solvers,
+// loaded on the first call; docs/optimizer.md) cannot be loaded; solver outcomes are statuses in
+// the summary.
 OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOptions& options);
 
 }  // namespace adaptune
