@@ -2,10 +2,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -134,6 +136,178 @@ double MagnitudeDb(const TransferFunction& tf, double f) {
   return 20.0 * std::log10(std::abs(eval(tf.b) / eval(tf.a)));
 }
 
+// Rows per block of the multi-signal filters: the block buffer (rows x columns doubles) stays in
+// the L1 cache, and the kept forward states are 1/kBlockRows of the padded record.
+constexpr std::size_t kBlockRows = 256;
+// Signals whose recursions run interleaved in one kernel call.
+constexpr int kMaxGroup = 8;
+
+// Vectors of 2 or 4 doubles, operated on lane by lane (SSE2, or AVX2 in the functions compiled
+// for it): IEEE operations per lane, so the same results as the scalar code. Neither instruction
+// set has fused multiply-adds, so nothing can be contracted.
+using Double2 = double __attribute__((vector_size(16)));
+using Double4 = double __attribute__((vector_size(32)));
+template <int kL>
+struct DoubleVec;
+template <>
+struct DoubleVec<2> {
+  using type = Double2;
+};
+template <>
+struct DoubleVec<4> {
+  using type = Double4;
+};
+
+// FilterInPlace's recursion for kW interleaved signals over `rows` rows of a row-major buffer:
+// p points at the first row's first signal of the group, successive rows are `stride` doubles
+// apart (negative to run backward). z is the group's state, z[j * kW + w] = state j of signal w.
+// The filter order kN is fixed at compile time so that the state lives in registers: kL signals
+// per vector, then a pair (when kL == 4) and a single signal for the rest. Same operations in the
+// same order as FilterInPlace.
+template <int kN, int kW, int kL>
+[[gnu::always_inline]] inline void Df2tFixed(const double* b, const double* a, double* z, double* p,
+                                             std::size_t rows, std::ptrdiff_t stride) {
+  using Vec = typename DoubleVec<kL>::type;
+  constexpr int kV = kW / kL;                          // full vectors
+  constexpr int kP = kL == 4 && kW % kL >= 2 ? 1 : 0;  // a pair after them
+  constexpr int kS = kW % 2;                           // a single signal last
+  constexpr int kPo = kV * kL, kSo = kPo + 2 * kP;     // their offsets in a row
+  constexpr int kVs = kV > 0 ? kV : 1;                 // array extent
+  static_assert(kSo + kS == kW);
+  Vec bv[kN + 1], av[kN + 1], s[kN][kVs];
+  Double2 bp[kN + 1], ap[kN + 1], sp[kN];
+  double sd[kN];
+  for (int j = 0; j <= kN; ++j) {
+    for (int l = 0; l < kL; ++l) {
+      bv[j][l] = b[j];
+      av[j][l] = a[j];
+    }
+    bp[j] = Double2{b[j], b[j]};
+    ap[j] = Double2{a[j], a[j]};
+  }
+  for (int j = 0; j < kN; ++j) {
+    for (int v = 0; v < kV; ++v) std::memcpy(&s[j][v], z + j * kW + kL * v, sizeof(Vec));
+    if constexpr (kP) std::memcpy(&sp[j], z + j * kW + kPo, sizeof(Double2));
+    if constexpr (kS) sd[j] = z[j * kW + kSo];
+  }
+  for (std::size_t r = 0; r < rows; ++r, p += stride) {
+    Vec x[kVs], y[kVs];
+    Double2 xp, yp;
+    double xd = 0.0, yd = 0.0;
+    for (int v = 0; v < kV; ++v) {
+      std::memcpy(&x[v], p + kL * v, sizeof(Vec));
+      y[v] = s[0][v] + bv[0] * x[v];
+    }
+    if constexpr (kP) {
+      std::memcpy(&xp, p + kPo, sizeof(Double2));
+      yp = sp[0] + bp[0] * xp;
+    }
+    if constexpr (kS) {
+      xd = p[kSo];
+      yd = sd[0] + b[0] * xd;
+    }
+    for (int j = 0; j + 1 < kN; ++j) {
+      for (int v = 0; v < kV; ++v) s[j][v] = s[j + 1][v] + bv[j + 1] * x[v] - av[j + 1] * y[v];
+      if constexpr (kP) sp[j] = sp[j + 1] + bp[j + 1] * xp - ap[j + 1] * yp;
+      if constexpr (kS) sd[j] = sd[j + 1] + b[j + 1] * xd - a[j + 1] * yd;
+    }
+    for (int v = 0; v < kV; ++v) {
+      s[kN - 1][v] = bv[kN] * x[v] - av[kN] * y[v];
+      std::memcpy(p + kL * v, &y[v], sizeof(Vec));
+    }
+    if constexpr (kP) {
+      sp[kN - 1] = bp[kN] * xp - ap[kN] * yp;
+      std::memcpy(p + kPo, &yp, sizeof(Double2));
+    }
+    if constexpr (kS) {
+      sd[kN - 1] = b[kN] * xd - a[kN] * yd;
+      p[kSo] = yd;
+    }
+  }
+  for (int j = 0; j < kN; ++j) {
+    for (int v = 0; v < kV; ++v) std::memcpy(z + j * kW + kL * v, &s[j][v], sizeof(Vec));
+    if constexpr (kP) std::memcpy(z + j * kW + kPo, &sp[j], sizeof(Double2));
+    if constexpr (kS) z[j * kW + kSo] = sd[j];
+  }
+}
+
+// The same for any order (state in memory).
+template <int kW>
+void Df2tAnyOrder(const double* b, const double* a, int order, double* z, double* p,
+                  std::size_t rows, std::ptrdiff_t stride) {
+  const int n = order;
+  for (std::size_t r = 0; r < rows; ++r, p += stride) {
+    double x[kW], y[kW];
+    for (int w = 0; w < kW; ++w) {
+      x[w] = p[w];
+      y[w] = z[w] + b[0] * x[w];
+    }
+    for (int j = 0; j + 1 < n; ++j)
+      for (int w = 0; w < kW; ++w)
+        z[j * kW + w] = z[(j + 1) * kW + w] + b[j + 1] * x[w] - a[j + 1] * y[w];
+    for (int w = 0; w < kW; ++w) {
+      z[(n - 1) * kW + w] = b[n] * x[w] - a[n] * y[w];
+      p[w] = y[w];
+    }
+  }
+}
+
+template <int kN, int kW>
+void Df2tSse2(const double* b, const double* a, int, double* z, double* p, std::size_t rows,
+              std::ptrdiff_t stride) {
+  Df2tFixed<kN, kW, 2>(b, a, z, p, rows, stride);
+}
+
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define ADAPTUNE_FILTERS_AVX2 1
+template <int kN, int kW>
+__attribute__((target("avx2"))) void Df2tAvx2(const double* b, const double* a, int, double* z,
+                                              double* p, std::size_t rows, std::ptrdiff_t stride) {
+  Df2tFixed<kN, kW, 4>(b, a, z, p, rows, stride);
+}
+#endif
+
+using Df2tFn = void (*)(const double*, const double*, int, double*, double*, std::size_t,
+                        std::ptrdiff_t);
+
+// Kernels for groups of 1..kMaxGroup signals: kIsa 0 = any order, 1 = SSE2, 2 = AVX2.
+template <int kIsa, int kN, std::size_t... kWs>
+constexpr std::array<Df2tFn, sizeof...(kWs)> Df2tTable(std::index_sequence<kWs...>) {
+  if constexpr (kIsa == 0) {
+    return {&Df2tAnyOrder<static_cast<int>(kWs + 1)>...};
+  } else if constexpr (kIsa == 1) {
+    return {&Df2tSse2<kN, static_cast<int>(kWs + 1)>...};
+  } else {
+#ifdef ADAPTUNE_FILTERS_AVX2
+    return {&Df2tAvx2<kN, static_cast<int>(kWs + 1)>...};
+#else
+    return {&Df2tSse2<kN, static_cast<int>(kWs + 1)>...};
+#endif
+  }
+}
+
+bool HaveAvx2() {
+#ifdef ADAPTUNE_FILTERS_AVX2
+  static const bool have = __builtin_cpu_supports("avx2");
+  return have;
+#else
+  return false;
+#endif
+}
+
+// The kernel for `order` and a group of w (1..kMaxGroup) signals.
+Df2tFn Df2tKernel(int order, int w) {
+  constexpr auto kSeq = std::make_index_sequence<kMaxGroup>();
+  static constexpr auto any = Df2tTable<0, 0>(kSeq);
+  static constexpr auto sse4 = Df2tTable<1, 4>(kSeq), sse8 = Df2tTable<1, 8>(kSeq);
+  static constexpr auto avx4 = Df2tTable<2, 4>(kSeq), avx8 = Df2tTable<2, 8>(kSeq);
+  const std::size_t i = static_cast<std::size_t>(w - 1);
+  const bool avx2 = HaveAvx2();
+  if (order == 4) return avx2 ? avx4[i] : sse4[i];
+  if (order == 8) return avx2 ? avx8[i] : sse8[i];
+  return any[i];
+}
+
 }  // namespace
 
 TransferFunction ButterLowPass(int order, double wn) {
@@ -252,11 +426,10 @@ std::vector<double> Gradient(const std::vector<double>& x, double dt) {
   return g;
 }
 
-std::vector<double> Decimate(const std::vector<double>& x, int r) {
-  if (r < 1) {
-    throw std::invalid_argument("Decimate: r = " + std::to_string(r) + "; expected >= 1");
+TransferFunction DecimationFilter(int r) {
+  if (r < 2) {
+    throw std::invalid_argument("DecimationFilter: r = " + std::to_string(r) + "; expected >= 2");
   }
-  if (r == 1) return x;
   const double cutoff = 0.8 / r;
   int order = 8;
   TransferFunction tf = Cheby1LowPass(order, 0.05, cutoff);
@@ -267,16 +440,196 @@ std::vector<double> Decimate(const std::vector<double>& x, int r) {
     return all_zero || !std::isfinite(db) || std::abs(db + 0.05) > 1e-6;
   };
   while (order > 1 && broken(tf)) tf = Cheby1LowPass(--order, 0.05, cutoff);
+  return tf;
+}
 
+std::size_t DecimationFirst(std::size_t n, int r) {
+  const std::size_t rr = static_cast<std::size_t>(r);
+  const std::size_t nout = (n + rr - 1) / rr;
+  return rr - (rr * nout - n) - 1;  // MATLAB's nbeg - 1 (0-based)
+}
+
+std::vector<double> Decimate(const std::vector<double>& x, int r) {
+  if (r < 1) {
+    throw std::invalid_argument("Decimate: r = " + std::to_string(r) + "; expected >= 1");
+  }
+  if (r == 1) return x;
+  const TransferFunction tf = DecimationFilter(r);
   const std::vector<double> y = FiltFilt(tf.b, tf.a, x);
   const std::size_t n = x.size();
   const std::size_t rr = static_cast<std::size_t>(r);
-  const std::size_t nout = (n + rr - 1) / rr;
-  const std::size_t first = rr - (rr * nout - n) - 1;  // MATLAB's nbeg - 1 (0-based)
   std::vector<double> out;
-  out.reserve(nout);
-  for (std::size_t k = first; k < n; k += rr) out.push_back(y[k]);
+  out.reserve((n + rr - 1) / rr);
+  for (std::size_t k = DecimationFirst(n, r); k < n; k += rr) out.push_back(y[k]);
   return out;
+}
+
+void FiltFiltPick(const std::vector<double>& b, const std::vector<double>& a, std::size_t n,
+                  int columns, const RowBlockSource& source, std::size_t first, std::size_t step,
+                  double* const* out) {
+  std::vector<double> bn, an;
+  Normalise(b, a, &bn, &an);
+  if (columns < 1) {
+    throw std::invalid_argument("FiltFiltPick: columns = " + std::to_string(columns) +
+                                "; expected >= 1");
+  }
+  if (step < 1) throw std::invalid_argument("FiltFiltPick: step = 0; expected >= 1");
+  const int order = static_cast<int>(bn.size()) - 1;
+  const std::size_t nfact = 3 * static_cast<std::size_t>(order);
+  if (n <= nfact) {
+    throw std::invalid_argument(
+        "FiltFiltPick: " + std::to_string(n) +
+        " samples; expected more than 3 * (filter length - 1) = " + std::to_string(nfact));
+  }
+  if (first >= n) return;
+  const std::size_t cols = static_cast<std::size_t>(columns);
+  const std::ptrdiff_t stride = columns;
+  std::vector<double> buf(kBlockRows * cols);
+  // Copies the kept samples among buf's rows, which are rows [s, e) of a record in which sample k
+  // of the signals is row k + offset, to out.
+  auto keep = [&](std::size_t s, std::size_t e, std::size_t offset) {
+    std::size_t k = std::max(s, offset + first) - offset;
+    if (const std::size_t rem = (k - first) % step; rem != 0) k += step - rem;
+    for (; k + offset < e && k < n; k += step) {
+      const double* row = buf.data() + (k + offset - s) * cols;
+      const std::size_t t = (k - first) / step;
+      for (std::size_t c = 0; c < cols; ++c) out[c][t] = row[c];
+    }
+  };
+  if (nfact == 0) {  // A pure gain: both passes multiply by b0, as FiltFilt.
+    const double g = bn[0] * bn[0];
+    for (std::size_t s = 0; s < n; s += kBlockRows) {
+      const std::size_t e = std::min(n, s + kBlockRows);
+      source(s, e, buf.data());
+      for (std::size_t i = 0; i < (e - s) * cols; ++i) buf[i] *= g;
+      keep(s, e, 0);
+    }
+    return;
+  }
+
+  // Rows 0..nfact and n-1-nfact..n-1 of the signals, for the odd reflections at the ends.
+  std::vector<double> head((nfact + 1) * cols), tail((nfact + 1) * cols);
+  source(0, nfact + 1, head.data());
+  source(n - 1 - nfact, n, tail.data());
+  const std::size_t len = n + 2 * nfact;  // padded record, as FiltFilt's ext
+  auto fill = [&](std::size_t s, std::size_t e) {
+    double* d = buf.data();
+    std::size_t i = s;
+    for (; i < e && i < nfact; ++i, d += cols)
+      for (std::size_t c = 0; c < cols; ++c) d[c] = 2.0 * head[c] - head[(nfact - i) * cols + c];
+    if (i < e && i < nfact + n) {
+      const std::size_t hi = std::min(e, nfact + n);
+      source(i - nfact, hi - nfact, d);
+      d += (hi - i) * cols;
+      i = hi;
+    }
+    for (; i < e; ++i, d += cols) {
+      const std::size_t j = i - (nfact + n) + 1;
+      for (std::size_t c = 0; c < cols; ++c)
+        d[c] = 2.0 * tail[nfact * cols + c] - tail[(nfact - j) * cols + c];
+    }
+  };
+  // Signals in groups of up to kMaxGroup, each with its own kernel and state block.
+  struct Group {
+    std::size_t c0;
+    int w;
+    Df2tFn f;
+  };
+  std::vector<Group> groups;
+  for (std::size_t c0 = 0; c0 < cols; c0 += kMaxGroup) {
+    const int w = static_cast<int>(std::min<std::size_t>(kMaxGroup, cols - c0));
+    groups.push_back({c0, w, Df2tKernel(order, w)});
+  }
+  const std::size_t nz = static_cast<std::size_t>(order) * cols;  // state of all signals
+  // The state of signal c0 + w of a group is at z[c0 * order + j * w + w'].
+  auto run = [&](double* z, std::size_t rows, bool backward) {
+    for (const Group& g : groups) {
+      double* p = buf.data() + g.c0 + (backward ? (rows - 1) * cols : 0);
+      g.f(bn.data(), an.data(), order, z + g.c0 * static_cast<std::size_t>(order), p, rows,
+          backward ? -stride : stride);
+    }
+  };
+  const std::vector<double> zi = FilterSteadyStateState(bn, an);
+  auto init = [&](double* z, const double* x0) {  // z = zi * x0, signal by signal
+    for (const Group& g : groups)
+      for (int j = 0; j < order; ++j)
+        for (int w = 0; w < g.w; ++w)
+          z[g.c0 * static_cast<std::size_t>(order) + static_cast<std::size_t>(j * g.w + w)] =
+              zi[static_cast<std::size_t>(j)] * x0[g.c0 + static_cast<std::size_t>(w)];
+  };
+
+  // Forward pass, keeping the state at the start of every block.
+  const std::size_t blocks = (len + kBlockRows - 1) / kBlockRows;
+  std::vector<double> saved(blocks * nz), z(nz), x0(cols);
+  fill(0, 1);
+  std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(cols), x0.begin());
+  init(z.data(), x0.data());
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t s = blk * kBlockRows, e = std::min(len, s + kBlockRows);
+    std::copy(z.begin(), z.end(), saved.begin() + static_cast<std::ptrdiff_t>(blk * nz));
+    fill(s, e);
+    run(z.data(), e - s, false);
+  }
+  // Backward pass from the last forward output, block by block from the end; buf still holds the
+  // last block's forward outputs. Blocks before the first kept sample are not needed.
+  std::vector<double> zb(nz);
+  const std::size_t last_rows = len - (blocks - 1) * kBlockRows;
+  std::copy(buf.begin() + static_cast<std::ptrdiff_t>((last_rows - 1) * cols),
+            buf.begin() + static_cast<std::ptrdiff_t>(last_rows * cols), x0.begin());
+  init(zb.data(), x0.data());
+  for (std::size_t blk = blocks; blk-- > 0;) {
+    const std::size_t s = blk * kBlockRows, e = std::min(len, s + kBlockRows);
+    if (e <= nfact + first) break;
+    if (blk + 1 < blocks) {
+      std::copy(saved.begin() + static_cast<std::ptrdiff_t>(blk * nz),
+                saved.begin() + static_cast<std::ptrdiff_t>((blk + 1) * nz), z.begin());
+      fill(s, e);
+      run(z.data(), e - s, false);
+    }
+    run(zb.data(), e - s, true);
+    keep(s, e, nfact);
+  }
+}
+
+Eigen::MatrixXd FiltFiltColumns(const std::vector<double>& b, const std::vector<double>& a,
+                                const Eigen::MatrixXd& x) {
+  const std::size_t n = static_cast<std::size_t>(x.rows());
+  const int cols = static_cast<int>(x.cols());
+  Eigen::MatrixXd y(x.rows(), x.cols());
+  if (cols == 0) return y;
+  std::vector<double*> out(static_cast<std::size_t>(cols));
+  for (int c = 0; c < cols; ++c) out[static_cast<std::size_t>(c)] = y.col(c).data();
+  FiltFiltPick(
+      b, a, n, cols,
+      [&](std::size_t s, std::size_t e, double* d) {
+        for (std::size_t k = s; k < e; ++k)
+          for (int c = 0; c < cols; ++c) *d++ = x(static_cast<Eigen::Index>(k), c);
+      },
+      0, 1, out.data());
+  return y;
+}
+
+Eigen::MatrixXd DecimateColumns(const Eigen::MatrixXd& x, int r) {
+  if (r < 1) {
+    throw std::invalid_argument("DecimateColumns: r = " + std::to_string(r) + "; expected >= 1");
+  }
+  if (r == 1) return x;
+  const std::size_t n = static_cast<std::size_t>(x.rows());
+  const std::size_t rr = static_cast<std::size_t>(r);
+  const int cols = static_cast<int>(x.cols());
+  Eigen::MatrixXd y(static_cast<Eigen::Index>((n + rr - 1) / rr), x.cols());
+  if (cols == 0) return y;
+  const TransferFunction tf = DecimationFilter(r);
+  std::vector<double*> out(static_cast<std::size_t>(cols));
+  for (int c = 0; c < cols; ++c) out[static_cast<std::size_t>(c)] = y.col(c).data();
+  FiltFiltPick(
+      tf.b, tf.a, n, cols,
+      [&](std::size_t s, std::size_t e, double* d) {
+        for (std::size_t k = s; k < e; ++k)
+          for (int c = 0; c < cols; ++c) *d++ = x(static_cast<Eigen::Index>(k), c);
+      },
+      DecimationFirst(n, r), rr, out.data());
+  return y;
 }
 
 }  // namespace adaptune

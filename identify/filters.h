@@ -12,6 +12,9 @@
 #ifndef ADAPTUNE_IDENTIFY_FILTERS_H_
 #define ADAPTUNE_IDENTIFY_FILTERS_H_
 
+#include <Eigen/Core>
+#include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace adaptune {
@@ -71,6 +74,43 @@ std::vector<double> Gradient(const std::vector<double>& x, double dt);
 // r >= 1 (r == 1 returns x unchanged); x.size() must exceed FiltFilt's padding (24 for order 8).
 // Note scipy.signal.decimate differs (its own filter and start-aligned samples).
 std::vector<double> Decimate(const std::vector<double>& x, int r);
+
+// The low-pass Decimate(x, r) applies for r >= 2: Cheby1LowPass(8, 0.05, 0.8 / r), its order
+// lowered as MATLAB does while the design is broken at 0.8 / r.
+TransferFunction DecimationFilter(int r);
+
+// Samples Decimate keeps of an n-sample record: ceil(n / r) of them, starting at 0-based index
+// DecimationFirst(n, r) = r - (r ceil(n / r) - n) - 1 in steps of r (r >= 1, n >= 1).
+std::size_t DecimationFirst(std::size_t n, int r);
+
+// Multi-signal forms of FiltFilt and Decimate: several signals of the same length filtered in one
+// pass, with the recursion interleaved over the signals. Every output equals the single-signal
+// function's on that signal: the same padding, initial states and operations in the same order
+// (so, bar a compiler contracting into fused multiply-adds, bit for bit). Memory: instead of the
+// padded record of every signal, the forward pass keeps its filter state every few hundred
+// samples and recomputes the forward output block by block for the backward pass, so only a
+// block of rows, the states and the kept outputs are held.
+
+// Writes rows [begin, end) of `columns` signals into out, row-major:
+// out[(k - begin) * columns + c] = sample k of signal c. Called several times per row, in any
+// order, and at least once for every row in [0, n).
+using RowBlockSource = std::function<void(std::size_t begin, std::size_t end, double* out)>;
+
+// Zero-phase filtering of the `columns` signals of n samples given by `source`, keeping samples
+// first, first + step, ... < n: for each kept sample k, (out[c])[(k - first) / step] =
+// FiltFilt(b, a, signal c)[k]. out holds `columns` pointers to arrays of
+// (n - 1 - first) / step + 1 values (none if first >= n). Requires columns >= 1, step >= 1 and
+// n > 3 * (filter length - 1) (throws std::invalid_argument naming the value otherwise).
+void FiltFiltPick(const std::vector<double>& b, const std::vector<double>& a, std::size_t n,
+                  int columns, const RowBlockSource& source, std::size_t first, std::size_t step,
+                  double* const* out);
+
+// FiltFilt(b, a, x.col(c)) for every column c of x (rows = samples).
+Eigen::MatrixXd FiltFiltColumns(const std::vector<double>& b, const std::vector<double>& a,
+                                const Eigen::MatrixXd& x);
+
+// Decimate(x.col(c), r) for every column c of x (rows = samples); ceil(rows / r) rows.
+Eigen::MatrixXd DecimateColumns(const Eigen::MatrixXd& x, int r);
 
 }  // namespace adaptune
 
