@@ -49,6 +49,30 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// True if LoggedRun::Validate would accept a run of just these channels (and the time channel,
+// or a sample index when there is none): equal non-zero lengths, finite samples, strictly
+// increasing time.
+bool UsedChannelsValid(const LoggedRun& run, const Channel* time,
+                       const std::vector<const Channel*>& pos,
+                       const std::vector<const Channel*>& force) {
+  const std::size_t n = time != nullptr ? time->values.size() : run.NumSamples();
+  if (n == 0) return false;
+  auto finite = [n](const Channel* c) {
+    if (c->values.size() != n) return false;
+    for (double v : c->values)
+      if (!std::isfinite(v)) return false;
+    return true;
+  };
+  if (time != nullptr) {
+    if (!finite(time)) return false;
+    for (std::size_t k = 1; k < n; ++k)
+      if (!(time->values[k] > time->values[k - 1])) return false;
+  }
+  for (std::size_t j = 0; j < pos.size(); ++j)
+    if (!finite(pos[j]) || !finite(force[j])) return false;
+  return true;
+}
+
 }  // namespace
 
 bool PreprocessOptions::IsValid(std::string* why) const {
@@ -149,7 +173,9 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
                                   " (force); expected finite and non-zero");
   }
   // Time axis and finiteness of the used channels (messages name file, channel, sample, line).
-  {
+  // The checks run on the run's own samples; only a run that fails them is copied into a
+  // LoggedRun of the used channels, whose Validate() gives the message.
+  if (!UsedChannelsValid(run, time, pos, force)) {
     LoggedRun used;
     used.source = run.source;
     used.source_lines = run.source_lines;
@@ -212,8 +238,6 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
 
   Regression reg;
   reg.sample_period_s.push_back(dt);
-  // Positions, velocities, accelerations per axis.
-  std::vector<std::vector<double>> q(axes), dq(axes), ddq(axes), tau(axes);
   double fs = 1.0 / dt;
   double wn = pre.lowpass_cutoff_normalised;
   if (!std::isnan(pre.lowpass_cutoff_hz)) {
@@ -225,95 +249,124 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
           "frequency " +
           Num(fs / 2.0) + " Hz of " + run.DisplayName());
   }
-  TransferFunction butter;
-  if (pre.lowpass) butter = ButterLowPass(pre.lowpass_order, wn);
+  // Positions q (low-passed), one column of n samples per axis; velocities and accelerations are
+  // formed from them row by row below.
+  std::vector<double> q(n * static_cast<std::size_t>(axes));
+  std::vector<bool> moves(static_cast<std::size_t>(axes));
+  std::vector<int> moving;  // axes whose position changes, which are the ones low-passed
   for (int j = 0; j < axes; ++j) {
-    std::vector<double> raw(pos[j]->values.begin() + static_cast<std::ptrdiff_t>(first),
-                            pos[j]->values.begin() + static_cast<std::ptrdiff_t>(last));
-    const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
-    const bool moves = *hi > *lo;
-    for (double& v : raw) v *= pos_scale[j];
-    tau[j].assign(force[j]->values.begin() + static_cast<std::ptrdiff_t>(first),
-                  force[j]->values.begin() + static_cast<std::ptrdiff_t>(last));
-    for (double& v : tau[j]) v *= force_scale[j];
-    if (pre.zoh_force_average)
-      for (std::size_t k = tau[j].size() - 1; k >= 1; --k)
-        tau[j][k] = 0.5 * (tau[j][k] + tau[j][k - 1]);
-    if (!moves) {
-      // Exactly zero derivatives (the filter's rounding would otherwise make sign(q') random).
-      q[j] = raw;
-      dq[j].assign(n, 0.0);
-      ddq[j].assign(n, 0.0);
-      reg.warnings.push_back(run.DisplayName() + ": axis " + std::to_string(j) + " (channel `" +
-                             pos[j]->name + "`) never moves; its velocity and acceleration are 0");
+    const auto b = pos[j]->values.begin() + static_cast<std::ptrdiff_t>(first);
+    const auto [lo, hi] = std::minmax_element(b, b + static_cast<std::ptrdiff_t>(n));
+    moves[static_cast<std::size_t>(j)] = *hi > *lo;
+    if (moves[static_cast<std::size_t>(j)] && pre.lowpass) {
+      moving.push_back(j);
       continue;
     }
-    q[j] = pre.lowpass ? FiltFilt(butter.b, butter.a, raw) : raw;
-    dq[j] = Gradient(q[j], dt);
-    ddq[j] = Gradient(dq[j], dt);
-    if (pre.sign_deadband > 0.0)
-      for (double& v : dq[j])
-        if (std::abs(v) <= pre.sign_deadband) v = 0.0;
+    double* qj = q.data() + static_cast<std::size_t>(j) * n;
+    for (std::size_t k = 0; k < n; ++k) qj[k] = pos[j]->values[first + k] * pos_scale[j];
+    if (!moves[static_cast<std::size_t>(j)])
+      // Exactly zero derivatives (the filter's rounding would otherwise make sign(q') random).
+      reg.warnings.push_back(run.DisplayName() + ": axis " + std::to_string(j) + " (channel `" +
+                             pos[j]->name + "`) never moves; its velocity and acceleration are 0");
   }
+  if (!moving.empty()) {
+    const TransferFunction butter = ButterLowPass(pre.lowpass_order, wn);
+    std::vector<double*> out;
+    for (int j : moving) out.push_back(q.data() + static_cast<std::size_t>(j) * n);
+    const std::size_t m = moving.size();
+    FiltFiltPick(
+        butter.b, butter.a, n, static_cast<int>(m),
+        [&](std::size_t s, std::size_t e, double* d) {
+          for (std::size_t k = s; k < e; ++k)
+            for (std::size_t i = 0; i < m; ++i) {
+              const int j = moving[i];
+              *d++ = pos[j]->values[first + k] * pos_scale[j];
+            }
+        },
+        0, 1, out.data());
+  }
+  // MATLAB gradient(x, dt) at sample k of an n-sample record (n >= 3 here).
+  auto gradient = [n, dt](auto&& x, std::size_t k) {
+    if (k == 0) return (x(1) - x(0)) / dt;
+    if (k + 1 == n) return (x(n - 1) - x(n - 2)) / dt;
+    return (x(k + 1) - x(k - 1)) / (2.0 * dt);
+  };
+
   const std::size_t k0 = static_cast<std::size_t>(pre.trim_start);
   const std::size_t k1 = n - static_cast<std::size_t>(pre.trim_end);
   const std::size_t rows = k1 - k0;
   const int p = static_cast<int>(model.parameters.size());
-  // Per-axis blocks X_j (rows x p), y_j.
-  std::vector<Eigen::MatrixXd> xa(axes, Eigen::MatrixXd(static_cast<Eigen::Index>(rows), p));
-  std::vector<Eigen::VectorXd> ya(axes, Eigen::VectorXd(static_cast<Eigen::Index>(rows)));
-  VisitRegressor(model.regressor, "model", [&](auto r) {
-    using R = decltype(r);
-    double qk[R::kAxes], dqk[R::kAxes], ddqk[R::kAxes], Y[R::kAxes * R::kParams];
-    for (std::size_t k = k0; k < k1; ++k) {
-      for (int j = 0; j < R::kAxes; ++j) {
-        qk[j] = q[j][k];
-        dqk[j] = dq[j][k];
-        ddqk[j] = ddq[j][k];
+  const std::size_t xcols = static_cast<std::size_t>(axes * p);
+  const std::size_t cols = xcols + static_cast<std::size_t>(axes);  // X of every axis, then tau
+  const std::size_t r = static_cast<std::size_t>(pre.decimation);
+  const std::size_t per_axis = (rows + r - 1) / r;  // rows of each axis after decimation
+  const Eigen::Index total = static_cast<Eigen::Index>(per_axis) * axes;
+  reg.X.resize(total, p);
+  reg.y.resize(total);
+  std::vector<char> nonzero(xcols, 0);  // columns of X with a non-zero sample before decimation
+  VisitRegressor(model.regressor, "model", [&](auto regressor) {
+    using R = decltype(regressor);
+    // Writes rows [s, e) of the trimmed record, row-major with `cols` values: the regressor
+    // Y(q, q', q'') of every axis (row j of Y at columns j * p ..), then tau of every axis.
+    auto fill = [&](std::size_t s, std::size_t e, double* d) {
+      double qk[R::kAxes], dqk[R::kAxes], ddqk[R::kAxes], Y[R::kAxes * R::kParams];
+      for (std::size_t i = s; i < e; ++i, d += cols) {
+        const std::size_t k = k0 + i;
+        for (int j = 0; j < R::kAxes; ++j) {
+          const double* qj = q.data() + static_cast<std::size_t>(j) * n;
+          qk[j] = qj[k];
+          if (!moves[static_cast<std::size_t>(j)]) {
+            dqk[j] = ddqk[j] = 0.0;
+            continue;
+          }
+          auto dq = [&](std::size_t kk) {
+            return gradient([qj](std::size_t t) { return qj[t]; }, kk);
+          };
+          dqk[j] = dq(k);
+          ddqk[j] = gradient(dq, k);
+          if (pre.sign_deadband > 0.0 && std::abs(dqk[j]) <= pre.sign_deadband) dqk[j] = 0.0;
+        }
+        // With q_r = q the regressor gives the inverse dynamics H q'' + C q' + g + friction.
+        R::Compute(qk, dqk, dqk, ddqk, Y);
+        for (std::size_t c = 0; c < xcols; ++c) {
+          d[c] = Y[c];
+          if (Y[c] != 0.0) nonzero[c] = 1;
+        }
+        for (int j = 0; j < R::kAxes; ++j) {
+          const std::vector<double>& f = force[j]->values;
+          double t = f[first + k] * force_scale[j];
+          // Zero-order-hold average with the previous (scaled) sample.
+          if (pre.zoh_force_average && k >= 1) t = 0.5 * (t + f[first + k - 1] * force_scale[j]);
+          d[xcols + static_cast<std::size_t>(j)] = t;
+        }
       }
-      // With q_r = q the regressor gives the inverse dynamics H q'' + C q' + g + friction.
-      R::Compute(qk, dqk, dqk, ddqk, Y);
-      const Eigen::Index i = static_cast<Eigen::Index>(k - k0);
-      for (int j = 0; j < R::kAxes; ++j) {
-        for (int c = 0; c < R::kParams; ++c) xa[j](i, c) = Y[j * R::kParams + c];
-        ya[j](i) = tau[j][k];
+    };
+    // Column c of the block of axis j: X rows [j * per_axis, (j + 1) * per_axis).
+    std::vector<double*> out(cols);
+    for (int j = 0; j < axes; ++j) {
+      const std::size_t row0 = static_cast<std::size_t>(j) * per_axis;
+      for (int c = 0; c < p; ++c)
+        out[static_cast<std::size_t>(j * p + c)] = reg.X.col(c).data() + row0;
+      out[xcols + static_cast<std::size_t>(j)] = reg.y.data() + row0;
+    }
+    if (r == 1) {
+      std::vector<double> row(cols);
+      for (std::size_t i = 0; i < rows; ++i) {
+        fill(i, i + 1, row.data());
+        for (std::size_t c = 0; c < cols; ++c) out[c][i] = row[c];
       }
+    } else {
+      const TransferFunction cheby = DecimationFilter(pre.decimation);
+      FiltFiltPick(cheby.b, cheby.a, rows, static_cast<int>(cols), fill,
+                   DecimationFirst(rows, pre.decimation), r, out.data());
+      // An all-zero column stays exactly zero (a never-moving axis stays unidentifiable).
+      for (std::size_t c = 0; c < xcols; ++c)
+        if (!nonzero[c]) std::fill(out[c], out[c] + per_axis, 0.0);
     }
     return 0;
   });
-  if (pre.decimation > 1) {
-    auto dec = [&](const Eigen::VectorXd& v) {
-      const std::vector<double> d =
-          Decimate(std::vector<double>(v.data(), v.data() + v.size()), pre.decimation);
-      return Eigen::VectorXd(
-          Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())));
-    };
-    for (int j = 0; j < axes; ++j) {
-      Eigen::VectorXd yd = dec(ya[j]);
-      Eigen::MatrixXd xd(yd.size(), p);
-      for (int c = 0; c < p; ++c) {
-        // An all-zero column stays exactly zero (a never-moving axis stays unidentifiable).
-        if (xa[j].col(c).cwiseAbs().maxCoeff() == 0.0)
-          xd.col(c).setZero();
-        else
-          xd.col(c) = dec(xa[j].col(c));
-      }
-      xa[j] = std::move(xd);
-      ya[j] = std::move(yd);
-    }
-  }
-  Eigen::Index total = 0;
-  for (int j = 0; j < axes; ++j) total += ya[j].size();
-  reg.X.resize(total, p);
-  reg.y.resize(total);
   reg.weight = Eigen::VectorXd::Constant(total, sel.weight);
-  Eigen::Index at = 0;
-  for (int j = 0; j < axes; ++j) {
-    reg.X.middleRows(at, ya[j].size()) = xa[j];
-    reg.y.segment(at, ya[j].size()) = ya[j];
-    at += ya[j].size();
-    reg.row_axis.insert(reg.row_axis.end(), static_cast<std::size_t>(ya[j].size()), j);
-  }
+  for (int j = 0; j < axes; ++j) reg.row_axis.insert(reg.row_axis.end(), per_axis, j);
   reg.row_run.assign(static_cast<std::size_t>(total), run_index);
   return reg;
 }
