@@ -308,22 +308,31 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
     using R = decltype(regressor);
     // Writes rows [s, e) of the trimmed record, row-major with `cols` values: the regressor
     // Y(q, q', q'') of every axis (row j of Y at columns j * p ..), then tau of every axis.
+    std::vector<double> dqs;  // q' of every axis at the samples a call to fill needs
     auto fill = [&](std::size_t s, std::size_t e, double* d) {
+      // Samples k0 + s .. k0 + e - 1, whose q'' needs q' on [lo, hi).
+      const std::size_t lo = k0 + s > 0 ? k0 + s - 1 : 0, hi = std::min(k0 + e + 1, n);
+      const std::size_t w = hi - lo;
+      dqs.resize(static_cast<std::size_t>(R::kAxes) * w);
+      for (int j = 0; j < R::kAxes; ++j) {
+        if (!moves[static_cast<std::size_t>(j)]) continue;
+        const double* qj = q.data() + static_cast<std::size_t>(j) * n;
+        double* dqj = dqs.data() + static_cast<std::size_t>(j) * w;
+        for (std::size_t k = lo; k < hi; ++k)
+          dqj[k - lo] = gradient([qj](std::size_t t) { return qj[t]; }, k);
+      }
       double qk[R::kAxes], dqk[R::kAxes], ddqk[R::kAxes], Y[R::kAxes * R::kParams];
       for (std::size_t i = s; i < e; ++i, d += cols) {
         const std::size_t k = k0 + i;
         for (int j = 0; j < R::kAxes; ++j) {
-          const double* qj = q.data() + static_cast<std::size_t>(j) * n;
-          qk[j] = qj[k];
+          qk[j] = q[static_cast<std::size_t>(j) * n + k];
           if (!moves[static_cast<std::size_t>(j)]) {
             dqk[j] = ddqk[j] = 0.0;
             continue;
           }
-          auto dq = [&](std::size_t kk) {
-            return gradient([qj](std::size_t t) { return qj[t]; }, kk);
-          };
-          dqk[j] = dq(k);
-          ddqk[j] = gradient(dq, k);
+          const double* dqj = dqs.data() + static_cast<std::size_t>(j) * w;
+          dqk[j] = dqj[k - lo];
+          ddqk[j] = gradient([dqj, lo](std::size_t t) { return dqj[t - lo]; }, k);
           if (pre.sign_deadband > 0.0 && std::abs(dqk[j]) <= pre.sign_deadband) dqk[j] = 0.0;
         }
         // With q_r = q the regressor gives the inverse dynamics H q'' + C q' + g + friction.
