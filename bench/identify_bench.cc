@@ -1,15 +1,19 @@
 // Google Benchmark of the stages of `adaptune identify` on the EMPS benchmark data (read the
-// .mat, SHA-256 of the file, preprocessing into the decimated regression, the Ceres IDIM solve).
+// .mat, SHA-256 of the file, preprocessing into the decimated regression, its decimation alone,
+// the Ceres IDIM solve).
 // Run: ./build/bench/bench_identify [DATA_EMPS.mat]; figures in docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "data/logged_run.h"
+#include "data/sha256.h"
+#include "identify/filters.h"
 #include "identify/idim.h"
 #include "identify/regression.h"
-#include "data/sha256.h"
 
 namespace adaptune {
 namespace {
@@ -53,6 +57,26 @@ void BM_BuildRegression(benchmark::State& state) {
         BuildRegression(run, model, EmpsChannels(), EmpsPreprocess(), RunSelection{}));
 }
 BENCHMARK(BM_BuildRegression)->Unit(benchmark::kMillisecond);
+
+// The decimation inside BuildRegression alone: MATLAB decimate(x, 10) of state.range(0) random
+// columns of the trimmed EMPS length, all at once (DecimateColumns) or one by one (Decimate).
+Eigen::MatrixXd RandomColumns(int cols) { return Eigen::MatrixXd::Random(24792, cols); }
+
+void BM_DecimateColumns(benchmark::State& state) {
+  const Eigen::MatrixXd x = RandomColumns(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(DecimateColumns(x, 10));
+}
+BENCHMARK(BM_DecimateColumns)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
+
+void BM_DecimateEachColumn(benchmark::State& state) {
+  const Eigen::MatrixXd x = RandomColumns(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    for (Eigen::Index c = 0; c < x.cols(); ++c)
+      benchmark::DoNotOptimize(
+          Decimate(std::vector<double>(x.col(c).data(), x.col(c).data() + x.rows()), 10));
+  }
+}
+BENCHMARK(BM_DecimateEachColumn)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
 
 void BM_SolveIdim(benchmark::State& state) {
   const LoggedRun run = ReadLoggedRun(g_path);
