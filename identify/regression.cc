@@ -359,10 +359,13 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
       out[xcols + static_cast<std::size_t>(j)] = reg.y.data() + row0;
     }
     if (r == 1) {
-      std::vector<double> row(cols);
-      for (std::size_t i = 0; i < rows; ++i) {
-        fill(i, i + 1, row.data());
-        for (std::size_t c = 0; c < cols; ++c) out[c][i] = row[c];
+      constexpr std::size_t kBlock = 256;
+      std::vector<double> block(kBlock * cols);
+      for (std::size_t s = 0; s < rows; s += kBlock) {
+        const std::size_t e = std::min(rows, s + kBlock);
+        fill(s, e, block.data());
+        for (std::size_t i = s; i < e; ++i)
+          for (std::size_t c = 0; c < cols; ++c) out[c][i] = block[(i - s) * cols + c];
       }
     } else {
       const TransferFunction cheby = DecimationFilter(pre.decimation);
