@@ -558,17 +558,37 @@ void FiltFiltPick(const std::vector<double>& b, const std::vector<double>& a, st
               zi[static_cast<std::size_t>(j)] * x0[g.c0 + static_cast<std::size_t>(w)];
   };
 
-  // Forward pass, keeping the state at the start of every block.
+  // Forward pass. When every sample is kept, the forward outputs wait in `out` (and those of the
+  // padding after the record in `after`) for the backward pass; otherwise the state at the start
+  // of every block is kept, and the backward pass recomputes the forward outputs from it.
+  const bool all = first == 0 && step == 1;
   const std::size_t blocks = (len + kBlockRows - 1) / kBlockRows;
-  std::vector<double> saved(blocks * nz), z(nz), x0(cols);
+  std::vector<double> saved(all ? 0 : blocks * nz), after(all ? nfact * cols : 0), z(nz), x0(cols);
+  auto stash = [&](std::size_t s, std::size_t e, bool load) {  // buf <-> out, after
+    for (std::size_t i = s; i < e; ++i) {
+      double* row = buf.data() + (i - s) * cols;
+      for (std::size_t c = 0; c < cols; ++c) {
+        double* v = i < nfact       ? nullptr
+                    : i < nfact + n ? out[c] + (i - nfact)
+                                    : after.data() + (i - nfact - n) * cols + c;
+        if (!load) {
+          if (v != nullptr) *v = row[c];
+        } else {
+          // Rows of the padding before the record only feed outputs that are not kept.
+          row[c] = v != nullptr ? *v : 0.0;
+        }
+      }
+    }
+  };
   fill(0, 1);
   std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(cols), x0.begin());
   init(z.data(), x0.data());
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t s = blk * kBlockRows, e = std::min(len, s + kBlockRows);
-    std::copy(z.begin(), z.end(), saved.begin() + static_cast<std::ptrdiff_t>(blk * nz));
+    if (!all) std::copy(z.begin(), z.end(), saved.begin() + static_cast<std::ptrdiff_t>(blk * nz));
     fill(s, e);
     run(z.data(), e - s, false);
+    if (all && blk + 1 < blocks) stash(s, e, false);
   }
   // Backward pass from the last forward output, block by block from the end; buf still holds the
   // last block's forward outputs. Blocks before the first kept sample are not needed.
@@ -581,10 +601,14 @@ void FiltFiltPick(const std::vector<double>& b, const std::vector<double>& a, st
     const std::size_t s = blk * kBlockRows, e = std::min(len, s + kBlockRows);
     if (e <= nfact + first) break;
     if (blk + 1 < blocks) {
-      std::copy(saved.begin() + static_cast<std::ptrdiff_t>(blk * nz),
-                saved.begin() + static_cast<std::ptrdiff_t>((blk + 1) * nz), z.begin());
-      fill(s, e);
-      run(z.data(), e - s, false);
+      if (all) {
+        stash(s, e, true);
+      } else {
+        std::copy(saved.begin() + static_cast<std::ptrdiff_t>(blk * nz),
+                  saved.begin() + static_cast<std::ptrdiff_t>((blk + 1) * nz), z.begin());
+        fill(s, e);
+        run(z.data(), e - s, false);
+      }
     }
     run(zb.data(), e - s, true);
     keep(s, e, nfact);
