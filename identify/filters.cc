@@ -541,7 +541,8 @@ void FiltFiltPick(const std::vector<double>& b, const std::vector<double>& a, st
     groups.push_back({c0, w, Df2tKernel(order, w)});
   }
   const std::size_t nz = static_cast<std::size_t>(order) * cols;  // state of all signals
-  // The state of signal c0 + w of a group is at z[c0 * order + j * w + w'].
+  // State j of signal c0 + v of the group starting at signal c0 (of width w) is at
+  // z[c0 * order + j * w + v].
   auto run = [&](double* z, std::size_t rows, bool backward) {
     for (const Group& g : groups) {
       double* p = buf.data() + g.c0 + (backward ? (rows - 1) * cols : 0);

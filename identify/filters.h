@@ -89,7 +89,8 @@ std::size_t DecimationFirst(std::size_t n, int r);
 // (so, bar a compiler contracting into fused multiply-adds, bit for bit). Memory: instead of the
 // padded record of every signal, the forward pass keeps its filter state every few hundred
 // samples and recomputes the forward output block by block for the backward pass, so only a
-// block of rows, the states and the kept outputs are held.
+// block of rows, the states and the kept outputs are held (when every sample is kept, the output
+// arrays hold the forward output until the backward pass overwrites it).
 
 // Writes rows [begin, end) of `columns` signals into out, row-major:
 // out[(k - begin) * columns + c] = sample k of signal c. Called several times per row, in any
