@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -295,6 +296,8 @@ bool HaveAvx2() {
 #endif
 }
 
+std::atomic<FilterKernels> forced_kernels{FilterKernels::kBest};
+
 // The kernel for `order` and a group of w (1..kMaxGroup) signals.
 Df2tFn Df2tKernel(int order, int w) {
   constexpr auto kSeq = std::make_index_sequence<kMaxGroup>();
@@ -302,13 +305,19 @@ Df2tFn Df2tKernel(int order, int w) {
   static constexpr auto sse4 = Df2tTable<1, 4>(kSeq), sse8 = Df2tTable<1, 8>(kSeq);
   static constexpr auto avx4 = Df2tTable<2, 4>(kSeq), avx8 = Df2tTable<2, 8>(kSeq);
   const std::size_t i = static_cast<std::size_t>(w - 1);
-  const bool avx2 = HaveAvx2();
+  const FilterKernels kernels = forced_kernels.load(std::memory_order_relaxed);
+  if (kernels == FilterKernels::kGeneric) return any[i];
+  const bool avx2 = kernels == FilterKernels::kBest && HaveAvx2();
   if (order == 4) return avx2 ? avx4[i] : sse4[i];
   if (order == 8) return avx2 ? avx8[i] : sse8[i];
   return any[i];
 }
 
 }  // namespace
+
+void SetFilterKernels(FilterKernels kernels) {
+  forced_kernels.store(kernels, std::memory_order_relaxed);
+}
 
 TransferFunction ButterLowPass(int order, double wn) {
   CheckOrderAndCutoff("ButterLowPass", order, wn);

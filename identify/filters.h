@@ -113,6 +113,12 @@ Eigen::MatrixXd FiltFiltColumns(const std::vector<double>& b, const std::vector<
 // Decimate(x.col(c), r) for every column c of x (rows = samples); ceil(rows / r) rows.
 Eigen::MatrixXd DecimateColumns(const Eigen::MatrixXd& x, int r);
 
+// The recursion kernels the multi-signal filters use: by default the best the CPU runs (AVX2,
+// else SSE2) for orders 4 and 8 and a generic one for the other orders. The others can be forced
+// so that tests cover every path on one machine. Process-wide; not for use while filtering.
+enum class FilterKernels { kBest, kSse2, kGeneric };
+void SetFilterKernels(FilterKernels kernels);
+
 }  // namespace adaptune
 
 #endif  // ADAPTUNE_IDENTIFY_FILTERS_H_

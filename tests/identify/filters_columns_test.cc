@@ -99,6 +99,32 @@ TEST(FiltersColumnsTest, DecimateColumnsMatchesDecimatePerColumn) {
   }
 }
 
+// Every kernel set (the CPU's best, SSE2, the generic one) gives the single-signal results.
+TEST(FiltersColumnsTest, EveryKernelSetMatchesFiltFilt) {
+  unsigned seed = 500;
+  for (FilterKernels kernels :
+       {FilterKernels::kSse2, FilterKernels::kGeneric, FilterKernels::kBest}) {
+    SetFilterKernels(kernels);
+    for (int order : {4, 8}) {
+      const TransferFunction tf = Cheby1LowPass(order, 0.05, 0.08);
+      for (std::size_t n : {257, 2561}) {
+        for (int cols : {1, 2, 3, 5, 8}) {
+          const Eigen::MatrixXd x = RandomSignals(n, cols, seed++);
+          const Eigen::MatrixXd y = FiltFiltColumns(tf.b, tf.a, x);
+          const Eigen::MatrixXd d = DecimateColumns(x, 10);
+          for (int c = 0; c < cols; ++c) {
+            const std::string what = "kernels " + std::to_string(static_cast<int>(kernels)) +
+                                     " order " + std::to_string(order);
+            ExpectColumnNear(FiltFilt(tf.b, tf.a, Column(x, c)), y, c, what);
+            ExpectColumnNear(Decimate(Column(x, c), 10), d, c, what + " decimate");
+          }
+        }
+      }
+    }
+  }
+  SetFilterKernels(FilterKernels::kBest);
+}
+
 TEST(FiltersColumnsTest, FiltFiltPickKeepsTheRequestedSamples) {
   const std::size_t n = 1500;
   const Eigen::MatrixXd x = RandomSignals(n, 3, 7);
