@@ -1,4 +1,5 @@
-// Tests of the .mat reader/writer details (data/mat.h), with files made directly with matio.
+// Tests of the .mat reader/writer details (data/mat.h). Files made directly with matio, and by hand
+// from the format description, cross-check the own MAT 5 reader and writer against matio.
 #include "data/mat.h"
 
 #include <gtest/gtest.h>
