@@ -69,7 +69,8 @@ struct LoggedRun {
 // (ReadCsv) or ".mat" (ReadMat). Throws std::invalid_argument for any other extension or for
 // malformed content, std::runtime_error when the file cannot be opened or read. A non-empty
 // `channels` limits the channels of a .mat file to those names (the others are not even
-// decompressed; scalars are always read); CSV files are read whole.
+// decompressed or checked, so a ragged unused vector is no error then; scalars are always read);
+// CSV files are read whole.
 LoggedRun ReadLoggedRun(const std::string& path, const std::vector<std::string>& channels = {});
 
 // Writes `run` atomically to `path`, choosing the format by extension like ReadLoggedRun

@@ -23,6 +23,8 @@
 // go through matio, which is loaded at run time on first use (data/matio_backend.cc): linking it
 // would load HDF5 and its network stack into every process. Both paths may be used from several
 // threads (matio calls are serialized). matio's log output goes into the exception messages.
+// MAT 5 files are mapped into memory while read: a file that another process truncates meanwhile
+// ends the process with SIGBUS, as with any mapped file.
 #ifndef ADAPTUNE_DATA_MAT_H_
 #define ADAPTUNE_DATA_MAT_H_
 

@@ -183,10 +183,28 @@ class MemorySource : public Source {
 
  private:
   void DoRead(unsigned char* out, std::size_t n) override {
+    if (n == 0) return;
     std::memcpy(out, p_, n);
     p_ += n;
   }
   const unsigned char* p_;
+};
+
+// A zlib inflate stream, ended on scope exit (also when a constructor using it throws).
+class ZStream {
+ public:
+  ZStream() = default;
+  ZStream(const ZStream&) = delete;
+  ZStream& operator=(const ZStream&) = delete;
+  ~ZStream() {
+    if (started_) inflateEnd(&zs_);
+  }
+  bool Start() { return started_ = inflateInit(&zs_) == Z_OK; }
+  z_stream& operator*() { return zs_; }
+
+ private:
+  z_stream zs_{};
+  bool started_ = false;
 };
 
 // Inflates the miCOMPRESSED payload (`size` bytes at `p`) of variable `index`; its first 8
@@ -195,9 +213,8 @@ class InflateSource : public Source {
  public:
   InflateSource(const std::string& path, std::size_t index, const ByteOrder& order,
                 const unsigned char* p, std::size_t size)
-      : Source(8), path_(path), index_(index) {
-    if (inflateInit(&zs_) != Z_OK) Fail("cannot start zlib");
-    started_ = true;
+      : Source(8), path_(path), index_(index), zs_(*stream_) {
+    if (!stream_.Start()) Fail("cannot start zlib");
     zs_.next_in = const_cast<Bytef*>(p);
     zs_.avail_in = static_cast<uInt>(std::min<std::size_t>(size, std::numeric_limits<uInt>::max()));
     unsigned char tag[8];
@@ -214,8 +231,22 @@ class InflateSource : public Source {
     }
     set_remaining(nbytes);
   }
-  ~InflateSource() override {
-    if (started_) inflateEnd(&zs_);
+
+  // Inflates the rest of the stream, which must end there with a valid checksum (the values
+  // read so far are only known to be intact then).
+  void Finish(const std::string& name) {
+    unsigned char scratch[256];
+    int rc = Z_OK;
+    while (rc == Z_OK) {
+      zs_.next_out = scratch;
+      zs_.avail_out = sizeof(scratch);
+      rc = inflate(&zs_, Z_NO_FLUSH);
+    }
+    if (rc != Z_STREAM_END) {
+      Fail("variable `" + name + "`: the zlib stream is corrupt or cut short" +
+           (zs_.msg != nullptr ? std::string(" (zlib: ") + zs_.msg + ")" : std::string()) +
+           "; expected a complete stream with a valid checksum");
+    }
   }
 
  private:
@@ -237,8 +268,8 @@ class InflateSource : public Source {
 
   const std::string& path_;
   std::size_t index_;
-  z_stream zs_{};
-  bool started_ = false;
+  ZStream stream_;
+  z_stream& zs_;
 };
 
 // One sub-element's header; a small element's data (at most 4 bytes) comes with it.
@@ -317,14 +348,7 @@ class MatrixParser {
              std::to_string(count * size) + " (" + std::to_string(count) + " values of " +
              std::to_string(size) + " bytes)");
       }
-      item.values.resize(count);
-      if (real.type == kMiDouble && !order_.swap) {
-        Payload(real, item.values.data(), real.nbytes);
-      } else {
-        std::vector<unsigned char> raw(real.nbytes);
-        Payload(real, raw.data(), raw.size());
-        ConvertNumeric(order_, real.type, raw.data(), count, item.values.data());
-      }
+      ReadValues(real, count, size, &item.values);
       return item;
     }
     // The units text.
@@ -393,6 +417,34 @@ class MatrixParser {
     return e;
   }
 
+  // The `count` values (`size` bytes each) of numeric element `e` as doubles. The buffer grows
+  // as the data arrive, so a corrupt count in a small compressed file fails on the missing data
+  // instead of allocating first.
+  void ReadValues(const Element& e, std::size_t count, std::size_t size, std::vector<double>* out) {
+    out->clear();
+    if (e.small) {
+      out->resize(count);
+      ConvertNumeric(order_, e.type, e.small_data, count, out->data());
+      return;
+    }
+    constexpr std::size_t kChunk = std::size_t{1} << 17;  // values per step (1 MB of doubles)
+    const bool direct = e.type == kMiDouble && !order_.swap;
+    std::vector<unsigned char> raw;
+    for (std::size_t done = 0; done < count;) {
+      const std::size_t k = std::min(kChunk, count - done);
+      out->resize(done + k);
+      if (direct) {
+        source_.Read(out->data() + done, k * size);
+      } else {
+        raw.resize(k * size);
+        source_.Read(raw.data(), raw.size());
+        ConvertNumeric(order_, e.type, raw.data(), k, out->data() + done);
+      }
+      done += k;
+    }
+    source_.Skip((8 - e.nbytes % 8) % 8);
+  }
+
   // Copies the data of `e` (`n` == e.nbytes bytes) to `out` and skips its padding.
   void Payload(const Element& e, void* out, std::size_t n) {
     if (e.small) {
@@ -422,20 +474,25 @@ std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, 
   const bool file_little = bytes[126] == 'I' && bytes[127] == 'M';
   order.swap = file_little != (std::endian::native == std::endian::little);
   // Offset of the subsystem-data element (MATLAB objects), 0 when there is none.
+  // Writers mark "none" with 8 zero bytes or 8 blanks; any other value is an offset (which may
+  // well consist of 0x00 and 0x20 bytes, e.g. 0x2000).
   std::uint64_t subsys = 0;
-  bool subsys_blank = true;
+  bool all_zero = true, all_blank = true;
   for (int i = 0; i < 8; ++i) {
     const unsigned char b = bytes[116 + i];
-    if (b != 0 && b != ' ') subsys_blank = false;
+    all_zero = all_zero && b == 0;
+    all_blank = all_blank && b == ' ';
     subsys |= std::uint64_t{b} << (8 * (file_little ? i : 7 - i));
   }
-  if (subsys_blank) subsys = 0;
+  if (all_zero || all_blank) subsys = 0;
 
   std::vector<Item> items;
   std::size_t count = 0;
   std::size_t pos = kHeaderSize;
   while (pos < size) {
     if (size - pos < 8) {
+      // Up to 7 zero bytes of padding after the last variable are harmless (matio accepts them).
+      if (std::all_of(bytes + pos, bytes + size, [](unsigned char b) { return b == 0; })) break;
       throw std::invalid_argument(
           path + ": truncated or corrupt MAT 5 file: " + std::to_string(size - pos) +
           " stray byte(s) at offset " + std::to_string(pos) + " after variable " +
@@ -463,6 +520,7 @@ std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, 
     if (type == kMiCompressed) {
       InflateSource source(path, count, order, bytes + element + 8, nbytes);
       items.push_back(MatrixParser(path, count, order, &source, wanted).Parse());
+      if (items.back().role != Role::kSkip) source.Finish(items.back().name);
     } else {
       MemorySource source(bytes + element + 8, nbytes);
       items.push_back(MatrixParser(path, count, order, &source, wanted).Parse());
@@ -473,7 +531,7 @@ std::vector<Item> ReadMat5(const std::string& path, const unsigned char* bytes, 
 
 namespace {
 
-// Appends little-endian values (the writer always writes "IM" files on a little-endian layout).
+// Appends values in the host's byte order (the file's, see the header in WriteMat5).
 class Buffer {
  public:
   void U32(std::uint32_t v) { Raw(&v, 4); }
@@ -529,8 +587,6 @@ std::vector<unsigned char> MatrixElement(const std::string& name, std::uint32_t 
 
 void WriteMat5(const LoggedRun& run, const std::u16string& units, bool compress,
                const std::string& path, const std::string& tmp_path) {
-  static_assert(std::endian::native == std::endian::little,
-                "the MAT 5 writer writes little-endian (IM) files from host memory");
   const std::size_t limit = std::numeric_limits<std::int32_t>::max();
   for (const Channel& c : run.channels) {
     if (c.values.size() > limit / 8) {
@@ -558,10 +614,11 @@ void WriteMat5(const LoggedRun& run, const std::u16string& units, bool compress,
   static constexpr char kText[] = "MATLAB 5.0 MAT-file, Platform: GLNXA64, Created by: adaptune";
   std::memcpy(header, kText, sizeof(kText) - 1);
   std::memset(header + 116, 0, 8);
-  header[124] = 0x00;
-  header[125] = 0x01;
-  header[126] = 'I';
-  header[127] = 'M';
+  // Version 0x0100 and the endian indicator "MI" as 16-bit values in the host's byte order, like
+  // every tag and value that follows: "IM" on little-endian hosts.
+  const std::uint16_t version = 0x0100, endian = ('M' << 8) | 'I';
+  std::memcpy(header + 124, &version, 2);
+  std::memcpy(header + 126, &endian, 2);
   put(header, sizeof(header));
 
   auto write_element = [&](std::vector<unsigned char> element) {

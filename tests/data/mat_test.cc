@@ -308,6 +308,24 @@ TEST(MatRead, CorruptCompressedDataAndDuplicatesAreErrors) {
   std::ofstream(dir.File("broken.mat"), std::ios::binary) << broken;
   EXPECT_TRUE(Contains(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("broken.mat")); }),
                        dir.File("broken.mat") + ": corrupt MAT 5 file: compressed variable 1"));
+  // A flipped checksum (the last 4 bytes of the first variable's zlib stream).
+  std::uint32_t packed_size = 0;
+  std::memcpy(&packed_size, bytes.data() + 132, 4);
+  std::string bad_sum = bytes;
+  for (std::size_t i = 136 + packed_size - 4; i < 136 + packed_size; ++i) {
+    bad_sum[i] = static_cast<char>(~bad_sum[i]);
+  }
+  std::ofstream(dir.File("sum.mat"), std::ios::binary) << bad_sum;
+  EXPECT_TRUE(Contains(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("sum.mat")); }),
+                       dir.File("sum.mat") +
+                           ": corrupt MAT 5 file: compressed variable 1: variable `t`: the zlib "
+                           "stream is corrupt or cut short"));
+  // Zero padding after the last variable is accepted, other stray bytes are not.
+  std::ofstream(dir.File("padded.mat"), std::ios::binary) << bytes << std::string(4, '\0');
+  EXPECT_EQ(ReadMat(dir.File("padded.mat")).Get("y").values, y);
+  std::ofstream(dir.File("stray.mat"), std::ios::binary) << bytes << std::string(4, 'x');
+  EXPECT_TRUE(Contains(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("stray.mat")); }),
+                       "4 stray byte(s) at offset"));
   // The same variables twice (the file's elements appended once more).
   std::ofstream(dir.File("twice.mat"), std::ios::binary) << bytes << bytes.substr(128);
   EXPECT_EQ(MessageOf<std::invalid_argument>([&] { ReadMat(dir.File("twice.mat")); }),
@@ -475,6 +493,50 @@ TEST(MatWrite, OwnWriterMatchesMatio) {
     std::ifstream b(own, std::ios::binary);
     EXPECT_EQ(first, std::string((std::istreambuf_iterator<char>(b)), {}));
   }
+}
+
+// The subsystem-data offset in the header (MATLAB objects) skips the element there, also for an
+// offset such as 0x2000 whose bytes are all 0x00 or 0x20 like a blank field.
+TEST(MatRead, SubsystemElementIsSkipped) {
+  TempDir dir;
+  LoggedRun run;
+  // Header 128 bytes + `t` (8 tag + 48 header + 8 * 1001 data) = 8192: `s` starts at 0x2000.
+  std::vector<double> t(1001), v(1001, 7.0);
+  for (int i = 0; i < 1001; ++i) t[i] = i;
+  run.Add("t", "s", t);
+  run.Add("s", "", v);
+  const std::string path = dir.File("subsys.mat");
+  WriteMat(run, path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::uint32_t type = 0;
+  std::memcpy(&type, bytes.data() + 0x2000, 4);
+  ASSERT_EQ(type, 14u);  // miMATRIX `s` at 0x2000
+  EXPECT_EQ(ReadMat(path).ChannelNames(), (std::vector<std::string>{"t", "s"}));
+  const char offset[8] = {0x00, 0x20, 0, 0, 0, 0, 0, 0};
+  bytes.replace(116, 8, offset, 8);
+  std::ofstream(path, std::ios::binary) << bytes;
+  EXPECT_EQ(ReadMat(path).ChannelNames(), (std::vector<std::string>{"t"}));
+  bytes.replace(116, 8, std::string(8, ' '));
+  std::ofstream(path, std::ios::binary) << bytes;
+  EXPECT_EQ(ReadMat(path).ChannelNames(), (std::vector<std::string>{"t", "s"}));
+}
+
+TEST(MatWrite, HeaderIsMat5WithoutATimestamp) {
+  TempDir dir;
+  LoggedRun run;
+  run.Add("t", "s", {0, 1});
+  const std::string path = dir.File("header.mat");
+  WriteMat(run, path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_GE(bytes.size(), 128u);
+  EXPECT_EQ(bytes.substr(0, 60), "MATLAB 5.0 MAT-file, Platform: GLNXA64, Created by: adaptune");
+  EXPECT_EQ(bytes.substr(60, 56), std::string(56, ' '));
+  EXPECT_EQ(bytes.substr(116, 12), std::string("\0\0\0\0\0\0\0\0\x00\x01IM", 12));
 }
 
 TEST(MatWrite, ConcurrentWritesAndReads) {
