@@ -33,7 +33,7 @@ void PrepareHeapForSignalBuffers() {
     // Advice only: an error (no THP support) leaves the heap as it was.
     (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
   }
-  mallopt(M_TOP_PAD, 0);
+  mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again for later growth
 #endif
 }
 

@@ -10,7 +10,8 @@ namespace adaptune::cli {
 // whose 2 MB-aligned part is marked for transparent huge pages (MADV_HUGEPAGE; without effect
 // where the system disables them). First touches of fresh memory then cost one fault per 2 MB
 // instead of one per 4 KB page, which dominates the CPU time of a whole `identify` run on a
-// virtual machine (docs/benchmarks.md). Affects the whole process; call once, early.
+// virtual machine (docs/benchmarks.md). Affects the whole process; call once, early: main() does
+// for the `identify` subcommand only.
 void PrepareHeapForSignalBuffers();
 
 }  // namespace adaptune::cli

@@ -5,7 +5,6 @@
 #include <filesystem>
 
 #include "cli/app.h"
-#include "cli/heap.h"
 #include "data/atomic_write.h"
 #include "identify/identify_spec.h"
 
@@ -153,7 +152,6 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
 }
 
 int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) {
-  PrepareHeapForSignalBuffers();
   IdentifySpec spec = LoadIdentifySpec(o.spec, o.overrides);
   if (!o.runs.empty()) {
     std::vector<RunSpec> kept;
