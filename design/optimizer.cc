@@ -253,6 +253,10 @@ const SolverTable* LoadSolvers() {
                              "; expected " +
                              std::to_string(optimizer_internal::kSolversAbiVersion) +
                              " (a module from another build; rebuild adaptune_solvers)");
+  if (!(table->type_sizes == optimizer_internal::kSolversTypeSizes))
+    throw std::runtime_error("cannot use " + what +
+                             ": its types differ in size from this program's (a module from "
+                             "another build; rebuild adaptune_solvers)");
   return table;
 }
 

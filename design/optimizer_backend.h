@@ -8,8 +8,9 @@
 // Internal to design/: only optimizer.cc and the module's sources include this header. The core
 // and the module are built together from the same sources by the same compiler, so C++ types
 // may cross the boundary; the module calls back into the core only through the virtual functions
-// of SolverEvaluator (the module links no symbol of the executable), and it reports an exception
-// of evaluate_batch as StartOutcome::error rather than letting it cross the boundary.
+// of SolverEvaluator (the module links no symbol of the executable), and it reports any exception
+// of a start (from evaluate_batch, an allocation, Ipopt) as StartOutcome::error rather than
+// letting it cross the boundary (optimizer_solvers.cc).
 #pragma once
 
 #include <cstddef>
@@ -72,9 +73,21 @@ struct NloptStart {
 // is refused with a clear message instead of crashing.
 inline constexpr int kSolversAbiVersion = 1;
 
+// The sizes of the types that cross the boundary, as a second check that the module and the
+// program were built from the same sources (a forgotten version bump, a stale module found
+// first on LD_LIBRARY_PATH).
+struct SolverTypeSizes {
+  std::size_t problem, options, evaluation, outcome, nlopt_start;
+  bool operator==(const SolverTypeSizes&) const = default;
+};
+inline constexpr SolverTypeSizes kSolversTypeSizes = {sizeof(OptimizationProblem),
+                                                      sizeof(OptimizerOptions), sizeof(Evaluation),
+                                                      sizeof(StartOutcome), sizeof(NloptStart)};
+
 struct SolverTable {
   int abi_version;
   std::size_t table_size;  // sizeof(SolverTable) in the module
+  SolverTypeSizes type_sizes;
   StartOutcome (*run_nlopt)(const OptimizationProblem& problem, const OptimizerOptions& options,
                             const NloptStart& start, std::vector<double> x,
                             SolverEvaluator* evaluator);

@@ -96,7 +96,9 @@ TEST(SolversModule, AModuleThatCannotBeLoadedIsAnErrorNamingTheFile) {
   EXPECT_FALSE(std::filesystem::exists(tmp.dir() / "a.yaml"));
 }
 
-TEST(SolversModule, SimulateAndPolesNeverLoadTheModule) {
+// simulate, poles and --version run with the module unloadable (the library check above shows
+// that the binary does not link the solvers at all).
+TEST(SolversModule, SimulateAndPolesRunWithoutTheModule) {
   InTempDir tmp;
   // A module path that cannot load: any attempt to load it would fail the command.
   const ModuleOverride override_module((tmp.dir() / "missing.so").string());
