@@ -101,6 +101,10 @@ TEST(FiltersColumnsTest, DecimateColumnsMatchesDecimatePerColumn) {
 
 // Every kernel set (the CPU's best, SSE2, the generic one) gives the single-signal results.
 TEST(FiltersColumnsTest, EveryKernelSetMatchesFiltFilt) {
+  // The best kernels again however the test ends (a fatal failure returns early).
+  struct Restore {
+    ~Restore() { SetFilterKernels(FilterKernels::kBest); }
+  } restore;
   unsigned seed = 500;
   for (FilterKernels kernels :
        {FilterKernels::kSse2, FilterKernels::kGeneric, FilterKernels::kBest}) {
@@ -122,7 +126,6 @@ TEST(FiltersColumnsTest, EveryKernelSetMatchesFiltFilt) {
       }
     }
   }
-  SetFilterKernels(FilterKernels::kBest);
 }
 
 TEST(FiltersColumnsTest, FiltFiltPickKeepsTheRequestedSamples) {
