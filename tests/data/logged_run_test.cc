@@ -18,11 +18,18 @@
 
 #include "data/csv.h"
 #include "data/mat.h"
+#include "tests/data/data_test_util.h"
 
 namespace adaptune {
 namespace {
 
 namespace fs = std::filesystem;
+using data_testing::Contains;
+using data_testing::ExpectSameRun;
+using data_testing::MessageOf;
+using data_testing::ReadFile;
+using data_testing::SameBits;
+using data_testing::TempDir;
 
 const std::string kEmpsMat = ADAPTUNE_SHARED_DATA_DIR "/emps/DATA_EMPS.mat";
 const std::string kEmpsCsv = ADAPTUNE_SHARED_DATA_DIR "/emps/DATA_EMPS.csv";
@@ -30,94 +37,9 @@ const std::string kPulsesMat = ADAPTUNE_SHARED_DATA_DIR "/emps/DATA_EMPS_PULSES.
 const std::string kPulsesCsv = ADAPTUNE_SHARED_DATA_DIR "/emps/DATA_EMPS_PULSES.csv";
 constexpr std::size_t kEmpsSamples = 24841;
 
-// A fresh folder under ::testing::TempDir() for the current test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("adaptune_data_") + info->test_suite_name() + "_" +
-                       info->name() + "_" + std::to_string(::getpid());
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    path_ = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-  // Names of the entries of the folder.
-  std::vector<std::string> List() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
-
 void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-::testing::AssertionResult Contains(const std::string& haystack, const std::string& needle) {
-  if (haystack.find(needle) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "`" << haystack << "` does not contain `" << needle << "`";
-}
-
-// Runs `f`, expecting it to throw E; returns what().
-template <typename E, typename F>
-std::string MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "unexpected exception type: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "no exception thrown";
-  return "";
-}
-
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-
-// Expects `a` and `b` to hold the same channels (names, units, values bit for bit) and scalars.
-void ExpectSameRun(const LoggedRun& a, const LoggedRun& b) {
-  ASSERT_EQ(a.ChannelNames(), b.ChannelNames());
-  for (std::size_t c = 0; c < a.channels.size(); ++c) {
-    const Channel& x = a.channels[c];
-    const Channel& y = b.channels[c];
-    EXPECT_EQ(x.unit, y.unit) << x.name;
-    ASSERT_EQ(x.values.size(), y.values.size()) << x.name;
-    std::size_t mismatches = 0;
-    for (std::size_t i = 0; i < x.values.size(); ++i) {
-      if (!SameBits(x.values[i], y.values[i]) && mismatches++ < 5) {
-        ADD_FAILURE() << "channel " << x.name << " sample " << i + 1 << ": " << x.values[i]
-                      << " vs " << y.values[i];
-      }
-    }
-    EXPECT_EQ(mismatches, 0u) << x.name;
-  }
-  ASSERT_EQ(a.scalars.size(), b.scalars.size());
-  for (const auto& [name, value] : a.scalars) {
-    const auto it = b.scalars.find(name);
-    ASSERT_NE(it, b.scalars.end()) << name;
-    EXPECT_TRUE(SameBits(value, it->second)) << name << ": " << value << " vs " << it->second;
-  }
 }
 
 // A run with awkward values: every one must survive a round trip bit for bit.

@@ -13,57 +13,22 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "tests/data/data_test_util.h"
+
 namespace adaptune {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh folder under ::testing::TempDir() for the current test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ =
-        fs::path(::testing::TempDir()) / (std::string("adaptune_mat_") + info->test_suite_name() +
-                                          "_" + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
-::testing::AssertionResult Contains(const std::string& haystack, const std::string& needle) {
-  if (haystack.find(needle) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "`" << haystack << "` does not contain `" << needle << "`";
-}
-
-template <typename E, typename F>
-std::string MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "unexpected exception type: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "no exception thrown";
-  return "";
-}
+using data_testing::Contains;
+using data_testing::ExpectSameRun;
+using data_testing::MessageOf;
+using data_testing::ReadFile;
+using data_testing::TempDir;
 
 // Writes variables to a MAT file with matio directly.
 class MatMaker {
@@ -145,15 +110,6 @@ MatReadOptions ViaMatio() {
   MatReadOptions o;
   o.backend = MatBackend::kMatio;
   return o;
-}
-
-void ExpectSameRun(const LoggedRun& a, const LoggedRun& b) {
-  ASSERT_EQ(a.ChannelNames(), b.ChannelNames());
-  for (std::size_t i = 0; i < a.channels.size(); ++i) {
-    EXPECT_EQ(a.channels[i].unit, b.channels[i].unit) << a.channels[i].name;
-    EXPECT_EQ(a.channels[i].values, b.channels[i].values) << a.channels[i].name;
-  }
-  EXPECT_EQ(a.scalars, b.scalars);
 }
 
 TEST(MatRead, ConvertsNumericTypesAndSkipsOthers) {
@@ -298,11 +254,7 @@ TEST(MatRead, CorruptCompressedDataAndDuplicatesAreErrors) {
   run.Add("y", "m", y);
   const std::string path = dir.File("packed.mat");
   WriteMat(run, path, {MatVersion::kMat5, true});
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  std::string bytes = ReadFile(path);
   std::string broken = bytes;
   for (std::size_t i = 300; i < 340; ++i) broken[i] = static_cast<char>(~broken[i]);
   std::ofstream(dir.File("broken.mat"), std::ios::binary) << broken;
@@ -487,11 +439,9 @@ TEST(MatWrite, OwnWriterMatchesMatio) {
       ExpectSameRun(run, ReadMat(path));
       ExpectSameRun(run, ReadMat(path, ViaMatio()));
     }
-    std::ifstream a(own, std::ios::binary);
-    const std::string first((std::istreambuf_iterator<char>(a)), {});
+    const std::string first = ReadFile(own);
     WriteMat(run, own, {MatVersion::kMat5, compress});
-    std::ifstream b(own, std::ios::binary);
-    EXPECT_EQ(first, std::string((std::istreambuf_iterator<char>(b)), {}));
+    EXPECT_EQ(first, ReadFile(own));
   }
 }
 
@@ -507,11 +457,7 @@ TEST(MatRead, SubsystemElementIsSkipped) {
   run.Add("s", "", v);
   const std::string path = dir.File("subsys.mat");
   WriteMat(run, path);
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  std::string bytes = ReadFile(path);
   std::uint32_t type = 0;
   std::memcpy(&type, bytes.data() + 0x2000, 4);
   ASSERT_EQ(type, 14u);  // miMATRIX `s` at 0x2000
@@ -531,8 +477,7 @@ TEST(MatWrite, HeaderIsMat5WithoutATimestamp) {
   run.Add("t", "s", {0, 1});
   const std::string path = dir.File("header.mat");
   WriteMat(run, path);
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string bytes = ReadFile(path);
   ASSERT_GE(bytes.size(), 128u);
   EXPECT_EQ(bytes.substr(0, 60), "MATLAB 5.0 MAT-file, Platform: GLNXA64, Created by: adaptune");
   EXPECT_EQ(bytes.substr(60, 56), std::string(56, ' '));

@@ -15,6 +15,7 @@
 #include "identify/identify_spec.h"
 #include "identify/oe_emps.h"
 #include "identify/output_error.h"
+#include "tests/identify/identify_test_util.h"
 
 namespace adaptune {
 namespace {
@@ -32,17 +33,7 @@ std::filesystem::path TestDir() {
   return dir;
 }
 
-template <class F>
-void ExpectInvalid(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one containing " << parts[0];
-  } catch (const std::invalid_argument& e) {
-    for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
-          << "message: " << e.what() << "\nmissing: " << p;
-  }
-}
+using identify_testing::ExpectInvalid;
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);

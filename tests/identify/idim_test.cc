@@ -17,12 +17,13 @@
 
 #include "data/atomic_write.h"
 #include "data/logged_run.h"
+#include "data/sha256.h"
 #include "data/sim_config.h"
 #include "identify/emps_ols.h"
 #include "identify/identify_spec.h"
 #include "identify/regression.h"
-#include "data/sha256.h"
 #include "models/simulator.h"
+#include "tests/identify/identify_test_util.h"
 
 namespace adaptune {
 namespace {
@@ -41,18 +42,7 @@ std::string TempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("adaptune_idim_test_" + name)).string();
 }
 
-// Expects `f` to throw std::invalid_argument whose message contains every one of `parts`.
-template <class F>
-void ExpectInvalid(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one containing " << parts[0];
-  } catch (const std::invalid_argument& e) {
-    for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
-          << "message: " << e.what() << "\nmissing: " << p;
-  }
-}
+using identify_testing::ExpectInvalid;
 
 // Weighted least squares by column-pivoting QR (the closed form the Ceres solve must match).
 Eigen::VectorXd ClosedForm(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
