@@ -4,7 +4,8 @@
 add_executable(adaptune-bench adaptune_bench.cc)
 target_link_libraries(adaptune-bench PRIVATE adaptune_models adaptune_identify adaptune_design)
 target_compile_definitions(adaptune-bench PRIVATE
-  ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}")
+  ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}"
+  ADAPTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(bench_simulate simulate_bench.cc)
 target_link_libraries(bench_simulate PRIVATE adaptune_models benchmark::benchmark)

@@ -5,6 +5,8 @@
 //   adaptune-bench w2 [--nlopt] [--repeat N]
 //                                    W2 'rt-design': 200 W1 evaluations of a Nelder-Mead design
 //   adaptune-bench w3 [DATA_DIR]     W3 'emps-idim' (folder holding DATA_EMPS.mat)
+//   adaptune-bench agv [--repeat N]  one 20 s AGV run under SISO RFPT at 1 ms control
+//                                    (data/examples/agv_rfpt_adaptive.yaml)
 //
 // Times are std::chrono::steady_clock seconds of the work only (the problem is built once before
 // timing): t_adapt_s is the median of N adaptive runs, in_script_s the median of N (adaptive + PD)
@@ -22,6 +24,7 @@
 #include "bench/w1_problem.h"
 #include "bench/w2_problem.h"
 #include "data/logged_run.h"
+#include "data/sim_config.h"
 #include "design/nelder_mead.h"
 #include "design/optimizer.h"
 #include "identify/emps_ols.h"
@@ -41,6 +44,8 @@ void PrintUsage() {
                "                    Nelder-Mead variant, or with --nlopt NLopt's LN_NELDERMEAD;\n"
                "                    the search is run N times (default 1), median time reported\n"
                "  w3 [DATA_DIR]     W3 'emps-idim' (DATA_DIR holds DATA_EMPS.mat)\n"
+               "  agv [--repeat N]  the AGV example under SISO RFPT, 20 s at 1 ms control; run N\n"
+               "                    times (default 20), median time reported\n"
                "Prints one line: RESULT tool=cpp workload=<name> key=value ... in_script_s=<s>\n");
 }
 
@@ -195,14 +200,45 @@ int RunW3(const std::string& path) {
   return 0;
 }
 
+// One 20 s AGV run (the example config, loaded before timing; the log is filled as in
+// `simulate`): the median over N runs, which must agree bit for bit.
+int RunAgv(int repeat) {
+  const SimulationConfig c =
+      LoadSimulationConfig(ADAPTUNE_SOURCE_DIR "/data/examples/agv_rfpt_adaptive.yaml");
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> t;
+  SimulationSummary s;
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = Clock::now();
+    SimulationSummary run = Simulate(c.Problem(), c.options);
+    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    if (i > 0 && run.metrics[0].whole.max_abs != s.metrics[0].whole.max_abs) {
+      std::fprintf(stderr, "adaptune-bench agv: run %d differs from run 0\n", i);
+      return kExitBlownUp;
+    }
+    s = std::move(run);
+  }
+  if (!s.IsUsable()) {
+    std::fprintf(stderr, "adaptune-bench agv: the run blew up: %s\n", s.message.c_str());
+    return kExitBlownUp;
+  }
+  std::printf(
+      "RESULT tool=cpp workload=agv err_x=%.16g err_y=%.16g err_q3=%.16g samples=%zu "
+      "derivative_evaluations=%ld in_script_s=%.16g\n",
+      s.metrics[0].whole.max_abs, s.metrics[1].whole.max_abs, s.metrics[2].whole.max_abs,
+      s.log.columns.empty() ? std::size_t{0} : s.log.columns[0].size(), s.derivative_evaluations,
+      Median(t));
+  return kExitOk;
+}
+
 int Main(int argc, char** argv) {
   if (argc < 2) {
     PrintUsage();
     return kExitUsage;
   }
   const std::string workload = argv[1];
-  if (workload == "w1" || workload == "w2") {
-    int repeat = workload == "w1" ? 20 : 1;
+  if (workload == "w1" || workload == "w2" || workload == "agv") {
+    int repeat = workload == "w2" ? 1 : 20;
     bool nlopt = false;
     for (int i = 2; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -230,6 +266,7 @@ int Main(int argc, char** argv) {
       }
       repeat = static_cast<int>(n);
     }
+    if (workload == "agv") return RunAgv(repeat);
     return workload == "w1" ? RunW1(repeat) : RunW2(nlopt, repeat);
   }
   if (workload == "w3") {

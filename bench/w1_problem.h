@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "models/controller.h"
+#include "models/slotine_li.h"
 #include "models/plant.h"
 #include "models/simulator.h"
 #include "models/trajectory.h"

@@ -49,7 +49,7 @@ Resolved Resolve(const SimulationConfig& c) {
     r.position_units.push_back(q.unit);
     r.force_units.push_back(q.force_unit);
   }
-  const ParameterList& a = c.controller->StateInfo();
+  const ControllerSignalList& a = c.controller->ContinuousStates();
   for (const auto& p : a) {
     r.parameter_names.push_back(p.name);
     r.parameter_units.push_back(p.unit);
@@ -175,6 +175,7 @@ void SetupEmit(CLI::App& app, EmitOptions& o) {
 int RunEmit(const EmitOptions& o, std::ostream& out, std::ostream& err) {
   (void)err;
   const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
+  RequireSlotineLiFamily(c, "emit", "no emitted format holds the RFPT law yet");
   const Resolved r = Resolve(c);
   std::string text;
   if (o.format == "yaml")

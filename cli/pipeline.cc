@@ -24,7 +24,7 @@
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
 #include "design/design_problem.h"
-#include "models/controller.h"
+#include "models/slotine_li.h"
 
 #ifndef ADAPTUNE_VERSION
 #define ADAPTUNE_VERSION "0.0.0"

@@ -67,17 +67,23 @@ nlohmann::json ToJson(const SimulationConfig& c, const SimulationSummary& s,
       std::isnan(s.diverged_at_s) ? nlohmann::json(nullptr) : nlohmann::json(s.diverged_at_s);
   j["simulated_s"] = s.simulated_s;
   j["plant"] = c.plant->Name();
-  j["controller"] = {{"type", c.controller_type}, {"model", c.controller_options.model}};
+  j["controller"] = {{"type", c.controller_type}, {"model", c.controller->Name()}};
   for (const auto& m : s.metrics) {
     nlohmann::json mj = MetricsJson(m.whole);
     mj["unit"] = m.unit;
     if (m.window.samples > 0) mj["window"] = MetricsJson(m.window);
     j["metrics"][m.name] = mj;
   }
-  const auto& info = c.controller->StateInfo();
+  const auto& info = c.controller->ContinuousStates();
   j["final_estimates"] = nlohmann::json::object();
   for (std::size_t i = 0; i < s.final_estimates.size(); ++i)
     j["final_estimates"][info[i].name] = s.final_estimates[i];
+  const auto& dinfo = c.controller->DiscreteStates();
+  if (!dinfo.empty()) {
+    j["final_discrete_state"] = nlohmann::json::object();
+    for (std::size_t i = 0; i < s.final_discrete_state.size(); ++i)
+      j["final_discrete_state"][dinfo[i].name] = s.final_discrete_state[i];
+  }
   j["peak_command"] = nlohmann::json::object();
   for (std::size_t i = 0; i < s.peak_command.size(); ++i)
     j["peak_command"][c.plant->Inputs()[i].name] = s.peak_command[i];
@@ -107,16 +113,17 @@ void PrintOne(const SimulationConfig& c, const SimulationSummary& s, const LoopO
   out << c.source << "\n";
   if (!c.description.empty()) out << "  " << c.description << "\n";
   out << "  plant " << c.plant->Name() << ", controller " << c.controller_type << " on model "
-      << c.controller_options.model << ", " << c.trajectory->Describe() << "\n";
+      << c.controller->Name() << ", " << c.trajectory->Describe() << "\n";
+  const std::string fixed_step = o.integrator == IntegratorKind::kRk4 ? "RK4" : "Euler";
   if (o.mode == ControlMode::kSampled)
     out << "  sampled at " << Num(1.0 / o.sample_period_s) << " Hz, "
-        << (o.integrator == IntegratorKind::kRk4 ? "RK4 x" + std::to_string(o.substeps)
-                                                 : std::string("Dormand-Prince 5(4)"))
+        << (o.integrator != IntegratorKind::kDopri5 ? fixed_step + " x" + std::to_string(o.substeps)
+                                                    : std::string("Dormand-Prince 5(4)"))
         << ", " << Num(o.duration_s) << " s\n";
   else
     out << "  continuous, "
-        << (o.integrator == IntegratorKind::kRk4 ? "RK4 step " + Num(o.step_s) + " s"
-                                                 : std::string("Dormand-Prince 5(4)"))
+        << (o.integrator != IntegratorKind::kDopri5 ? fixed_step + " step " + Num(o.step_s) + " s"
+                                                    : std::string("Dormand-Prince 5(4)"))
         << ", " << Num(o.duration_s) << " s\n";
   if (d) {
     out << "  observer "
@@ -159,9 +166,9 @@ void PrintOne(const SimulationConfig& c, const SimulationSummary& s, const LoopO
     }
     out << "\n";
   }
-  if (!s.final_estimates.empty() && c.controller->Adapts()) {
+  if (!s.final_estimates.empty() && s.final_estimates != c.controller->InitialContinuousState()) {
     out << "  final estimates:";
-    const auto& info = c.controller->StateInfo();
+    const auto& info = c.controller->ContinuousStates();
     for (std::size_t i = 0; i < s.final_estimates.size(); ++i)
       out << " " << info[i].name << " = " << Num(s.final_estimates[i]) << " " << info[i].unit
           << (i + 1 < s.final_estimates.size() ? ";" : "");

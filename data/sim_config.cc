@@ -8,64 +8,12 @@
 #include <set>
 #include <sstream>
 
+#include "data/config_values.h"
 #include "data/logged_run.h"
+#include "data/rfpt_config.h"
 
 namespace adaptune {
 namespace {
-
-// Values given as a list (in order) or as a map {name: value} over `names`, starting from
-// `defaults`.
-std::vector<double> NamedValues(const Field& f, const ParameterList& names,
-                                std::vector<double> values) {
-  if (!f.IsDefined()) return values;
-  if (f.IsSequence() || f.IsScalar()) {
-    std::vector<double> v = f.AsDoubles();
-    if (v.size() != names.size())
-      f.Fail(std::to_string(names.size()) + " values (" + ParameterNames(names) + ")");
-    return v;
-  }
-  if (!f.IsMap()) f.Fail("a list or a map of " + ParameterNames(names));
-  for (const auto& key : f.Keys()) {
-    const int i = FindParameter(names, key);
-    if (i < 0) f[key].FailMessage("unknown parameter; known: " + ParameterNames(names));
-    values[i] = f[key].AsDouble();
-  }
-  return values;
-}
-
-// Values of a fitted-parameter file (written by `adaptune identify`, docs/identify.md):
-// `parameters: {NAME: {value: V, ...}}` (or NAME: V). Entries whose NAME is in `names` replace
-// `values`; with `strict`, any other name is an error. `field` is the config key naming the file.
-std::vector<double> ParametersFromFile(const Field& field, const std::string& base_dir,
-                                       const ParameterList& names, std::vector<double> values,
-                                       bool strict) {
-  std::string file = field.AsString();
-  if (!std::filesystem::path(file).is_absolute() && !base_dir.empty())
-    file = (std::filesystem::path(base_dir) / file).string();
-  if (!std::filesystem::exists(file))
-    field.FailMessage("cannot read the parameter file " + file + ": no such file");
-  const Field root = LoadYamlFile(file, {});
-  const Field pf = root["parameters"];
-  if (!pf.IsMap()) pf.Fail("a map {NAME: {value: ...}} of fitted parameters");
-  for (const auto& key : pf.Keys()) {
-    const int i = FindParameter(names, key);
-    if (i < 0) {
-      if (strict) pf[key].FailMessage("unknown parameter; known: " + ParameterNames(names));
-      continue;
-    }
-    const Field e = pf[key];
-    values[static_cast<std::size_t>(i)] = e.IsMap() ? e["value"].AsDouble() : e.AsDouble();
-  }
-  return values;
-}
-
-// One value per axis: a list of NumAxes, or a scalar used for every axis.
-std::vector<double> PerAxis(const Field& f, int axes) {
-  std::vector<double> v = f.AsDoubles();
-  if (v.size() == 1 && axes > 1) v.assign(axes, v[0]);
-  if (static_cast<int>(v.size()) != axes) f.Fail(std::to_string(axes) + " values, one per axis");
-  return v;
-}
 
 FrictionSpec ParseFriction(const Field& f, FrictionSpec spec) {
   f.CheckKeys({"kind", "shape", "smooth_sign_width", "Fc", "Fv", "Fc_neg", "Fv_neg", "Fs", "vs",
@@ -752,6 +700,141 @@ void ConvertPlantVectorsToSi(YAML::Node root, const Plant& plant, const LengthUn
   ScaleNamed(Child(pf, "initial_state"), sf, plant.StateNames());
 }
 
+// The `controller:` section of types slotine_li and pd (docs/config.md): the model, its
+// parameters, the gains, Gamma^-1, initial estimates and the feedback weighting.
+void ParseSlotineLiController(const Field& cf, const std::string& model,
+                              const std::string& base_dir, SimulationConfig& c) {
+  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "gains", "gamma_inv",
+                "initial_estimates", "friction_compensation", "motor_weight",
+                "end_effector_weight"});
+  SlotineLiOptions& so = c.controller_options;
+  so.model = cf["model"].AsString();
+  ParameterList a_info;
+  try {
+    a_info = RegressorParameters(so.model, cf["model"].Path());
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(cf["model"].Where() + ": " + e.what());
+  }
+  const int axes = static_cast<int>(RegressorAxes(so.model, "controller.model"));
+  if (axes != c.plant->NumAxes())
+    cf["model"].Fail("a controller model with " + std::to_string(c.plant->NumAxes()) +
+                     " axes for plant " + model + " (" + so.model + " has " + std::to_string(axes) +
+                     ")");
+  c.controller_model_parameters = NominalValues(a_info);
+  if (cf["model_parameters_file"].IsDefined())
+    c.controller_model_parameters = ParametersFromFile(cf["model_parameters_file"], base_dir,
+                                                       a_info, c.controller_model_parameters, true);
+  c.controller_model_parameters =
+      NamedValues(cf["model_parameters"], a_info, c.controller_model_parameters);
+  const Field gf = cf["gains"];
+  if (!gf.IsMap())
+    gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
+  gf.CheckKeys({"omega0_rad_s", "beta", "working_point", "Kp", "Kd", "Lambda"});
+  // One gains form only (a field of another form would be ignored), entries checked here so that
+  // the message points at the field.
+  auto form = [&](const std::set<std::string>& fields) {
+    for (const auto& key : gf.Keys())
+      if (!fields.count(key))
+        gf[key].FailMessage(
+            "does not belong to this gains form; give one of {omega0_rad_s, beta[, "
+            "working_point]}, {Kd, Lambda} or {Kp, Kd}");
+  };
+  auto per_axis = [&](const std::string& key, bool strict) {
+    const Field f = gf[key];
+    const std::vector<double> v = PerAxis(f, axes);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (strict ? !(v[i] > 0) : !(v[i] >= 0))
+        (f.IsSequence() ? f.At(i) : f).Fail(strict ? "> 0" : ">= 0");
+    return v;
+  };
+  try {
+    if (gf["omega0_rad_s"].IsDefined()) {
+      form({"omega0_rad_s", "beta", "working_point"});
+      const auto w0 = per_axis("omega0_rad_s", true);
+      const auto beta = per_axis("beta", true);
+      const auto inertia =
+          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
+      so.gains = Gains::FromBandwidth(w0, beta, inertia);
+    } else if (gf["Lambda"].IsDefined()) {
+      form({"Kd", "Lambda"});
+      so.gains = Gains::FromKdLambda(per_axis("Kd", true), per_axis("Lambda", false));
+    } else if (gf["Kp"].IsDefined()) {
+      form({"Kp", "Kd"});
+      so.gains = Gains::FromKpKd(per_axis("Kp", false), per_axis("Kd", true));
+    } else {
+      gf.Fail("omega0_rad_s + beta, or Kd + Lambda, or Kp + Kd");
+    }
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(gf.Where() + ": " + e.what());
+  }
+  const int m = static_cast<int>(a_info.size());
+  const std::vector<bool> fr = RegressorFrictionMask(so.model, "controller.model");
+  if (c.controller_type == "pd") {
+    // PD: tau = -Kd e' - Kp e + f * (friction terms of the model), estimates frozen.
+    const double frac = cf.Double("friction_compensation", 0.0);
+    if (!(frac >= 0)) cf["friction_compensation"].Fail(">= 0 (fraction of the model's friction)");
+    so.a_hat0.assign(m, 0.0);
+    for (int j = 0; j < m; ++j)
+      if (fr[j]) so.a_hat0[j] = frac * c.controller_model_parameters[j];
+    so.gamma_inv.assign(m, 0.0);
+    so.adapt = false;
+    if (cf["gamma_inv"].IsDefined() || cf["initial_estimates"].IsDefined())
+      cf.FailMessage("gamma_inv and initial_estimates belong to type slotine_li, not pd");
+  } else {
+    if (cf["friction_compensation"].IsDefined())
+      cf["friction_compensation"].FailMessage(
+          "belongs to type pd; for slotine_li set initial_estimates");
+    so.gamma_inv = cf["gamma_inv"].AsDoubles();
+    if (static_cast<int>(so.gamma_inv.size()) != m)
+      cf["gamma_inv"].Fail(std::to_string(m) + " entries (" + ParameterNames(a_info) + ")");
+    for (int j = 0; j < m; ++j)
+      if (!(so.gamma_inv[j] >= 0))
+        cf["gamma_inv"].At(j).Fail(">= 0 (the adaptation value of " + a_info[j].name + ")");
+    const Field ie = cf["initial_estimates"];
+    so.a_hat0 = c.controller_model_parameters;  // default: 100 %
+    if (ie.IsMap()) {
+      // {fraction: f, NAME: value, ...}: f times the model parameters, then named overrides.
+      const double frac = ie.Double("fraction", 1.0);
+      for (int j = 0; j < m; ++j) so.a_hat0[j] *= frac;
+      for (const auto& key : ie.Keys()) {
+        if (key == "fraction") continue;
+        const int j = FindParameter(a_info, key);
+        if (j < 0)
+          ie[key].FailMessage("unknown parameter; known: fraction, " + ParameterNames(a_info));
+        so.a_hat0[j] = ie[key].AsDouble();
+      }
+    } else if (ie.IsDefined()) {
+      so.a_hat0 = NamedValues(ie, a_info, so.a_hat0);
+    }
+    so.adapt = true;
+  }
+  if (so.model.rfind("mass_coulomb_", 0) == 0) {
+    // Generic per-axis models: units follow the plant's driven coordinates (kg or kg m^2;
+    // N or N m).
+    std::vector<std::string> force_units;
+    for (const auto& in : c.plant->Inputs()) {
+      const auto& coord = c.plant->Coordinates()[in.dof];
+      so.parameter_units.push_back(coord.unit == "rad" ? "kg m^2" : "kg");
+      force_units.push_back(coord.force_unit);
+    }
+    so.parameter_units.insert(so.parameter_units.end(), force_units.begin(), force_units.end());
+  }
+  FeedbackOptions& fb = c.options.feedback;
+  fb.motor_weight = cf.Double("motor_weight", 1.0);
+  fb.end_effector_weight = cf.Double("end_effector_weight", 0.0);
+  if (!(fb.motor_weight >= 0)) cf["motor_weight"].Fail(">= 0");
+  if (!(fb.end_effector_weight >= 0)) cf["end_effector_weight"].Fail(">= 0");
+  if (!(fb.motor_weight + fb.end_effector_weight > 0))
+    cf["motor_weight"].Fail("motor_weight + end_effector_weight > 0");
+  try {
+    c.controller = MakeSlotineLi(so, "controller");
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(cf.Where() + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 SimulationConfig ParseSimulationConfig(const Field& root) {
@@ -880,137 +963,16 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   // --- controller --------------------------------------------------------------------------
   const Field cf = root["controller"];
   if (!cf.IsMap()) cf.Fail("a map with `type` and `model`");
-  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "gains", "gamma_inv",
-                "initial_estimates", "friction_compensation", "motor_weight",
-                "end_effector_weight"});
   c.controller_type = cf.String("type", "slotine_li");
-  if (c.controller_type != "slotine_li" && c.controller_type != "pd")
-    cf["type"].Fail("slotine_li or pd");
-  SlotineLiOptions& so = c.controller_options;
-  so.model = cf["model"].AsString();
-  ParameterList a_info;
-  try {
-    a_info = RegressorParameters(so.model, cf["model"].Path());
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(cf["model"].Where() + ": " + e.what());
-  }
-  const int axes = static_cast<int>(RegressorAxes(so.model, "controller.model"));
-  if (axes != c.plant->NumAxes())
-    cf["model"].Fail("a controller model with " + std::to_string(c.plant->NumAxes()) +
-                     " axes for plant " + model + " (" + so.model + " has " + std::to_string(axes) +
-                     ")");
-  c.controller_model_parameters = NominalValues(a_info);
-  if (cf["model_parameters_file"].IsDefined())
-    c.controller_model_parameters = ParametersFromFile(cf["model_parameters_file"], base_dir,
-                                                       a_info, c.controller_model_parameters, true);
-  c.controller_model_parameters =
-      NamedValues(cf["model_parameters"], a_info, c.controller_model_parameters);
-  const Field gf = cf["gains"];
-  if (!gf.IsMap())
-    gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
-  gf.CheckKeys({"omega0_rad_s", "beta", "working_point", "Kp", "Kd", "Lambda"});
-  // One gains form only (a field of another form would be ignored), entries checked here so that
-  // the message points at the field.
-  auto form = [&](const std::set<std::string>& fields) {
-    for (const auto& key : gf.Keys())
-      if (!fields.count(key))
-        gf[key].FailMessage(
-            "does not belong to this gains form; give one of {omega0_rad_s, beta[, "
-            "working_point]}, {Kd, Lambda} or {Kp, Kd}");
-  };
-  auto per_axis = [&](const std::string& key, bool strict) {
-    const Field f = gf[key];
-    const std::vector<double> v = PerAxis(f, axes);
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (strict ? !(v[i] > 0) : !(v[i] >= 0))
-        (f.IsSequence() ? f.At(i) : f).Fail(strict ? "> 0" : ">= 0");
-    return v;
-  };
-  try {
-    if (gf["omega0_rad_s"].IsDefined()) {
-      form({"omega0_rad_s", "beta", "working_point"});
-      const auto w0 = per_axis("omega0_rad_s", true);
-      const auto beta = per_axis("beta", true);
-      const auto inertia =
-          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
-      so.gains = Gains::FromBandwidth(w0, beta, inertia);
-    } else if (gf["Lambda"].IsDefined()) {
-      form({"Kd", "Lambda"});
-      so.gains = Gains::FromKdLambda(per_axis("Kd", true), per_axis("Lambda", false));
-    } else if (gf["Kp"].IsDefined()) {
-      form({"Kp", "Kd"});
-      so.gains = Gains::FromKpKd(per_axis("Kp", false), per_axis("Kd", true));
-    } else {
-      gf.Fail("omega0_rad_s + beta, or Kd + Lambda, or Kp + Kd");
-    }
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(gf.Where() + ": " + e.what());
-  }
-  const int m = static_cast<int>(a_info.size());
-  const std::vector<bool> fr = RegressorFrictionMask(so.model, "controller.model");
-  if (c.controller_type == "pd") {
-    // PD: tau = -Kd e' - Kp e + f * (friction terms of the model), estimates frozen.
-    const double frac = cf.Double("friction_compensation", 0.0);
-    if (!(frac >= 0)) cf["friction_compensation"].Fail(">= 0 (fraction of the model's friction)");
-    so.a_hat0.assign(m, 0.0);
-    for (int j = 0; j < m; ++j)
-      if (fr[j]) so.a_hat0[j] = frac * c.controller_model_parameters[j];
-    so.gamma_inv.assign(m, 0.0);
-    so.adapt = false;
-    if (cf["gamma_inv"].IsDefined() || cf["initial_estimates"].IsDefined())
-      cf.FailMessage("gamma_inv and initial_estimates belong to type slotine_li, not pd");
+  if (c.controller_type == "rfpt" || c.controller_type == "rfpt_mimo") {
+    if (units.length != 1.0 || units.force != 1.0)
+      root["units"].FailMessage("controller type " + c.controller_type +
+                                " takes SI configs only (units: m, N)");
+    c.controller = ParseRfptController(cf, *c.plant, base_dir, &c.controller_model_parameters);
+  } else if (c.controller_type == "slotine_li" || c.controller_type == "pd") {
+    ParseSlotineLiController(cf, model, base_dir, c);
   } else {
-    if (cf["friction_compensation"].IsDefined())
-      cf["friction_compensation"].FailMessage(
-          "belongs to type pd; for slotine_li set initial_estimates");
-    so.gamma_inv = cf["gamma_inv"].AsDoubles();
-    if (static_cast<int>(so.gamma_inv.size()) != m)
-      cf["gamma_inv"].Fail(std::to_string(m) + " entries (" + ParameterNames(a_info) + ")");
-    for (int j = 0; j < m; ++j)
-      if (!(so.gamma_inv[j] >= 0))
-        cf["gamma_inv"].At(j).Fail(">= 0 (the adaptation value of " + a_info[j].name + ")");
-    const Field ie = cf["initial_estimates"];
-    so.a_hat0 = c.controller_model_parameters;  // default: 100 %
-    if (ie.IsMap()) {
-      // {fraction: f, NAME: value, ...}: f times the model parameters, then named overrides.
-      const double frac = ie.Double("fraction", 1.0);
-      for (int j = 0; j < m; ++j) so.a_hat0[j] *= frac;
-      for (const auto& key : ie.Keys()) {
-        if (key == "fraction") continue;
-        const int j = FindParameter(a_info, key);
-        if (j < 0)
-          ie[key].FailMessage("unknown parameter; known: fraction, " + ParameterNames(a_info));
-        so.a_hat0[j] = ie[key].AsDouble();
-      }
-    } else if (ie.IsDefined()) {
-      so.a_hat0 = NamedValues(ie, a_info, so.a_hat0);
-    }
-    so.adapt = true;
-  }
-  if (so.model.rfind("mass_coulomb_", 0) == 0) {
-    // Generic per-axis models: units follow the plant's driven coordinates (kg or kg m^2;
-    // N or N m).
-    std::vector<std::string> force_units;
-    for (const auto& in : c.plant->Inputs()) {
-      const auto& coord = c.plant->Coordinates()[in.dof];
-      so.parameter_units.push_back(coord.unit == "rad" ? "kg m^2" : "kg");
-      force_units.push_back(coord.force_unit);
-    }
-    so.parameter_units.insert(so.parameter_units.end(), force_units.begin(), force_units.end());
-  }
-  FeedbackOptions& fb = c.options.feedback;
-  fb.motor_weight = cf.Double("motor_weight", 1.0);
-  fb.end_effector_weight = cf.Double("end_effector_weight", 0.0);
-  if (!(fb.motor_weight >= 0)) cf["motor_weight"].Fail(">= 0");
-  if (!(fb.end_effector_weight >= 0)) cf["end_effector_weight"].Fail(">= 0");
-  if (!(fb.motor_weight + fb.end_effector_weight > 0))
-    cf["motor_weight"].Fail("motor_weight + end_effector_weight > 0");
-  try {
-    c.controller = MakeSlotineLi(so, "controller");
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(cf.Where() + ": " + e.what());
+    cf["type"].Fail("slotine_li, pd, rfpt or rfpt_mimo");
   }
 
   // --- run options -------------------------------------------------------------------------
@@ -1046,15 +1008,20 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     o.integrator = IntegratorKind::kRk4;
   else if (method == "dopri5")
     o.integrator = IntegratorKind::kDopri5;
+  else if (method == "euler")
+    o.integrator = IntegratorKind::kEuler;
   else
-    inf["method"].Fail("rk4 or dopri5");
+    inf["method"].Fail("rk4, euler or dopri5");
   o.substeps = inf.Int("substeps", o.substeps);
   if (o.substeps < 1) inf["substeps"].Fail(">= 1");
-  if (o.mode == ControlMode::kSampled && o.integrator == IntegratorKind::kRk4 &&
-      inf["step_s"].IsDefined()) {
-    // Sampled RK4 steps `substeps` times per period: step_s asks for steps of at most step_s.
+  const bool fixed_step =
+      o.integrator == IntegratorKind::kRk4 || o.integrator == IntegratorKind::kEuler;
+  if (o.mode == ControlMode::kSampled && fixed_step && inf["step_s"].IsDefined()) {
+    // Sampled RK4 / Euler steps `substeps` times per period: step_s asks for steps of at most
+    // step_s.
     if (inf["substeps"].IsDefined())
-      inf["step_s"].FailMessage("sampled RK4 takes substeps or step_s, not both");
+      inf["step_s"].FailMessage("sampled " + std::string(method == "rk4" ? "RK4" : "Euler") +
+                                 " takes substeps or step_s, not both");
     const double h = inf["step_s"].AsDouble();
     if (!(h > 0)) inf["step_s"].Fail("> 0 s");
     const double n = std::ceil(o.sample_period_s / h * (1 - 1e-12));
@@ -1091,10 +1058,14 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   if (o.log_every < 1) lf["every"].Fail(">= 1");
   o.disturbances = ParseDisturbances(root["disturbances"], *c.plant, units.IsSi());
   if (root["observer"].IsDefined()) {
+    // The observer's design inertia from the controller's model at the gains' working point.
+    const Field gf = cf["gains"];
     std::vector<double> inertia;
     try {
-      inertia =
-          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
+      inertia = DesignInertia(c.controller->Name(), c.controller_model_parameters,
+                              c.controller_type.rfind("rfpt", 0) == 0
+                                  ? std::vector<double>{}
+                                                          : gf.Doubles("working_point", {}));
     } catch (const std::invalid_argument& e) {
       throw ConfigError(gf.Where() + ": " + e.what());
     }
@@ -1106,6 +1077,13 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     throw ConfigError(c.source + ": " + e.what());
   }
   return c;
+}
+
+void RequireSlotineLiFamily(const SimulationConfig& c, const std::string& command,
+                            const std::string& why) {
+  if (c.controller_type == "slotine_li" || c.controller_type == "pd") return;
+  throw ConfigError(c.source + ": controller.type = " + c.controller_type + "; " + command +
+                    " takes slotine_li or pd only: " + why);
 }
 
 SimulationConfig LoadSimulationConfig(const std::string& path,

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "data/yaml_reader.h"
-#include "models/controller.h"
 #include "models/plant.h"
 #include "models/simulator.h"
+#include "models/slotine_li.h"
 #include "models/trajectory.h"
 
 namespace adaptune {
@@ -51,9 +51,10 @@ struct SimulationConfig {
   std::string length_unit = "m";
   std::string force_unit = "N";
   std::unique_ptr<Plant> plant;
-  std::vector<double> plant_parameters;             // true parameters, in plant->Parameters() order
-  std::string controller_type;                      // "slotine_li" or "pd"
-  SlotineLiOptions controller_options;              // resolved (gains, Gamma^-1, initial estimates)
+  std::vector<double> plant_parameters;  // true parameters, in plant->Parameters() order
+  std::string controller_type;           // "slotine_li", "pd" or "rfpt"
+  // slotine_li / pd: resolved (gains, Gamma^-1, initial estimates); unused for rfpt.
+  SlotineLiOptions controller_options;
   std::vector<double> controller_model_parameters;  // the controller's model a
   std::unique_ptr<Controller> controller;
   std::unique_ptr<Trajectory> trajectory;
@@ -64,6 +65,12 @@ struct SimulationConfig {
     return {plant.get(), plant_parameters, controller.get(), trajectory.get()};
   }
 };
+
+// Throws ConfigError "FILE: controller.type = TYPE; COMMAND ... expected slotine_li or pd"
+// for a config whose controller is not of the Slotine-Li family (RFPT), naming `why` the command
+// cannot take it.
+void RequireSlotineLiFamily(const SimulationConfig& c, const std::string& command,
+                            const std::string& why);
 
 // Reads and validates a configuration (with `--set` overrides applied first). Throws ConfigError
 // (file:line:col, field, value, rule) for any bad input.

@@ -5,7 +5,7 @@
 #include <complex>
 #include <vector>
 
-#include "models/controller.h"
+#include "models/slotine_li.h"
 
 namespace adaptune {
 

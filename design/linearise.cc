@@ -165,6 +165,10 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
   std::string why;
   if (!o.IsValid(&why)) Fail("linearisation options: " + why);
   if (!c.plant || !c.trajectory) Fail("linearisation: config without plant or trajectory");
+  RequireSlotineLiFamily(
+      c, "the frozen-time linearisation (poles, design pole constraints)",
+      "RFPT is a discrete-time law whose deformed input r(n) depends on the previous cycle's "
+      "response; a continuous-time Jacobian of it does not exist (docs/rfpt.md, 'Poles')");
   const std::string& model = c.controller_options.model;
 
   return VisitRegressor(model, "controller.model", [&](auto regressor) -> Linearisation {
@@ -322,7 +326,7 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
         const Setup& st = *shared;
         const Plant& pl = *st.plant;
         const int n = pl.NumDof(), nx = pl.NumStates(), na2 = pl.NumAxes();
-        std::vector<double> qc(na2), qcd(na2), tau(na2), adot(controller->NumStates());
+        std::vector<double> qc(na2), qcd(na2), tau(na2), adot(controller->NumContinuousStates());
         pl.Feedback(zz, zz + n, st.feedback, qc.data(), qcd.data());
         const ControllerSignals sig{qc.data(), qcd.data(), st.q_des.data(), st.qd_des.data(),
                                     st.qdd_des.data()};
@@ -330,7 +334,7 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
         controller->Compute(sig, a_hat, tau.data(), adot.data());
         pl.Derivatives(st.t, zz, tau.data(), st.p.data(), dz);
         if (st.estimate_states)
-          for (int j = 0; j < controller->NumStates(); ++j) dz[nx + j] = adot[j];
+          for (int j = 0; j < controller->NumContinuousStates(); ++j) dz[nx + j] = adot[j];
       };
     }
     // --- the plant alone with the command held at tau* (for the sampled loop) ---------------

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "identify/filters.h"
-#include "models/controller.h"
+#include "models/controller_model.h"
 #include "models/regressor_registry.h"
 
 namespace adaptune {

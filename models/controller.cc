@@ -1,157 +1,22 @@
 #include "models/controller.h"
 
-#include <cmath>
-#include <sstream>
 #include <stdexcept>
 
-#include "models/regressor_registry.h"
-
 namespace adaptune {
-namespace {
 
-[[noreturn]] void Fail(const std::string& msg) { throw std::invalid_argument(msg); }
-
-template <class Regressor>
-class SlotineLiController final : public Controller {
- public:
-  SlotineLiController(const SlotineLiOptions& o, const std::string& field) : options_(o) {
-    constexpr int n = Regressor::kAxes, m = Regressor::kParams;
-    info_ = Regressor::Parameters();
-    if (!o.parameter_units.empty()) {
-      if (o.parameter_units.size() != info_.size())
-        Fail(field + ".parameter_units: " + std::to_string(o.parameter_units.size()) +
-             " entries; expected " + std::to_string(info_.size()));
-      for (std::size_t j = 0; j < info_.size(); ++j) info_[j].unit = o.parameter_units[j];
-    }
-    auto check = [&](const std::vector<double>& v, int size, const std::string& name) {
-      if (static_cast<int>(v.size()) != size) {
-        Fail(field + "." + name + " = " + FormatValues(v) + " has " + std::to_string(v.size()) +
-             " entries; expected " + std::to_string(size) + " for model " + Regressor::Name());
-      }
-      for (double x : v)
-        if (!std::isfinite(x))
-          Fail(field + "." + name + " = " + FormatValues(v) + "; expected finite");
-    };
-    check(o.gains.Kd, n, "Kd");
-    check(o.gains.Lambda, n, "Lambda");
-    check(o.gamma_inv, m, "gamma_inv");
-    check(o.a_hat0, m, "initial_estimates");
-    for (double v : o.gamma_inv)
-      if (v < 0)
-        Fail(field + ".gamma_inv = " + FormatValues(o.gamma_inv) + "; expected entries >= 0");
-    for (double v : o.gains.Kd)
-      if (v <= 0) Fail(field + ".Kd = " + FormatValues(o.gains.Kd) + "; expected entries > 0");
-    for (double v : o.gains.Lambda)
-      if (v < 0)
-        Fail(field + ".Lambda = " + FormatValues(o.gains.Lambda) + "; expected entries >= 0");
-  }
-  std::string Name() const override { return Regressor::Name(); }
-  int NumAxes() const override { return Regressor::kAxes; }
-  int NumStates() const override { return Regressor::kParams; }
-  const ParameterList& StateInfo() const override { return info_; }
-  std::vector<double> InitialState() const override { return options_.a_hat0; }
-  bool Adapts() const override { return options_.adapt; }
-  const Gains& GetGains() const override { return options_.gains; }
-  void Compute(const ControllerSignals& s, const double* a_hat, double* tau,
-               double* a_hat_dot) const override {
-    SlotineLiLaw<Regressor, double>(s.q, s.qd, s.q_d, s.qd_d, s.qdd_d, a_hat,
-                                    options_.gains.Kd.data(), options_.gains.Lambda.data(),
-                                    options_.gamma_inv.data(), options_.adapt, tau, a_hat_dot);
-  }
-
- private:
-  SlotineLiOptions options_;
-  ParameterList info_;
-};
-
-}  // namespace
-
-Gains Gains::FromBandwidth(const std::vector<double>& w0, const std::vector<double>& beta,
-                           const std::vector<double>& inertia) {
-  if (w0.size() != inertia.size() || beta.size() != inertia.size())
-    Fail("controller.omega0_rad_s / beta: " + std::to_string(w0.size()) + " / " +
-         std::to_string(beta.size()) + " entries; expected one per axis (" +
-         std::to_string(inertia.size()) + ")");
-  Gains g;
-  for (std::size_t i = 0; i < inertia.size(); ++i) {
-    if (!(w0[i] > 0))
-      Fail("controller.omega0_rad_s = " + FormatValues(w0) + "; expected entries > 0");
-    if (!(beta[i] > 0)) Fail("controller.beta = " + FormatValues(beta) + "; expected entries > 0");
-    g.Kp.push_back(w0[i] * w0[i] * inertia[i]);
-    g.Kd.push_back(2.0 * beta[i] * w0[i] * inertia[i]);
-    g.Lambda.push_back(g.Kp.back() / g.Kd.back());
-  }
-  return g;
+const ControllerSignalList& Controller::Empty() {
+  static const ControllerSignalList empty;
+  return empty;
 }
 
-Gains Gains::FromKdLambda(const std::vector<double>& Kd, const std::vector<double>& Lambda) {
-  if (Kd.size() != Lambda.size())
-    Fail("controller.Kd / Lambda: " + std::to_string(Kd.size()) + " / " +
-         std::to_string(Lambda.size()) + " entries; expected equal");
-  Gains g;
-  g.Kd = Kd;
-  g.Lambda = Lambda;
-  for (std::size_t i = 0; i < Kd.size(); ++i) g.Kp.push_back(Kd[i] * Lambda[i]);
-  return g;
+void Controller::Compute(const ControllerSignals&, const double*, double*, double*) const {
+  throw std::logic_error("controller " + Family() + " (" + Name() +
+                         ") is a discrete-time law: it runs only at the control instants");
 }
 
-Gains Gains::FromKpKd(const std::vector<double>& Kp, const std::vector<double>& Kd) {
-  if (Kd.size() != Kp.size())
-    Fail("controller.Kp / Kd: " + std::to_string(Kp.size()) + " / " + std::to_string(Kd.size()) +
-         " entries; expected equal");
-  Gains g;
-  g.Kp = Kp;
-  g.Kd = Kd;
-  for (std::size_t i = 0; i < Kd.size(); ++i) {
-    if (!(Kd[i] > 0)) Fail("controller.Kd = " + FormatValues(Kd) + "; expected entries > 0");
-    g.Lambda.push_back(Kp[i] / Kd[i]);
-  }
-  return g;
-}
-
-std::vector<std::string> RegressorNames() {
-  return {RtRobotRegressor::Name(),         RtRobotRigidRegressor::Name(),
-          MassCoulombRegressor<1>::Name(),  MassCoulombRegressor<2>::Name(),
-          MassCoulombRegressor<3>::Name(),  EmpsRegressor::Name(),
-          CartTwoPendulumsRegressor::Name()};
-}
-
-ParameterList RegressorParameters(const std::string& model, const std::string& field) {
-  return VisitRegressor(model, field, [](auto r) { return decltype(r)::Parameters(); });
-}
-
-std::vector<bool> RegressorFrictionMask(const std::string& model, const std::string& field) {
-  return VisitRegressor(model, field, [](auto r) {
-    const auto a = decltype(r)::IsFriction();
-    return std::vector<bool>(a.begin(), a.end());
-  });
-}
-
-int RegressorAxes(const std::string& model, const std::string& field) {
-  return VisitRegressor(model, field, [](auto r) { return decltype(r)::kAxes; });
-}
-
-std::vector<double> DesignInertia(const std::string& model, const std::vector<double>& a,
-                                  const std::vector<double>& working_point) {
-  return VisitRegressor(model, "controller.model", [&](auto r) {
-    using R = decltype(r);
-    if (static_cast<int>(a.size()) != R::kParams)
-      Fail("controller.model_parameters = " + FormatValues(a) + "; expected " +
-           std::to_string(R::kParams) + " entries for model " + R::Name());
-    std::vector<double> wp = working_point;
-    wp.resize(R::kAxes, 0.0);
-    std::vector<double> inertia(R::kAxes);
-    R::DesignInertia(a.data(), wp.data(), inertia.data());
-    return inertia;
-  });
-}
-
-std::unique_ptr<Controller> MakeSlotineLi(const SlotineLiOptions& options,
-                                          const std::string& field) {
-  return VisitRegressor(options.model, field + ".model",
-                        [&](auto r) -> std::unique_ptr<Controller> {
-                          return std::make_unique<SlotineLiController<decltype(r)>>(options, field);
-                        });
+void Controller::Step(const ControllerSignals& s, const ControlInstant&, const double* xc, double*,
+                      double* tau, double* xc_dot, double*) const {
+  Compute(s, xc, tau, xc_dot);
 }
 
 }  // namespace adaptune

@@ -1,113 +1,76 @@
-// Controllers: the Slotine-Li adaptive law (slotine-li.md §0, (2.3)-(2.4)) on a controller model
-// (regressor), and PD with a friction-compensation fraction as its special case (frozen
-// estimates that hold only the friction terms). Gains are diagonal per axis.
+// The controller interface shared by every control family (Slotine-Li / PD in slotine_li.h,
+// RFPT in rfpt.h). A controller is a const description; the simulator owns its states:
+//   - continuous states x_c (e.g. the Slotine-Li estimates a_hat): integrated with the plant in
+//     continuous mode, by forward Euler over each control period in sampled mode;
+//   - discrete states x_d (e.g. RFPT's previous deformed input): updated at each control instant
+//     (sampled mode only);
+//   - diagnostics: signals computed at each control instant and logged, not fed back.
+// All three are declared with names and units and are logged by the simulator.
 #pragma once
 
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "models/parameters.h"
-
 namespace adaptune {
 
-// Diagonal gains of the Slotine-Li / PD law, per controller axis. Lambda = Kd^-1 Kp.
-struct Gains {
-  std::vector<double> Kp;      // [N/m or N m/rad]
-  std::vector<double> Kd;      // [N s/m or N m s/rad]
-  std::vector<double> Lambda;  // Kp / Kd [1/s]
-  // Kp = omega0^2 I, Kd = 2 beta omega0 I, Lambda = omega0 / (2 beta) per axis ((3.7), (4.7), (5.6)).
-  static Gains FromBandwidth(const std::vector<double>& omega0_rad_s,
-                             const std::vector<double>& beta, const std::vector<double>& inertia);
-  // From Kd and Lambda (Kp = Kd Lambda), as benchmark W1 states them.
-  static Gains FromKdLambda(const std::vector<double>& Kd, const std::vector<double>& Lambda);
-  static Gains FromKpKd(const std::vector<double>& Kp, const std::vector<double>& Kd);
+// A declared controller state or diagnostic signal.
+struct ControllerSignalInfo {
+  std::string name;      // e.g. "P1", "r_q1", "sigma_eps_q3"
+  std::string unit;      // SI unit, e.g. "kg", "m/s^2", "1"
+  std::string log_name;  // log channel, e.g. "P1_hat" (empty = name)
+  std::string description;
+  const std::string& LogName() const { return log_name.empty() ? name : log_name; }
 };
+using ControllerSignalList = std::vector<ControllerSignalInfo>;
 
-struct SlotineLiOptions {
-  std::string model;           // regressor name (RegressorNames())
-  Gains gains;
-  std::vector<double> gamma_inv;  // diagonal of Gamma^-1 per parameter (>= 0)
-  std::vector<double> a_hat0;     // initial estimates
-  bool adapt = true;              // false: estimates frozen (PD, "adaptation off")
-  // Units of the parameters for reports (empty = the regressor's own, which for the generic
-  // mass_coulomb_N models cannot know whether an axis is linear or rotary).
-  std::vector<std::string> parameter_units;
-};
-
-// Signals of one controller evaluation, all in controller coordinates.
+// Signals of one controller evaluation, all in controller coordinates (NumAxes() each).
 struct ControllerSignals {
-  const double* q;     // measured positions (NumAxes)
-  const double* qd;    // measured rates
-  const double* q_d;   // desired positions
-  const double* qd_d;  // desired rates
-  const double* qdd_d; // desired accelerations
+  const double* q;      // measured positions
+  const double* qd;     // measured rates
+  const double* q_d;    // desired positions
+  const double* qd_d;   // desired rates
+  const double* qdd_d;  // desired accelerations
 };
 
-// A controller with `NumStates()` internal states (the estimates a_hat). Compute writes the command
-// tau (NumAxes) and the estimates' time derivative a_hat_dot (NumStates), given the current a_hat.
+// One control instant of a sampled loop.
+struct ControlInstant {
+  long k = 0;             // instant index, t = t_k
+  double t = 0.0;         // [s]
+  double period_s = 0.0;  // control period T_s [s]
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
+  // The family's config name ("slotine_li", "pd", "rfpt", ...).
+  virtual std::string Family() const = 0;
+  // The controller's model (e.g. the regressor "rt_robot"), for reports.
   virtual std::string Name() const = 0;
   virtual int NumAxes() const = 0;
-  virtual int NumStates() const = 0;
-  virtual const ParameterList& StateInfo() const = 0;  // names/units of a_hat
-  virtual std::vector<double> InitialState() const = 0;
-  virtual bool Adapts() const = 0;
-  virtual const Gains& GetGains() const = 0;
-  virtual void Compute(const ControllerSignals& s, const double* a_hat, double* tau,
-                       double* a_hat_dot) const = 0;
+
+  virtual const ControllerSignalList& ContinuousStates() const { return Empty(); }
+  virtual std::vector<double> InitialContinuousState() const { return {}; }
+  virtual const ControllerSignalList& DiscreteStates() const { return Empty(); }
+  virtual std::vector<double> InitialDiscreteState() const { return {}; }
+  virtual const ControllerSignalList& Diagnostics() const { return Empty(); }
+  int NumContinuousStates() const { return static_cast<int>(ContinuousStates().size()); }
+  int NumDiscreteStates() const { return static_cast<int>(DiscreteStates().size()); }
+  int NumDiagnostics() const { return static_cast<int>(Diagnostics().size()); }
+  // True when the law exists only at control instants (the simulator then refuses continuous
+  // mode); the default: it has discrete states.
+  virtual bool IsDiscreteTime() const { return NumDiscreteStates() > 0; }
+
+  // Continuous-time law: the command tau (NumAxes) and x_c' (NumContinuousStates) from the
+  // signals and x_c. Discrete-time controllers do not have one (throws std::logic_error).
+  virtual void Compute(const ControllerSignals& s, const double* xc, double* tau,
+                       double* xc_dot) const;
+  // One control instant: tau, x_c' at t_k, the discrete state advanced in place (x_d(k) ->
+  // x_d(k+1)) and the diagnostics (NumDiagnostics). Default: Compute (no discrete states).
+  virtual void Step(const ControllerSignals& s, const ControlInstant& instant, const double* xc,
+                    double* xd, double* tau, double* xc_dot, double* diagnostics) const;
+
+ private:
+  static const ControllerSignalList& Empty();
 };
-
-// Names of the regressor models: rt_robot, rt_robot_rigid, mass_coulomb_1..3, emps,
-// cart_two_pendulums.
-std::vector<std::string> RegressorNames();
-// The regressor's parameter list (names, units, nominal values, which are friction).
-ParameterList RegressorParameters(const std::string& model, const std::string& field);
-std::vector<bool> RegressorFrictionMask(const std::string& model, const std::string& field);
-int RegressorAxes(const std::string& model, const std::string& field);
-// Diagonal design inertia of the controller model at `working_point` (task coordinates of the
-// design point, e.g. r0 for the RT-robot), from the model parameters a.
-std::vector<double> DesignInertia(const std::string& model, const std::vector<double>& a,
-                                  const std::vector<double>& working_point);
-
-// Builds a Slotine-Li controller; throws std::invalid_argument naming `field` (e.g.
-// "controller") on inconsistent sizes or values.
-std::unique_ptr<Controller> MakeSlotineLi(const SlotineLiOptions& options,
-                                          const std::string& field = "controller");
-
-// The Slotine-Li law for any scalar type (used by the controller and, through autodiff, by
-// closed-loop linearisation):  q~ = q - q_d, s = q~' + Lambda q~, q_r' = q_d' - Lambda q~,
-// q_r'' = q_d'' - Lambda q~', tau = Y a_hat - Kd s, a_hat' = -Gamma^-1 Y^T s.
-template <class Regressor, typename T>
-void SlotineLiLaw(const T* q, const T* qd, const T* q_d, const T* qd_d, const T* qdd_d,
-                  const T* a_hat, const double* Kd, const double* Lambda, const double* gamma_inv,
-                  bool adapt, T* tau, T* a_hat_dot) {
-  constexpr int n = Regressor::kAxes, m = Regressor::kParams;
-  T s[n], qr_d[n], qr_dd[n], Y[n * m];
-  for (int i = 0; i < n; ++i) {
-    const T e = q[i] - q_d[i];
-    const T ed = qd[i] - qd_d[i];
-    s[i] = ed + T(Lambda[i]) * e;
-    qr_d[i] = qd_d[i] - T(Lambda[i]) * e;
-    qr_dd[i] = qdd_d[i] - T(Lambda[i]) * ed;
-  }
-  Regressor::Compute(q, qd, qr_d, qr_dd, Y);
-  for (int i = 0; i < n; ++i) {
-    T acc(0);
-    for (int j = 0; j < m; ++j) acc += Y[i * m + j] * a_hat[j];
-    tau[i] = acc - T(Kd[i]) * s[i];
-  }
-  for (int j = 0; j < m; ++j) {
-    if (!adapt) {
-      a_hat_dot[j] = T(0);
-      continue;
-    }
-    T acc(0);
-    for (int i = 0; i < n; ++i) acc += Y[i * m + j] * s[i];
-    a_hat_dot[j] = -T(gamma_inv[j]) * acc;
-  }
-}
 
 }  // namespace adaptune

@@ -6,12 +6,13 @@
 //             input].
 //
 // A Model provides (all static):
-//   kDof, kInputs, kOutputs, kDiagonalMass (M(q) always diagonal); Name(); Describe(); Coordinates(); Inputs(); Outputs();
-//   Parameters(); DefaultOptions();
-//   template <T> Dynamics(const T* q, const T* qd, const T* p, Matrix<T,n,n>* M, Matrix<T,n,1>* h)
-//   template <T> EvalOutputs(const T* q, const T* qd, const T* p, T* y)
-//   template <T> Feedback(const T* q, const T* qd, const FeedbackOptions&, T* qc, T* qcd)
-//   TaskScale(axis); RestPositions(task_q0, q0)
+//   kDof, kInputs, kOutputs, kDiagonalMass (M(q) always diagonal); Name(); Describe();
+//   Coordinates(); Inputs(); Outputs(); Parameters(); DefaultOptions();
+//   template <T> Dynamics(q, qd, p, Matrix<T,n,n>* M, Matrix<T,n,1>* h);
+//   template <T> EvalOutputs(q, qd, p, y);
+//   template <T> Feedback(q, qd, const FeedbackOptions&, qc, qcd);
+//   TaskScale(axis); RestPositions(task_q0, q0);
+// and optionally kInputMap + InputMap (below) when the inputs do not each drive one DOF.
 #pragma once
 
 #include <Eigen/Dense>
@@ -27,6 +28,10 @@ class MechanicalPlant final : public Plant {
  public:
   static constexpr int kDof = Model::kDof;
   static constexpr int kInputs = Model::kInputs;
+  // Models whose inputs act through a configuration-dependent map declare kInputMap = true and
+  //   template <T> InputMap(const T* q, const T* p, Matrix<T, kDof, kInputs>* B)
+  // (generalised force B(q) u); the others drive the DOF InputInfo::dof of each input.
+  static constexpr bool kHasInputMap = requires { Model::kInputMap; };
   using ModelType = Model;
 
   explicit MechanicalPlant(const PlantOptions& options) {
@@ -79,10 +84,10 @@ class MechanicalPlant final : public Plant {
       const FrictionSpec& f = friction_[j];
       if (f.kind == FrictionKind::kNone && !f.harmonic) continue;
       const bool plain = !f.harmonic && f.smooth_sign_width <= 0.0;
-      simple_friction_[num_active_friction_] =
-          plain && f.kind == FrictionKind::kCoulomb          ? 1
-          : plain && f.kind == FrictionKind::kCoulombViscous ? 2
-                                                             : 0;
+      simple_friction_[num_active_friction_] = plain && f.kind == FrictionKind::kCoulomb ? 1
+                                               : plain && f.kind == FrictionKind::kCoulombViscous
+                                                   ? 2
+                                                   : 0;
       active_friction_[num_active_friction_++] = j;
     }
     for (const auto& c : coordinates_) {
@@ -135,18 +140,39 @@ class MechanicalPlant final : public Plant {
     Eigen::Matrix<T, kDof, 1> rhs;
     Model::Dynamics(q, qd, p, &M, &rhs);  // rhs holds h here
     rhs = -rhs;
-    for (int i = 0; i < kInputs; ++i) {
-      const int so = lag_state_offset_[i];
-      if (so >= 0) {
-        const T& w = p[lag_param_offset_[i]];
-        const T& zeta = p[lag_param_offset_[i] + 1];
-        xdot[so] = x[so + 1];
-        xdot[so + 1] = w * w * (u[i] - x[so]) - T(2.0) * zeta * w * x[so + 1];
-        rhs[input_dof_[i]] += x[so];
-      } else {
-        rhs[input_dof_[i]] += u[i];
+    if constexpr (kHasInputMap) {
+      // Generalised force B(q) (u_a + d) through the model's input map.
+      Eigen::Matrix<T, kDof, kInputs> Bq;
+      Model::InputMap(q, p, &Bq);
+      Eigen::Matrix<T, kInputs, 1> ua;
+      for (int i = 0; i < kInputs; ++i) {
+        const int so = lag_state_offset_[i];
+        if (so >= 0) {
+          const T& w = p[lag_param_offset_[i]];
+          const T& zeta = p[lag_param_offset_[i] + 1];
+          xdot[so] = x[so + 1];
+          xdot[so + 1] = w * w * (u[i] - x[so]) - T(2.0) * zeta * w * x[so + 1];
+          ua[i] = x[so];
+        } else {
+          ua[i] = u[i];
+        }
+        if (d) ua[i] += d[i];
       }
-      if (d) rhs[input_dof_[i]] += d[i];
+      rhs += Bq * ua;
+    } else {
+      for (int i = 0; i < kInputs; ++i) {
+        const int so = lag_state_offset_[i];
+        if (so >= 0) {
+          const T& w = p[lag_param_offset_[i]];
+          const T& zeta = p[lag_param_offset_[i] + 1];
+          xdot[so] = x[so + 1];
+          xdot[so + 1] = w * w * (u[i] - x[so]) - T(2.0) * zeta * w * x[so + 1];
+          rhs[input_dof_[i]] += x[so];
+        } else {
+          rhs[input_dof_[i]] += u[i];
+        }
+        if (d) rhs[input_dof_[i]] += d[i];
+      }
     }
     for (int k = 0; k < num_active_friction_; ++k) {
       const int j = active_friction_[k];

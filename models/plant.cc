@@ -4,40 +4,46 @@
 
 namespace adaptune {
 namespace {
-template <class Model>
-std::unique_ptr<Plant> Make(const PlantOptions& o) {
-  return std::make_unique<MechanicalPlant<Model>>(o);
+
+std::string KnownPlants() {
+  std::string known;
+  for (const auto& n : PlantNames()) known += (known.empty() ? "" : ", ") + n;
+  return known;
 }
+
 }  // namespace
 
 std::vector<std::string> PlantNames() {
-  return {RtRobotModel::Name(), XyTableFlexibleModel::Name(), XyTableModel::Name(),
-          XyTableRigModel::Name(), EmpsModel::Name(), CartTwoPendulumsModel::Name()};
+  std::vector<std::string> names;
+  ForEachPlantModel([&](auto m) { names.push_back(decltype(m)::Name()); });
+  return names;
 }
 
 PlantOptions DefaultPlantOptions(const std::string& name) {
-  if (name == RtRobotModel::Name()) return RtRobotModel::DefaultOptions();
-  if (name == XyTableFlexibleModel::Name()) return XyTableFlexibleModel::DefaultOptions();
-  if (name == XyTableModel::Name()) return XyTableModel::DefaultOptions();
-  if (name == XyTableRigModel::Name()) return XyTableRigModel::DefaultOptions();
-  if (name == EmpsModel::Name()) return EmpsModel::DefaultOptions();
-  if (name == CartTwoPendulumsModel::Name()) return CartTwoPendulumsModel::DefaultOptions();
-  std::string known;
-  for (const auto& n : PlantNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("plant.model = '" + name + "'; expected one of " + known);
+  PlantOptions options;
+  bool found = false;
+  ForEachPlantModel([&](auto m) {
+    using Model = decltype(m);
+    if (!found && name == Model::Name()) {
+      options = Model::DefaultOptions();
+      found = true;
+    }
+  });
+  if (!found)
+    throw std::invalid_argument("plant.model = '" + name + "'; expected one of " + KnownPlants());
+  return options;
 }
 
 std::unique_ptr<Plant> MakePlant(const std::string& name, const PlantOptions& options,
                                  const std::string& field) {
-  if (name == RtRobotModel::Name()) return Make<RtRobotModel>(options);
-  if (name == XyTableFlexibleModel::Name()) return Make<XyTableFlexibleModel>(options);
-  if (name == XyTableModel::Name()) return Make<XyTableModel>(options);
-  if (name == XyTableRigModel::Name()) return Make<XyTableRigModel>(options);
-  if (name == EmpsModel::Name()) return Make<EmpsModel>(options);
-  if (name == CartTwoPendulumsModel::Name()) return Make<CartTwoPendulumsModel>(options);
-  std::string known;
-  for (const auto& n : PlantNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument(field + " = '" + name + "'; expected one of " + known);
+  std::unique_ptr<Plant> plant;
+  ForEachPlantModel([&](auto m) {
+    using Model = decltype(m);
+    if (!plant && name == Model::Name()) plant = std::make_unique<MechanicalPlant<Model>>(options);
+  });
+  if (!plant)
+    throw std::invalid_argument(field + " = '" + name + "'; expected one of " + KnownPlants());
+  return plant;
 }
 
 }  // namespace adaptune

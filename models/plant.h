@@ -101,7 +101,8 @@ struct PlantOptions {
   std::vector<ActuatorSpec> actuators;
 };
 
-// Names of the built-in plants: rt_robot, xy_table_flexible, xy_table, emps, cart_two_pendulums.
+// Names of the built-in plants (models/plant_registry.h): rt_robot, xy_table_flexible, xy_table,
+// xy_table_rig, emps, cart_two_pendulums, agv_omni.
 std::vector<std::string> PlantNames();
 // The model's default friction and actuator options (for config defaults and --help).
 PlantOptions DefaultPlantOptions(const std::string& name);

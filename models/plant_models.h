@@ -148,9 +148,8 @@ struct XyTableFlexibleModel {
     (*M)(0, 1) = (my * (lam / 2.0) - my * (lam * lam / 3.0) + me * rho - me * rho * rho) * rx2;
     (*M)(0, 2) = T(0);
     (*M)(1, 0) = (*M)(0, 1);
-    (*M)(1, 1) = (m2 + my - my * lam + my * (lam * lam / 3.0) + me - T(2) * me * rho +
-                  me * rho * rho) *
-                 rx2;
+    (*M)(1, 1) =
+        (m2 + my - my * lam + my * (lam * lam / 3.0) + me - T(2) * me * rho + me * rho * rho) * rx2;
     (*M)(1, 2) = me * (q[0] - q[1]) * (kRy / kB) * rx2;
     (*M)(2, 0) = T(0);
     (*M)(2, 1) = (*M)(1, 2);
@@ -393,7 +392,8 @@ struct CartTwoPendulumsModel {
            "inputs Q1, Q2 [N m], Q3 [N]; LuGre friction per axis (rfpt.md 5.5).";
   }
   static std::array<CoordinateInfo, 3> Coordinates() {
-    return {{{"q1", "rad", "N m", "rad/s"}, {"q2", "rad", "N m", "rad/s"}, {"q3", "m", "N", "m/s"}}};
+    return {
+        {{"q1", "rad", "N m", "rad/s"}, {"q2", "rad", "N m", "rad/s"}, {"q3", "m", "N", "m/s"}}};
   }
   static std::array<InputInfo, 3> Inputs() {
     return {{{"Q1", "N m", 0}, {"Q2", "N m", 1}, {"Q3", "N", 2}}};
@@ -403,15 +403,14 @@ struct CartTwoPendulumsModel {
   }
   static ParameterList Parameters() {
     using model_detail::Param;
-    return {Param("m1", "kg", 8.0, "bob 1 mass"),     Param("m2", "kg", 8.0, "bob 2 mass"),
-            Param("Mc", "kg", 20.0, "cart mass"),     Param("L1", "m", 2.0, "pendulum 1 length"),
+    return {Param("m1", "kg", 8.0, "bob 1 mass"),       Param("m2", "kg", 8.0, "bob 2 mass"),
+            Param("Mc", "kg", 20.0, "cart mass"),       Param("L1", "m", 2.0, "pendulum 1 length"),
             Param("L2", "m", 2.0, "pendulum 2 length"), Param("g", "m/s^2", 9.81, "gravity")};
   }
   static PlantOptions DefaultOptions() {
     PlantOptions o;
-    const double table[3][6] = {{10, 156, 1, 100, 200, 0.1},
-                                {20, 300, 2, 200, 400, 0.2},
-                                {30, 450, 3, 300, 300, 0.3}};
+    const double table[3][6] = {
+        {10, 156, 1, 100, 200, 0.1}, {20, 300, 2, 200, 400, 0.2}, {30, 450, 3, 300, 300, 0.3}};
     for (const auto& row : table) {
       FrictionSpec f;
       f.kind = FrictionKind::kLuGre;
@@ -454,6 +453,126 @@ struct CartTwoPendulumsModel {
   static double TaskScale(int) { return 1.0; }
   static void RestPositions(const double* task_q0, double* q0) {
     for (int i = 0; i < 3; ++i) q0[i] = task_q0[i];
+  }
+};
+
+// Omni-wheel AGV with an unmodelled spring-coupled burden (rfpt.md §5.1, A.6.2): a triangular
+// cart (side 2 m, circumradius R) on three omnidirectional wheels A, B, C at the vertices, each
+// driven along f_i (perpendicular to the centre-vertex direction e_i), theta_i = q3 + phi_i,
+// phi = (0, 2 pi/3, 4 pi/3). Coordinates: the geometric centre G = (x, y) [m], the yaw q3 [rad] and
+// the burden position (xb, yb) [m]; the actual mass centre S = G + Rot(q3) c (body-frame offset
+// c). With the kinetic energy m |S'|^2 / 2 + Theta_S q3'^2 / 2:
+//   m G'' + m J Rot(q3) c q3'' - m q3'^2 Rot(q3) c = sum_i F_i f_i + F_sp
+//   m (J Rot(q3) c)^T G'' + (Theta_S + m |c|^2) q3'' = R sum_i F_i + (R e_C x F_sp)_z
+//   m_b p'' = -F_sp - mu p',   F_sp = k (l - L0) u,  l = |p - r_C|, u = (p - r_C) / l,
+// J the 90 degree rotation, r_C = G + R e_C. The controlled coordinates are (x, y, q3) of G,
+// which is the model's mass centre when the model is symmetric (the default controller model).
+struct AgvOmniModel {
+  static constexpr int kDof = 5, kInputs = 3, kOutputs = 3;
+  static constexpr bool kDiagonalMass = false;
+  static constexpr bool kInputMap = true;
+  static const char* Name() { return "agv_omni"; }
+  static std::string Describe() {
+    return "Omni-wheel AGV (rfpt.md 5.1): centre x, y [m], yaw q3 [rad], unmodelled burden xb, yb "
+           "[m] on a spring to wheel C; inputs F_A, F_B, F_C [N] along the wheels' drive "
+           "directions.";
+  }
+  static constexpr double kCircumradius = 1.1547005383792515;  // 2 / sqrt(3) [m]
+  static std::array<CoordinateInfo, 5> Coordinates() {
+    return {{{"x", "m", "N", "m/s"},
+             {"y", "m", "N", "m/s"},
+             {"q3", "rad", "N m", "rad/s"},
+             {"xb", "m", "N", "m/s"},
+             {"yb", "m", "N", "m/s"}}};
+  }
+  // dof: the coordinate whose units the input shares; InputMap gives the generalised force.
+  static std::array<InputInfo, 3> Inputs() {
+    return {{{"F_A", "N", 0}, {"F_B", "N", 0}, {"F_C", "N", 0}}};
+  }
+  static std::array<OutputInfo, 3> Outputs() {
+    return {{{"x", "m", 0}, {"y", "m", 1}, {"q3", "rad", 2}}};
+  }
+  static ParameterList Parameters() {
+    using model_detail::Param;
+    return {Param("m", "kg", 150.0, "cart mass (3 wheels of 30 kg + 60 kg centre mass)"),
+            Param("Theta_S", "kg m^2", 120.9, "yaw inertia about the mass centre S"),
+            Param("R", "m", kCircumradius, "circumradius (centre to wheel)"),
+            Param("cx", "m", 0.06, "mass-centre offset along body x", -model_detail::kInf),
+            Param("cy", "m", 0.02, "mass-centre offset along body y", -model_detail::kInf),
+            Param("mb", "kg", 13.5, "burden mass (0.45 of a wheel mass)"),
+            Param("kb", "N/m", 1000.0, "burden spring stiffness"),
+            Param("L0", "m", 1.0, "burden spring rest length"),
+            Param("mub", "N s/m", 5.0, "burden viscous friction on the plane")};
+  }
+  static PlantOptions DefaultOptions() {
+    PlantOptions o;
+    o.friction.assign(5, FrictionSpec{});
+    o.actuators.assign(3, ActuatorSpec{});
+    return o;
+  }
+  template <typename T>
+  static void Dynamics(const T* q, const T* qd, const T* p, Eigen::Matrix<T, 5, 5>* M,
+                       Eigen::Matrix<T, 5, 1>* h) {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const T &m = p[0], &Th = p[1], &R = p[2], &cx = p[3], &cy = p[4], &mb = p[5], &k = p[6],
+            &L0 = p[7], &mu = p[8];
+    const T c3 = cos(q[2]), s3 = sin(q[2]);
+    const T rcx = c3 * cx - s3 * cy, rcy = s3 * cx + c3 * cy;  // Rot(q3) c
+    const T jx = -rcy, jy = rcx;                               // J Rot(q3) c
+    M->setZero();
+    (*M)(0, 0) = m;
+    (*M)(1, 1) = m;
+    (*M)(0, 2) = (*M)(2, 0) = m * jx;
+    (*M)(1, 2) = (*M)(2, 1) = m * jy;
+    (*M)(2, 2) = Th + m * (cx * cx + cy * cy);
+    (*M)(3, 3) = mb;
+    (*M)(4, 4) = mb;
+    // The spring from wheel C (theta_C = q3 + 4 pi / 3) to the burden.
+    const T thC = q[2] + T(4.0 * M_PI / 3.0);
+    const T ecx = cos(thC), ecy = sin(thC);
+    const T dx = q[3] - (q[0] + R * ecx), dy = q[4] - (q[1] + R * ecy);
+    const T l = sqrt(dx * dx + dy * dy);
+    const T fs = k * (l - L0) / l;  // F_sp = fs (dx, dy), on the cart at r_C
+    const T Fx = fs * dx, Fy = fs * dy;
+    const T w2 = qd[2] * qd[2];
+    (*h)[0] = -m * w2 * rcx - Fx;
+    (*h)[1] = -m * w2 * rcy - Fy;
+    (*h)[2] = -R * (ecx * Fy - ecy * Fx);
+    (*h)[3] = Fx + mu * qd[3];
+    (*h)[4] = Fy + mu * qd[4];
+  }
+  template <typename T>
+  static void InputMap(const T* q, const T* p, Eigen::Matrix<T, 5, 3>* B) {
+    using std::cos;
+    using std::sin;
+    B->setZero();
+    for (int i = 0; i < 3; ++i) {
+      const T th = q[2] + T(2.0 * M_PI / 3.0 * i);
+      (*B)(0, i) = -sin(th);
+      (*B)(1, i) = cos(th);
+      (*B)(2, i) = p[2];
+    }
+  }
+  template <typename T>
+  static void EvalOutputs(const T* q, const T*, const T*, T* y) {
+    for (int i = 0; i < 3; ++i) y[i] = q[i];
+  }
+  template <typename T>
+  static void Feedback(const T* q, const T* qd, const FeedbackOptions&, T* qc, T* qcd) {
+    for (int i = 0; i < 3; ++i) {
+      qc[i] = q[i];
+      qcd[i] = qd[i];
+    }
+  }
+  static double TaskScale(int) { return 1.0; }
+  // At rest at (x, y, q3); the burden unstretched radially outside wheel C (nominal R and L0).
+  static void RestPositions(const double* task_q0, double* q0) {
+    for (int i = 0; i < 3; ++i) q0[i] = task_q0[i];
+    const double thC = task_q0[2] + 4.0 * M_PI / 3.0, reach = kCircumradius + 1.0;
+    q0[3] = task_q0[0] + reach * std::cos(thC);
+    q0[4] = task_q0[1] + reach * std::sin(thC);
   }
 };
 

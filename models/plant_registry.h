@@ -1,6 +1,8 @@
-// Static dispatch over the built-in plants: VisitPlant(plant, f) calls f(concrete) with the
-// MechanicalPlant<Model> that `plant` is, so templated code (the fast simulator, Ceres cost
-// functions, autodiff linearisation) runs on the concrete type.
+// The built-in plants, registered once in BuiltinPlantModels: PlantNames, DefaultPlantOptions and
+// MakePlant (plant.cc) and the static dispatch VisitPlant(plant, f) all derive from this list.
+// VisitPlant calls f(concrete) with the MechanicalPlant<Model> that `plant` is, so templated code
+// (the fast simulator, Ceres cost functions, autodiff linearisation) runs on the concrete type.
+// Adding a plant: one Model struct (plant_models.h) and one entry here.
 #pragma once
 
 #include <stdexcept>
@@ -10,15 +12,45 @@
 
 namespace adaptune {
 
+template <class... Models>
+struct PlantModelList {};
+
+using BuiltinPlantModels =
+    PlantModelList<RtRobotModel, XyTableFlexibleModel, XyTableModel, XyTableRigModel, EmpsModel,
+                   CartTwoPendulumsModel, AgvOmniModel>;
+
+namespace plant_registry_detail {
+template <class F, class Model, class... Rest>
+decltype(auto) Visit(const Plant& plant, F& f) {
+  if (auto* p = dynamic_cast<const MechanicalPlant<Model>*>(&plant)) return f(*p);
+  if constexpr (sizeof...(Rest) > 0) {
+    return Visit<F, Rest...>(plant, f);
+  } else {
+    throw std::logic_error("VisitPlant: unknown plant type " + plant.Name());
+  }
+}
+template <class F, class... Models>
+decltype(auto) VisitList(const Plant& plant, F& f, PlantModelList<Models...>) {
+  return Visit<F, Models...>(plant, f);
+}
+}  // namespace plant_registry_detail
+
 template <class F>
 decltype(auto) VisitPlant(const Plant& plant, F&& f) {
-  if (auto* p = dynamic_cast<const MechanicalPlant<RtRobotModel>*>(&plant)) return f(*p);
-  if (auto* p = dynamic_cast<const MechanicalPlant<XyTableFlexibleModel>*>(&plant)) return f(*p);
-  if (auto* p = dynamic_cast<const MechanicalPlant<XyTableModel>*>(&plant)) return f(*p);
-  if (auto* p = dynamic_cast<const MechanicalPlant<XyTableRigModel>*>(&plant)) return f(*p);
-  if (auto* p = dynamic_cast<const MechanicalPlant<EmpsModel>*>(&plant)) return f(*p);
-  if (auto* p = dynamic_cast<const MechanicalPlant<CartTwoPendulumsModel>*>(&plant)) return f(*p);
-  throw std::logic_error("VisitPlant: unknown plant type " + plant.Name());
+  return plant_registry_detail::VisitList(plant, f, BuiltinPlantModels{});
+}
+
+namespace plant_registry_detail {
+template <class F, class... Models>
+void ForEach(F& f, PlantModelList<Models...>) {
+  (f(Models{}), ...);
+}
+}  // namespace plant_registry_detail
+
+// Calls f(Model{}) for every registered model, in order.
+template <class F>
+void ForEachPlantModel(F&& f) {
+  plant_registry_detail::ForEach(f, BuiltinPlantModels{});
 }
 
 }  // namespace adaptune

@@ -1,12 +1,11 @@
 // Static dispatch over the controller models (regressors) by name, so templated design code (the
-// autodiff linearisation) runs on the concrete Regressor type. Mirrors VisitRegressor in
-// models/controller.cc (which is private to that file).
+// autodiff linearisation, the controllers) runs on the concrete Regressor type.
 #pragma once
 
 #include <stdexcept>
 #include <string>
 
-#include "models/controller.h"
+#include "models/controller_model.h"
 #include "models/regressors.h"
 
 namespace adaptune {
@@ -23,6 +22,7 @@ decltype(auto) VisitRegressor(const std::string& model, const std::string& field
   if (model == EmpsRegressor::Name()) return f(EmpsRegressor{});
   if (model == CartTwoPendulumsRegressor::Name()) return f(CartTwoPendulumsRegressor{});
   if (model == EmpsAsymmetricRegressor::Name()) return f(EmpsAsymmetricRegressor{});
+  if (model == AgvOmniRegressor::Name()) return f(AgvOmniRegressor{});
   std::string known;
   for (const auto& n : RegressorNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument(field + " = '" + model + "'; expected one of " + known);

@@ -78,7 +78,9 @@ struct RtRobotRigidRegressor {
 template <int N>
 struct MassCoulombRegressor {
   static constexpr int kAxes = N, kParams = 2 * N;
-  static const char* Name() { return N == 1 ? "mass_coulomb_1" : N == 2 ? "mass_coulomb_2" : "mass_coulomb_3"; }
+  static const char* Name() {
+    return N == 1 ? "mass_coulomb_1" : N == 2 ? "mass_coulomb_2" : "mass_coulomb_3";
+  }
   static ParameterList Parameters() {
     ParameterList p;
     for (int i = 0; i < N; ++i)
@@ -192,6 +194,36 @@ struct CartTwoPendulumsRegressor {
     Y[14 + 1] = -s1 * qr_dd[0] - c1 * qd[0] * qr_d[0];
     Y[14 + 4] = -s2 * qr_dd[1] - c2 * qd[1] * qr_d[1];
     Y[14 + 6] = qr_dd[2];
+  }
+};
+
+// Omni-wheel AGV inverse model (rfpt.md §5.1, (A.6.2.1) with F_e = 0), a = (m_hat, Theta_hat):
+// the wheel forces F_i = (2/3) m_hat f_i^T S'' + Theta_hat q3'' / (3 R) of a symmetric model
+// (mass centre at G, no Coriolis terms), with theta_i = q3 + 2 pi i / 3 and R = 2/sqrt(3) m.
+// Default: wheel masses 0.8 M = 24 kg, centre mass 1.6 M = 48 kg at the centre.
+struct AgvOmniRegressor {
+  static constexpr int kAxes = 3, kParams = 2;
+  static const char* Name() { return "agv_omni"; }
+  static ParameterList Parameters() {
+    return {{"m_hat", "kg", 120.0, 0, 1e9, "model mass"},
+            {"Theta_hat", "kg m^2", 96.0, 0, 1e9, "model yaw inertia"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {false, false}; }
+  static void DesignInertia(const double* a, const double*, double* inertia) {
+    inertia[0] = a[0];
+    inertia[1] = a[0];
+    inertia[2] = a[1];
+  }
+  template <typename T>
+  static void Compute(const T* q, const T*, const T*, const T* qr_dd, T* Y) {
+    using std::cos;
+    using std::sin;
+    const double R = 1.1547005383792515;
+    for (int i = 0; i < 3; ++i) {
+      const T th = q[2] + T(2.0 * M_PI / 3.0 * i);
+      Y[i * 2 + 0] = T(2.0 / 3.0) * (-sin(th) * qr_dd[0] + cos(th) * qr_dd[1]);
+      Y[i * 2 + 1] = qr_dd[2] / T(3.0 * R);
+    }
   }
 };
 

@@ -1,12 +1,14 @@
-// The closed-loop simulator: owns the plant state, the controller's estimates, the clock, the
+// The closed-loop simulator: owns the plant state, the controller's states, the clock, the
 // zero-order hold and the log. Plant + controller + trajectory are const descriptions.
 //
 // Sampled mode (slotine-li.md §2, §4.6; benchmark W1): at t_k = k T_s the plant is measured
-// (sensors: quantisation, noise), the controller computes tau_k from the current estimates, the
-// estimates are updated by forward Euler  a_{k+1} = a_k + T_s a_dot(t_k)  (tau_k uses a_k), and the
-// plant is integrated over [t_k, t_k+1] with tau_k held (fixed-step RK4 with `substeps` steps, or
-// an adaptive error-controlled Dormand-Prince 5(4) step). Continuous mode: plant and estimates
-// form one ODE, the controller is evaluated inside every integrator stage.
+// (sensors: quantisation, noise; observer), the controller computes tau_k from its current states
+// and advances its discrete states, its continuous states (Slotine-Li: the estimates) are updated
+// by forward Euler  a_{k+1} = a_k + T_s a_dot(t_k)  (tau_k uses a_k), and the plant is integrated
+// over [t_k, t_k+1] with tau_k held (fixed-step RK4 with `substeps` steps, or an adaptive
+// error-controlled Dormand-Prince 5(4) step). Continuous mode: plant and controller continuous
+// states form one ODE, the controller is evaluated inside every integrator stage; discrete-time
+// controllers are refused there.
 #pragma once
 
 #include <Eigen/Dense>
@@ -22,7 +24,9 @@
 namespace adaptune {
 
 enum class ControlMode { kSampled, kContinuous };
-enum class IntegratorKind { kRk4, kDopri5 };
+// kRk4: classic fixed-step RK4; kEuler: fixed-step forward Euler (the RFPT sources' own programs,
+// rfpt.md §3.3: Euler at T_s / 10); kDopri5: error-controlled Dormand-Prince 5(4).
+enum class IntegratorKind { kRk4, kDopri5, kEuler };
 
 // Linear one-step-ahead predictor of one plant coordinate, run at the control instants (sampled
 // mode; slotine-li.md §3, thesis §5.3 / App. E):
@@ -86,8 +90,8 @@ struct SimulationOptions {
   double duration_s = 1.0;  // simulated time [s], > 0
   ControlMode mode = ControlMode::kSampled;
   double sample_period_s = 1e-3;  // sampled mode: control period T_s [s]
-  int substeps = 10;              // RK4 steps per control period (sampled mode), >= 1
-  double step_s = 1e-4;           // continuous mode: RK4 step / adaptive max step [s]
+  int substeps = 10;              // RK4 / Euler steps per control period (sampled mode), >= 1
+  double step_s = 1e-4;           // continuous mode: RK4 / Euler step, adaptive max step [s]
   IntegratorKind integrator = IntegratorKind::kRk4;
   double rel_tol = 1e-8;   // adaptive integrator relative tolerance
   double abs_tol = 1e-10;  // adaptive integrator absolute tolerance
@@ -161,7 +165,10 @@ struct SimulationSummary {
   std::vector<OutputMetrics> metrics;  // per plant output
   // Sampled mode: per plant coordinate (empty in continuous mode, where feedback is exact).
   std::vector<FeedbackErrorMetrics> feedback_errors;
+  // The controller's continuous states at the end (Slotine-Li: the estimates a_hat) and its
+  // discrete states after the last control instant.
   std::vector<double> final_estimates;
+  std::vector<double> final_discrete_state;
   std::vector<double> final_state;
   std::vector<double> peak_command;  // max |tau_i| per input over the run (input unit)
   long derivative_evaluations = 0;

@@ -12,7 +12,7 @@
 //    e0 (1 + w t) exp(-w t), and beta = 1 gives e0 (4/3 exp(-w t / 2) - 1/3 exp(-2 w t)).
 //    (The law does not give e'' + 2 beta w e' + w^2 e = 0 with true masses: the feedforward
 //    m q_r'' adds the damping m Lambda.)
-#include "models/controller.h"
+#include "models/slotine_li.h"
 
 #include <gtest/gtest.h>
 
@@ -105,9 +105,12 @@ TEST(SlotineLiLawTest, RtRobotTorqueAndAdaptationByHand) {
   const auto ctrl = MakeSlotineLi(W1Options());
   EXPECT_EQ(ctrl->Name(), "rt_robot");
   EXPECT_EQ(ctrl->NumAxes(), 2);
-  EXPECT_EQ(ctrl->NumStates(), 5);
-  EXPECT_TRUE(ctrl->Adapts());
-  EXPECT_EQ(ctrl->InitialState(), (std::vector<double>{0, 0, 0, 10, 0}));
+  EXPECT_EQ(ctrl->Family(), "slotine_li");
+  EXPECT_EQ(ctrl->NumContinuousStates(), 5);
+  EXPECT_EQ(ctrl->NumDiscreteStates(), 0);
+  EXPECT_FALSE(ctrl->IsDiscreteTime());
+  EXPECT_EQ(ctrl->ContinuousStates()[3].LogName(), "P4_hat");
+  EXPECT_EQ(ctrl->InitialContinuousState(), (std::vector<double>{0, 0, 0, 10, 0}));
   const double q[2] = {0.6, 0.4}, qd[2] = {0.5, -0.8};
   const double q_d[2] = {0.55, 0.45}, qd_d[2] = {0.7, -0.6}, qdd_d[2] = {2.0, -3.0};
   const double a_hat[5] = {14.0, 4.0, 9.0, 18.0, 6.0};

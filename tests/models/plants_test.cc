@@ -68,6 +68,10 @@ std::vector<T> Rk4Increment(const PlantT& plant, const std::vector<T>& x, const 
 // sign() friction stays on one branch during the step), commands.
 struct TestPoint {
   std::vector<double> q, qd, u;
+  // Noise floor of the comparison relative to the largest entry [-] (kJacobianFloorRel); the AGV
+  // couples its burden to the cart through positions only, so those cross entries are O(h^3)
+  // (about 1e-9, 1e-8 of the largest), where central differences are good to only ~1e-5.
+  double floor_rel = kJacobianFloorRel;
 };
 TestPoint PointFor(const std::string& plant) {
   static const std::map<std::string, TestPoint> points = {
@@ -77,6 +81,8 @@ TestPoint PointFor(const std::string& plant) {
       {"xy_table_rig", {{0.3, 0.2999, 0.2, 0.2001}, {0.5, 0.45, -0.4, -0.38}, {40.0, -10.0}}},
       {"emps", {{0.1}, {0.05}, {40.0}}},
       {"cart_two_pendulums", {{0.8, 2.1, 0.5}, {0.6, -0.9, 0.7}, {200.0, -150.0, 100.0}}},
+      {"agv_omni",
+       {{0.3, -0.2, 0.4, -1.0, -2.3}, {0.5, -0.3, 3.0, 0.1, -0.4}, {100.0, -50.0, 80.0}, 1e-7}},
   };
   return points.at(plant);
 }
@@ -215,7 +221,7 @@ void CheckRk4Jacobians(const PlantT& plant, const TestPoint& pt) {
   // of the differences in entries that are (nearly) zero.
   auto compare = [&](const Eigen::MatrixXd& ad, const Eigen::MatrixXd& fd,
                      const std::vector<std::string>& wrt) {
-    const double floor = kJacobianFloorRel * ad.cwiseAbs().maxCoeff();
+    const double floor = pt.floor_rel * ad.cwiseAbs().maxCoeff();
     int strict = 0;  // entries compared purely relatively
     for (int i = 0; i < ad.rows(); ++i)
       for (int k = 0; k < ad.cols(); ++k) strict += std::abs(ad(i, k)) > floor;

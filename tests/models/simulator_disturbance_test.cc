@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "models/controller.h"
+#include "models/slotine_li.h"
 #include "models/mechanical_plant.h"
 #include "models/plant.h"
 #include "models/plant_models.h"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "models/controller.h"
+#include "models/slotine_li.h"
 #include "models/friction.h"
 #include "models/plant.h"
 #include "models/trajectory.h"

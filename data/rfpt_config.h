@@ -1,0 +1,31 @@
+// The `controller:` section of type rfpt (docs/rfpt.md): the approximate inverse model, the
+// kinematic block, the deformation (K, B, A, squash) and the optional tuning of A.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "data/yaml_reader.h"
+#include "models/controller.h"
+#include "models/plant.h"
+#include "models/rfpt.h"
+#include "models/rfpt_mimo.h"
+
+namespace adaptune {
+
+// Reads the section into RfptOptions (axis names and units from the plant's outputs); throws
+// ConfigError naming the file, line, field, value and rule.
+RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir);
+
+// The `controller:` section of type rfpt_mimo (the MIMO FPT/SVD controller, docs/rfpt.md).
+RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
+                                     const std::string& base_dir);
+
+// Types rfpt and rfpt_mimo: parses the section and builds the controller; `model_parameters`
+// receives the (inverse / approximate) model's parameters.
+std::unique_ptr<Controller> ParseRfptController(const Field& cf, const Plant& plant,
+                                                const std::string& base_dir,
+                                                std::vector<double>* model_parameters);
+
+}  // namespace adaptune

@@ -1,0 +1,73 @@
+// The simulator's record phase: tracking-error metrics, divergence detection and the column log
+// of one closed-loop run. Channels, in order: t, axis<i>_desired, outputs, e_<output>,
+// <input>_cmd, d_<input> (disturbed inputs), <coordinate>_measured (with sensors), the
+// controller's continuous states, discrete states and diagnostics (their log names), and
+// <coordinate>_obs, <coordinate>_dot_obs per observed coordinate.
+#pragma once
+
+#include <vector>
+
+#include "models/controller.h"
+#include "models/loop_observer.h"
+#include "models/plant.h"
+#include "models/simulator.h"
+
+namespace adaptune {
+
+// Sums the disturbance specs per input at t into d (num_inputs values).
+void EvaluateDisturbances(const std::vector<DisturbanceSpec>& specs, double t, int num_inputs,
+                          double* d);
+
+// Accumulates |e| statistics.
+struct Accumulator {
+  double max_abs = 0, sum_abs = 0, sum_sq = 0;
+  int n = 0;
+  void Add(double e);
+  ErrorMetrics Get() const;
+};
+
+// The signals of one recorded sample; the pointers stay valid for the recorder's lifetime.
+struct RecordedSignals {
+  const std::vector<double>* x = nullptr;            // plant state
+  const std::vector<double>* q_task = nullptr;       // desired task positions at t (NumAxes)
+  const std::vector<double>* tau = nullptr;          // command held from t (NumInputs)
+  const std::vector<double>* qm = nullptr;           // measured positions (NumDof; with sensors)
+  const std::vector<double>* xc = nullptr;           // controller continuous states
+  const std::vector<double>* xd = nullptr;           // controller discrete states (after instant k)
+  const std::vector<double>* diagnostics = nullptr;  // controller diagnostics at instant k
+  const LoopObserver* observer = nullptr;            // estimates fed back (sampled mode)
+};
+
+class SimulationRecorder {
+ public:
+  // Lays out the log of `summary` (which must outlive the recorder) and reserves its columns.
+  SimulationRecorder(const Plant& plant, const std::vector<double>& p, const Controller& ctrl,
+                     const SimulationOptions& o, const RecordedSignals& signals,
+                     SimulationSummary* summary);
+  // Records the sample at t: metrics, and the log row every log_every-th finite sample (and at
+  // divergence). Returns false and sets the summary's status and message when the run diverged
+  // (an error beyond the bound or non-finite, a state beyond its bound or non-finite).
+  bool Record(double t);
+  // True when every entry of v is finite and within the state bound.
+  bool StateOk(const std::vector<double>& v) const;
+  // Writes the per-output metrics into the summary.
+  void Finish();
+
+ private:
+  void AddChannel(std::string name, std::string unit);
+  void DivergenceMessage(double t);
+
+  const Plant& plant_;
+  const std::vector<double>& p_;
+  const SimulationOptions& o_;
+  RecordedSignals s_;
+  SimulationSummary* sum_;
+  int na_, ny_, nu_, n_;
+  bool has_dist_, has_sensors_, window_;
+  std::vector<bool> dist_on_;
+  std::vector<double> y_, dist_;
+  std::vector<Accumulator> acc_whole_, acc_window_;
+  int sample_index_ = 0;
+};
+
+}  // namespace adaptune

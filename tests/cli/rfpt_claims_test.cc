@@ -1,0 +1,106 @@
+// The RFPT sources' figure claims (rfpt.md §6) as reproduced by the example configs, and the
+// commands that refuse a discrete-time RFPT loop (exit 2, saying why).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/cli/cli_test_util.h"
+
+namespace adaptune::cli::testing {
+namespace {
+
+// The claims' factors (rfpt.md §6): adaptive max |e| at least this many times smaller.
+constexpr double kAgvMinImprovement = 5.0;   // x, y, q3 after the transient [-]
+constexpr double kMimoMinImprovement = 3.0;  // q1, q2, q3, A.8 fast motion [-]
+
+nlohmann::json RunOk(const std::vector<std::string>& args) {
+  CliResult r;
+  nlohmann::json j = SimulateJson(args, &r);
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_TRUE(j.is_object()) << r.out;
+  if (j.is_object()) {
+    EXPECT_EQ(j.value("status", ""), "ok");
+  }
+  return j;
+}
+
+double WindowMaxError(const nlohmann::json& j, const std::string& output) {
+  return j.at("metrics").at(output).at("window").at("max_abs_error").get<double>();
+}
+
+// A.6.2 (Figs A.6.2.3-7): adaptive position and orientation errors an order of magnitude below
+// the non-adaptive ones, after the start-up transient (window 5-20 s).
+TEST(RfptAgv, AdaptiveIsAtLeastFiveTimesMorePreciseOnXYAndQ3) {
+  const nlohmann::json adaptive = RunOk({Example("agv_rfpt_adaptive.yaml")});
+  const nlohmann::json baseline = RunOk({Example("agv_rfpt_nonadaptive.yaml")});
+  for (const char* out : {"x", "y", "q3"}) {
+    const double a = WindowMaxError(adaptive, out), b = WindowMaxError(baseline, out);
+    EXPECT_GE(b / a, kAgvMinImprovement) << out << ": adaptive " << a << ", non-adaptive " << b;
+    // Errors of the source's scale: non-adaptive 1e-2..1e-1 m, not a diverging loop.
+    EXPECT_LT(b, 0.5) << out;
+  }
+  // The deformation state and the contraction estimate are in the JSON.
+  EXPECT_TRUE(adaptive["final_discrete_state"].contains("r_x"));
+  EXPECT_TRUE(adaptive["final_discrete_state"].contains("A_q3"));
+}
+
+// A.8 (Figs A.8.1-8), fast motion, with friction and with friction + disturbance: the adaptive
+// MIMO FPT/SVD controller's max error at least 3x smaller than its non-adaptive baseline on every
+// axis after the start-up shock (window 1-10 s; the shock's peak is the kinematic block's own
+// transient); the balls in the same and in opposite directions.
+TEST(RfptMimo, AdaptiveIsAtLeastThreeTimesMorePreciseOnEveryAxis) {
+  for (const char* series : {"friction", "disturbed"}) {
+    for (const char* motion :
+         {"trajectory.axes.1.amplitude=0.8", "trajectory.axes.1.amplitude=-0.8"}) {
+      const std::string base = std::string("cart_two_pendulums_rfpt_mimo_") + series;
+      const nlohmann::json adaptive = RunOk({Example(base + ".yaml"), "--set", motion});
+      const nlohmann::json baseline = RunOk({Example(base + "_baseline.yaml"), "--set", motion});
+      for (const char* out : {"q1", "q2", "q3"}) {
+        const double a = WindowMaxError(adaptive, out), b = WindowMaxError(baseline, out);
+        EXPECT_GE(b / a, kMimoMinImprovement)
+            << series << ", " << motion << ", " << out << ": adaptive " << a << ", baseline " << b;
+      }
+    }
+  }
+}
+
+TEST(RfptAgv, ContinuousModeIsRefusedWithTheReason) {
+  const CliResult r =
+      RunCli({"simulate", Example("agv_rfpt_adaptive.yaml"), "--set", "sampling.mode=continuous"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_TRUE(Has(r.err, "discrete-time law; expected sampling.mode = sampled")) << r.err;
+}
+
+TEST(RfptAgv, PolesAndEmitRefuseTheDiscreteTimeLaw) {
+  const CliResult p = RunCli({"poles", Example("agv_rfpt_adaptive.yaml"), "--at", "1"});
+  EXPECT_EQ(p.code, kExitBadInput);
+  EXPECT_TRUE(Has(p.err, "controller.type = rfpt")) << p.err;
+  EXPECT_TRUE(Has(p.err, "discrete-time law")) << p.err;
+  const CliResult e = RunCli({"emit", Example("agv_rfpt_adaptive.yaml")});
+  EXPECT_EQ(e.code, kExitBadInput);
+  EXPECT_TRUE(Has(e.err, "controller.type = rfpt; emit takes slotine_li or pd only")) << e.err;
+}
+
+TEST(RfptConfig, BadValuesNameTheFieldAndTheRule) {
+  struct Case {
+    std::string set, message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"controller.B=-1", "the sign rule sign(B K) = -1"},
+           {"controller.K=0", "controller.K = 0; expected finite and != 0"},
+           {"controller.A=-1e-4", "controller.A = -1e-4; expected > 0"},
+           {"controller.deformation=svd", "controller.deformation = svd; expected siso"},
+           {"controller.kinematic.type=pd", "controller.kinematic.type = pd; expected"},
+           {"controller.kinematic.P=[1, 2]", "controller.kinematic.P = [1, 2]; expected 3 values"},
+           {"controller.tuning.wait_cycles=2", "controller.tuning.wait_cycles = 2; expected >= 3"},
+           {"controller.gains={Kd: 1}", "unknown field controller.gains"},
+       }) {
+    const CliResult r = RunCli({"simulate", Example("agv_rfpt_adaptive.yaml"), "--set", c.set});
+    EXPECT_EQ(r.code, kExitBadInput) << c.set;
+    EXPECT_TRUE(Has(r.err, c.message)) << c.set;
+  }
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
