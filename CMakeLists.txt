@@ -36,6 +36,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
+include(GNUInstallDirs)
+# Headers install under include/adaptune/ with the source layout (models/, data/, identify/,
+# design/), so that `#include "models/plant.h"` works the same against the build and the install.
+set(ADAPTUNE_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/adaptune)
+# Programs built here find the optimiser module (design/) through their build-tree RUNPATH; the
+# install removes it, and the installed `adaptune` finds the module relative to itself instead
+# (design/optimizer.cc, LoadSolvers).
+set(CMAKE_BUILD_RPATH "${CMAKE_BINARY_DIR}/design")
+
 # Where tests and benchmarks look for the shared measured data (skipped when absent).
 set(ADAPTUNE_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the measured data sets (emps/, ...)")
@@ -45,6 +54,8 @@ add_subdirectory(data)
 add_subdirectory(identify)
 add_subdirectory(design)
 add_subdirectory(cli)
+# install(), the exported CMake package, the man page, bash completion and the Debian package.
+include(cmake/install.cmake)
 
 if(ADAPTUNE_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,9 @@
 # data/: logged runs and configuration files in and out (CSV, MATLAB .mat, YAML).
 file(GLOB ADAPTUNE_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(adaptune_data STATIC ${ADAPTUNE_DATA_SOURCES})
-target_include_directories(adaptune_data PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(adaptune_data PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${ADAPTUNE_INSTALL_INCLUDEDIR}>)
+set_target_properties(adaptune_data PROPERTIES EXPORT_NAME data)
 target_link_libraries(adaptune_data PUBLIC adaptune_models yaml-cpp nlohmann_json::nlohmann_json
                       PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
 
@@ -27,3 +29,5 @@ if(OpenSSL_FOUND)
   target_link_libraries(adaptune_data PRIVATE OpenSSL::Crypto)
   target_compile_definitions(adaptune_data PRIVATE ADAPTUNE_HAVE_OPENSSL=1)
 endif()
+# For the package config (cmake/install.cmake): a static adaptune_data needs OpenSSL at link time.
+set(ADAPTUNE_HAVE_OPENSSL ${OpenSSL_FOUND} PARENT_SCOPE)

@@ -19,15 +19,23 @@ if(ADAPTUNE_DESIGN_SOURCES)
   target_link_options(adaptune_solvers PRIVATE "LINKER:--no-undefined")
 
   add_library(adaptune_design STATIC ${ADAPTUNE_DESIGN_SOURCES})
-  target_include_directories(adaptune_design PUBLIC ${CMAKE_SOURCE_DIR})
+  target_include_directories(adaptune_design PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                                   $<INSTALL_INTERFACE:${ADAPTUNE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(adaptune_design PUBLIC adaptune_data Ceres::ceres ${CMAKE_DL_LIBS})
+  # Where LoadSolvers (design/optimizer.cc) looks for the module: by this file name, first at
+  # this path relative to the running program (the installed layout bin/ -> lib/adaptune/), then
+  # through the program's RUNPATH. In the build tree every program gets the module's build
+  # folder in its RUNPATH (CMAKE_BUILD_RPATH, top-level CMakeLists.txt), which the install
+  # removes; programs linked to the installed package get the installed folder
+  # (cmake/adaptuneConfig.cmake.in).
+  file(RELATIVE_PATH _solvers_relative "${CMAKE_INSTALL_FULL_BINDIR}"
+       "${CMAKE_INSTALL_FULL_LIBDIR}/adaptune")
   target_compile_definitions(adaptune_design
-                             PRIVATE ADAPTUNE_SOLVERS_MODULE_NAME="$<TARGET_FILE_NAME:adaptune_solvers>")
-  # Every program linking adaptune_design (adaptune, the tests, adaptune-bench) finds the module
-  # through its RUNPATH, whatever the current directory, and is built after it. There are no
-  # install rules; an install would put the module in e.g. lib/adaptune and give the programs an
-  # INSTALL_RPATH of $ORIGIN/../lib/adaptune instead of this build-tree path.
-  target_link_options(adaptune_design INTERFACE
-                      "LINKER:-rpath,$<TARGET_FILE_DIR:adaptune_solvers>")
+                             PRIVATE ADAPTUNE_SOLVERS_MODULE_NAME="$<TARGET_FILE_NAME:adaptune_solvers>"
+                                     ADAPTUNE_SOLVERS_RELATIVE_DIR="${_solvers_relative}")
   add_dependencies(adaptune_design adaptune_solvers)
+  set_target_properties(adaptune_design PROPERTIES EXPORT_NAME design)
+
+  install(TARGETS adaptune_solvers LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/adaptune
+                                   COMPONENT runtime)
 endif()

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <random>
@@ -221,22 +222,57 @@ class Evaluator final : public SolverEvaluator {
 // loaded here on the first Minimize call and kept for the life of the process (never dlclose'd:
 // both libraries keep global state). Linking them into the programs would make every start of
 // `adaptune simulate`, `identify` or `poles` load libipopt, MUMPS, SCOTCH and libnlopt for
-// nothing (docs/optimizer.md, "How the backends are loaded"). A bare file name is looked up
-// through the RUNPATH of the program (design/CMakeLists.txt sets it to the module's folder);
-// ADAPTUNE_SOLVERS_MODULE, when set, names the file to load instead.
+// nothing (docs/optimizer.md, "How the backends are loaded").
+//
+// Where it is looked for, first match wins:
+//  1. ADAPTUNE_SOLVERS_MODULE, when set: that file (a path, or a name for the loader's search);
+//  2. relative to the running program, <program dir>/ADAPTUNE_SOLVERS_RELATIVE_DIR/<module>
+//     (the installed layout, bin/ -> lib/adaptune/), so an installed tree works wherever it is
+//     copied;
+//  3. the bare file name through the loader's search, i.e. the program's RUNPATH: the build tree
+//     gives every program the module's build folder, and the exported CMake package gives
+//     programs linked to adaptune::design the installed module folder.
+
+// The folder of the running program ("" when /proc/self/exe cannot be read).
+std::filesystem::path ProgramDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path() : exe.parent_path();
+}
+
+std::string ModuleDescription(const std::string& file) {
+  return "the optimiser module " + file +
+         " (NLopt and Ipopt backends, built as the target adaptune_solvers)";
+}
+
 const SolverTable* LoadSolvers() {
   const char* env = std::getenv("ADAPTUNE_SOLVERS_MODULE");
-  const std::string file = env && *env ? env : ADAPTUNE_SOLVERS_MODULE_NAME;
-  const std::string what = "the optimiser module " + file +
-                           " (NLopt and Ipopt backends, built as the target adaptune_solvers)";
+  std::string file;
+  std::string tried;
+  if (env && *env) {
+    file = env;
+  } else {
+    const std::filesystem::path dir = ProgramDir();
+    if (!dir.empty()) {
+      const std::filesystem::path installed =
+          (dir / ADAPTUNE_SOLVERS_RELATIVE_DIR / ADAPTUNE_SOLVERS_MODULE_NAME).lexically_normal();
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(installed, ec)) file = installed.string();
+      tried = installed.string() + " (next to the program), ";
+    }
+    if (file.empty()) file = ADAPTUNE_SOLVERS_MODULE_NAME;
+  }
+  const std::string what = ModuleDescription(file);
   void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* error = ::dlerror();
     throw std::runtime_error(
         "cannot load " + what + ": " + (error ? error : "unknown dlopen error") +
         (env && *env ? std::string()
-                     : "; it is looked up in the program's RUNPATH (the build folder of design/); "
-                       "set ADAPTUNE_SOLVERS_MODULE to its path to load it from elsewhere"));
+                     : "; looked for " + tried +
+                           "then in the program's RUNPATH (the build folder of design/ in a "
+                           "build tree); set ADAPTUNE_SOLVERS_MODULE to its path to load it from "
+                           "elsewhere"));
   }
   void* symbol = ::dlsym(handle, ADAPTUNE_SOLVERS_ENTRY_POINT);
   if (!symbol) {

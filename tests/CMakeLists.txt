@@ -23,3 +23,23 @@ endif()
 if(TARGET adaptune_design)
   adaptune_test_dir(design adaptune_design)
 endif()
+
+# The install: `cmake --install` into a prefix inside the build tree (fixture), the installed
+# program copied elsewhere runs every subcommand, and a consumer project builds against the
+# exported package and runs (tests/consumer). Needs the whole project built (`cmake --build`).
+set(ADAPTUNE_TEST_PREFIX ${CMAKE_BINARY_DIR}/test-install)
+add_test(NAME install.prefix
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_prefix.sh ${CMAKE_BINARY_DIR}
+                 ${ADAPTUNE_TEST_PREFIX})
+set_tests_properties(install.prefix PROPERTIES FIXTURES_SETUP adaptune_prefix)
+add_test(NAME install.relocated
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/relocated_test.sh ${ADAPTUNE_TEST_PREFIX}
+                 ${CMAKE_SOURCE_DIR})
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 ${CMAKE_BINARY_DIR}/test-consumer --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DCMAKE_PREFIX_PATH=${ADAPTUNE_TEST_PREFIX}
+                 -DCMAKE_BUILD_TYPE=Release
+                 --test-command consumer ${CMAKE_SOURCE_DIR}/data/examples/w1_rt_sim.yaml)
+set_tests_properties(install.relocated install.consumer PROPERTIES FIXTURES_REQUIRED adaptune_prefix
+                     ENVIRONMENT ADAPTUNE_SOLVERS_MODULE=)
