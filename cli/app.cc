@@ -57,7 +57,8 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 
   EmitOptions emit;
   CLI::App* emit_cmd = app.add_subcommand(
-      "emit", "controller gains of a (designed) config as ros2_control parameters, C header, YAML");
+      "emit",
+      "controller gains as ros2_control (pid/JTC), C header, YAML; fitted friction as URDF/MuJoCo");
   SetupEmit(*emit_cmd, emit);
 
   PipelineOptions pipeline;

@@ -32,10 +32,12 @@ TEST(DesignEmit, FormatsCarryTheResolvedGains) {
   const CliResult r = RunCli({"emit", designed, "--format", "ros2_control", "--name", "xy"});
   ASSERT_EQ(r.code, 0) << r.err;
   const YAML::Node rn = YAML::Load(r.out)["xy"]["ros__parameters"];
-  EXPECT_EQ(rn["joints"].as<std::vector<std::string>>(), (std::vector<std::string>{"x", "y"}));
+  EXPECT_EQ(rn["dof_names"].as<std::vector<std::string>>(), (std::vector<std::string>{"x", "y"}));
   EXPECT_EQ(rn["gains"]["y"]["p"].as<double>(), g.Kp[1]);
   EXPECT_EQ(rn["gains"]["x"]["d"].as<double>(), g.Kd[0]);
-  EXPECT_DOUBLE_EQ(rn["update_rate"].as<double>(), 125.0);
+  const YAML::Node cm = YAML::Load(r.out)["controller_manager"]["ros__parameters"];
+  EXPECT_EQ(cm["update_rate"].as<int>(), 125);
+  EXPECT_EQ(cm["xy"]["type"].as<std::string>(), "pid_controller/PidController");
 
   const std::string header = (dir / "gains.h").string();
   ASSERT_EQ(RunCli({"emit", designed, "--format", "header", "--name", "xy", "-o", header}).code, 0);
