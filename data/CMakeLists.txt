@@ -29,5 +29,5 @@ if(OpenSSL_FOUND)
   target_link_libraries(adaptune_data PRIVATE OpenSSL::Crypto)
   target_compile_definitions(adaptune_data PRIVATE ADAPTUNE_HAVE_OPENSSL=1)
 endif()
-# For the package config (cmake/install.cmake): a static adaptune_data needs OpenSSL at link time.
+# For the package config (scripts/cmake/install.cmake): a static adaptune_data needs OpenSSL at link time.
 set(ADAPTUNE_HAVE_OPENSSL ${OpenSSL_FOUND} PARENT_SCOPE)
