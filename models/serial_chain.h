@@ -365,6 +365,8 @@ void SerialChain::ReferenceDynamics(const T* q, const T* qd, const T* qd_r, cons
   Vec3<T> w = Vec3<T>::Zero(), v = Vec3<T>::Zero(), wr = Vec3<T>::Zero(), vr = Vec3<T>::Zero();
   Vec3<T> aw = Vec3<T>::Zero();
   Vec3<T> av = gravity ? Vec3<T>(-description_.gravity.cast<T>()) : Vec3<T>::Zero();
+  // With qd_r == qd (plain inverse dynamics) v_r = v and v x v_r = 0: skip the copies.
+  const bool same = qd_r == qd;
   for (int i = 0; i < n_; ++i) {
     const Geometry& g = geometry_[i];
     Mat3<T>& E = E_all[i];
@@ -373,27 +375,43 @@ void SerialChain::ReferenceDynamics(const T* q, const T* qd, const T* qd_r, cons
     // X (w, v) = (E w, E (v + w x r))
     v = E * (v + w.cross(r));
     w = E * w;
-    vr = E * (vr + wr.cross(r));
-    wr = E * wr;
+    if (!same) {
+      vr = E * (vr + wr.cross(r));
+      wr = E * wr;
+    }
     av = E * (av + aw.cross(r));
     aw = E * aw;
     const Vec3<T> a = g.axis.cast<T>();
     if (g.prismatic) {
       v += a * qd[i];
-      vr += a * qd_r[i];
+      if (same) {
+        vr = v;
+        wr = w;
+      } else {
+        vr += a * qd_r[i];
+      }
       av += a * qdd_r[i] + wr.cross(a) * qd[i];
     } else {
       w += a * qd[i];
-      wr += a * qd_r[i];
+      if (same) {
+        vr = v;
+        wr = w;
+      } else {
+        wr += a * qd_r[i];
+      }
       aw += a * qdd_r[i] + wr.cross(a) * qd[i];
       av += vr.cross(a) * qd[i];
     }
     const T* p = pi + 10 * i;
-    // u = a_r + v x v_r
-    const Vec3<T> uw = aw + w.cross(wr);
-    const Vec3<T> uv = av + w.cross(vr) + v.cross(wr);
     Vec3<T> n_u, f_u, n_b, f_b;
-    serial_detail::InertiaTimes(p, uw, uv, &n_u, &f_u);
+    if (same) {
+      serial_detail::InertiaTimes(p, aw, av, &n_u, &f_u);
+    } else {
+      // u = a_r + v x v_r
+      const Vec3<T> uw = aw + w.cross(wr);
+      const Vec3<T> uv = av + w.cross(vr) + v.cross(wr);
+      serial_detail::InertiaTimes(p, uw, uv, &n_u, &f_u);
+    }
     serial_detail::InertiaTimes(p, wr, vr, &n_b, &f_b);
     n_all[i] = n_u + w.cross(n_b) + v.cross(f_b);
     f_all[i] = f_u + w.cross(f_b);
@@ -504,53 +522,62 @@ void SerialChain::FrictionTorque(const T* qd, const T* p_friction, T* tau_f) con
 template <typename T>
 void SerialChain::Regressor(const T* q, const T* qd, const T* qd_r, const T* qdd_r,
                             Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>* Y) const {
+  // Each link's force f_i = K_i pi_i (6 x 10, link coordinates) is moved once to base
+  // coordinates (moment about the base origin) and projected on the base-frame joint axes
+  // S_j = (z_j, p_j x z_j) (revolute) or (0, z_j) (prismatic) of the joints j <= i.
   Y->setZero(n_, NumParameters());
-  std::vector<Mat3<T>> E(n_);
-  std::vector<Vec3<T>> r(n_);
+  std::vector<Vec3<T>> axis_w(n_), axis_v(n_);  // S_j in base coordinates
+  Mat3<T> R = Mat3<T>::Identity(), E;           // link axes in base axes
+  Vec3<T> pos = Vec3<T>::Zero(), r;             // link origin in base [m]
   Vec3<T> w = Vec3<T>::Zero(), v = Vec3<T>::Zero(), wr = Vec3<T>::Zero(), vr = Vec3<T>::Zero();
   Vec3<T> aw = Vec3<T>::Zero();
   Vec3<T> av = -description_.gravity.cast<T>();
-  Eigen::Matrix<T, 3, 10> Kn, Kf;
+  const bool same = qd_r == qd;
   for (int i = 0; i < n_; ++i) {
     const Geometry& g = geometry_[i];
-    JointTransform(i, q[i], &E[i], &r[i]);
-    v = E[i] * (v + w.cross(r[i]));
-    w = E[i] * w;
-    vr = E[i] * (vr + wr.cross(r[i]));
-    wr = E[i] * wr;
-    av = E[i] * (av + aw.cross(r[i]));
-    aw = E[i] * aw;
+    JointTransform(i, q[i], &E, &r);
+    pos += R * r;
+    R = R * E.transpose();
+    v = E * (v + w.cross(r));
+    w = E * w;
+    if (!same) {
+      vr = E * (vr + wr.cross(r));
+      wr = E * wr;
+    }
+    av = E * (av + aw.cross(r));
+    aw = E * aw;
     const Vec3<T> a = g.axis.cast<T>();
     if (g.prismatic) {
       v += a * qd[i];
-      vr += a * qd_r[i];
+      vr = same ? v : Vec3<T>(vr + a * qd_r[i]);
+      if (same) wr = w;
       av += a * qdd_r[i] + wr.cross(a) * qd[i];
     } else {
       w += a * qd[i];
-      wr += a * qd_r[i];
+      wr = same ? w : Vec3<T>(wr + a * qd_r[i]);
+      if (same) vr = v;
       aw += a * qdd_r[i] + wr.cross(a) * qd[i];
       av += vr.cross(a) * qd[i];
     }
+    const Vec3<T> z = R * a;
+    axis_w[i] = g.prismatic ? Vec3<T>::Zero() : z;
+    axis_v[i] = g.prismatic ? z : Vec3<T>(pos.cross(z));
     // f = K(u) p + v x* (K(v_r) p), u = a_r + v x v_r.
     const Eigen::Matrix<T, 6, 10> Ku =
-        serial_detail::InertiaRegressor<T>(aw + w.cross(wr), av + w.cross(vr) + v.cross(wr));
+        same ? serial_detail::InertiaRegressor<T>(aw, av)
+             : serial_detail::InertiaRegressor<T>(aw + w.cross(wr), av + w.cross(vr) + v.cross(wr));
     const Eigen::Matrix<T, 6, 10> Kb = serial_detail::InertiaRegressor<T>(wr, vr);
     const Mat3<T> wx = serial_detail::Skew(w);
     const Mat3<T> vx = serial_detail::Skew(v);
-    Kn =
+    const Eigen::Matrix<T, 3, 10> Kn =
         Ku.template topRows<3>() + wx * Kb.template topRows<3>() + vx * Kb.template bottomRows<3>();
-    Kf = Ku.template bottomRows<3>() + wx * Kb.template bottomRows<3>();
-    // Project on joint i, then carry the force down to every joint j < i.
-    for (int j = i;; --j) {
-      const Geometry& gj = geometry_[j];
-      const Vec3<T> aj = gj.axis.cast<T>();
-      Y->block(j, 10 * i, 1, 10) =
-          gj.prismatic ? (aj.transpose() * Kf).eval() : (aj.transpose() * Kn).eval();
-      if (j == 0) break;
-      const Mat3<T> Et = E[j].transpose();
-      const Eigen::Matrix<T, 3, 10> Kf_p = Et * Kf;
-      Kn = Et * Kn + serial_detail::Skew(r[j]) * Kf_p;
-      Kf = Kf_p;
+    const Eigen::Matrix<T, 3, 10> Kf =
+        Ku.template bottomRows<3>() + wx * Kb.template bottomRows<3>();
+    // To base coordinates: f0 = R f, n0 = R n + pos x f0.
+    const Eigen::Matrix<T, 3, 10> Kf0 = R * Kf;
+    const Eigen::Matrix<T, 3, 10> Kn0 = R * Kn + serial_detail::Skew(pos) * Kf0;
+    for (int j = 0; j <= i; ++j) {
+      Y->block(j, 10 * i, 1, 10) = axis_w[j].transpose() * Kn0 + axis_v[j].transpose() * Kf0;
     }
   }
   for (int j = 0; j < n_; ++j) {
