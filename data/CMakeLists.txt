@@ -1,5 +1,6 @@
 # data/: logged runs and configuration files in and out (CSV, MATLAB .mat, YAML).
 file(GLOB ADAPTUNE_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM ADAPTUNE_DATA_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
 add_library(adaptune_data STATIC ${ADAPTUNE_DATA_SOURCES})
 target_include_directories(adaptune_data PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(adaptune_data PUBLIC adaptune_models yaml-cpp nlohmann_json::nlohmann_json
@@ -27,3 +28,10 @@ if(OpenSSL_FOUND)
   target_link_libraries(adaptune_data PRIVATE OpenSSL::Crypto)
   target_compile_definitions(adaptune_data PRIVATE ADAPTUNE_HAVE_OPENSSL=1)
 endif()
+
+# URDF robot descriptions (data/urdf_chain.cc, declared in data/serial_chain_io.h) live in their
+# own library so that programs that do not read URDF (the CLI today) do not load urdfdom,
+# console_bridge and tinyxml at start-up (the link line has no --as-needed; docs/benchmarks.md).
+# The urdfdom headers stay private to it.
+add_library(adaptune_data_urdf STATIC ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
+target_link_libraries(adaptune_data_urdf PUBLIC adaptune_data PRIVATE urdfdom::urdfdom_model)

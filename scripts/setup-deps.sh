@@ -15,6 +15,7 @@ packages=(
   zlib1g-dev           # MATLAB 5 .mat files (own reader/writer)
   libmatio-dev         # MATLAB 4 and 7.3 .mat files (loaded at run time)
   libboost-dev         # Boost.Odeint adaptive integrators (header-only)
+  liburdfdom-dev       # data/: URDF robot descriptions (serial chains, models/serial_chain.h)
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

@@ -15,7 +15,7 @@ function(adaptune_test_dir dir)
 endfunction()
 adaptune_test_dir(models adaptune_models Ceres::ceres)
 # The .mat tests write files with matio directly to cross-check the own MAT 5 reader and writer.
-adaptune_test_dir(data adaptune_data PkgConfig::MATIO)
+adaptune_test_dir(data adaptune_data adaptune_data_urdf PkgConfig::MATIO)
 adaptune_test_dir(cli adaptune_cli_lib)
 if(TARGET adaptune_identify)
   adaptune_test_dir(identify adaptune_identify)
