@@ -26,3 +26,8 @@ add_executable(bench_identify identify_bench.cc)
 target_link_libraries(bench_identify PRIVATE adaptune_identify benchmark::benchmark)
 target_compile_definitions(bench_identify PRIVATE
   ADAPTUNE_SHARED_DATA_DIR="${ADAPTUNE_SHARED_DATA_DIR}")
+
+# Serial-chain dynamics on the 7-joint Panda: RNEA, regressor, M(q), C(q, qd), forward dynamics
+# (docs/benchmarks.md, "Serial chain").
+add_executable(bench_serial_chain serial_chain_bench.cc)
+target_link_libraries(bench_serial_chain PRIVATE adaptune_models benchmark::benchmark)
