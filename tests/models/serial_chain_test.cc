@@ -116,7 +116,7 @@ Lagrangian LagrangianTerms(const SerialChain& chain, const VectorXd& q, const Ve
   constexpr int N = 7;
   using J = ceres::Jet<double, N>;
   const int n = chain.NumJoints();
-  EXPECT_EQ(n, N);
+  EXPECT_LE(n, N);
   std::vector<J> qj(n);
   for (int i = 0; i < n; ++i) qj[i] = J(q[i], i);
   const std::vector<J> pj = Constants<J>(pi);
@@ -382,6 +382,79 @@ TEST_F(SerialChainPandaTest, BaseParametersByQrAndSvd) {
     }
     EXPECT_EQ(static_cast<int>(base.names.size()), base.rank);
   }
+}
+
+// A chain mixing revolute and prismatic joints with general axes (not z) and random frames,
+// so the Rodrigues and prismatic paths go through the same checks as the Panda.
+SerialChainDescription MixedChain(std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SerialChainDescription d;
+  d.source = "mixed";
+  d.gravity = Eigen::Vector3d(0.5, -1.0, -9.81);
+  const JointType types[5] = {JointType::kRevolute, JointType::kPrismatic, JointType::kRevolute,
+                              JointType::kPrismatic, JointType::kRevolute};
+  for (int i = 0; i < 5; ++i) {
+    SerialJoint j;
+    j.name = "j" + std::to_string(i + 1);
+    j.type = types[i];
+    j.rotation =
+        Eigen::AngleAxisd(kPi * u(*rng), Eigen::Vector3d(u(*rng), u(*rng), u(*rng)).normalized())
+            .matrix();
+    j.translation = Eigen::Vector3d(0.3 * u(*rng), 0.3 * u(*rng), 0.3 * u(*rng));
+    j.axis = Eigen::Vector3d(u(*rng), u(*rng), u(*rng));
+    j.limits.lower = -1.0;
+    j.limits.upper = 1.0;
+    d.joints.push_back(j);
+  }
+  return d;
+}
+
+TEST(SerialChainMixedTest, RneaLagrangianSkewAndRegressor) {
+  std::mt19937 rng(11);
+  const SerialChain chain(MixedChain(&rng));
+  ASSERT_EQ(chain.NumJoints(), 5);
+  using J1 = ceres::Jet<double, 1>;
+  double err_lagrange = 0.0, err_skew = 0.0, err_y = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    VectorXd p(chain.NumParameters());
+    p.head(50) = RandomInertials(5, &rng);
+    p.tail(15) = VectorXd::Random(15);
+    const State s = RandomState(chain, &rng), r = RandomState(chain, &rng);
+    const VectorXd pi = p.head(50);
+    const VectorXd tau = Rnea(chain, s, pi);
+    const Lagrangian L = LagrangianTerms(chain, s.q, s.qd, pi);
+    err_lagrange =
+        std::max(err_lagrange, (tau - (L.M * s.qdd + L.C * s.qd + L.g)).cwiseAbs().maxCoeff());
+    std::vector<J1> qj(5);
+    for (int i = 0; i < 5; ++i) {
+      qj[i] = J1(s.q[i]);
+      qj[i].v[0] = s.qd[i];
+    }
+    const std::vector<J1> pj = Constants<J1>(pi);
+    Eigen::Matrix<J1, Eigen::Dynamic, Eigen::Dynamic> Mj;
+    chain.MassMatrix(qj.data(), pj.data(), &Mj);
+    MatrixXd Mdot(5, 5), C;
+    for (int i = 0; i < 25; ++i) Mdot.data()[i] = Mj.data()[i].v[0];
+    chain.CoriolisMatrix(s.q.data(), s.qd.data(), pi.data(), &C);
+    const MatrixXd N = Mdot - 2.0 * C;
+    err_skew = std::max(err_skew, (N + N.transpose()).cwiseAbs().maxCoeff());
+    MatrixXd Y;
+    VectorXd tau_f(5), tau_r(5);
+    chain.FrictionTorque(s.qd.data(), p.data() + 50, tau_f.data());
+    chain.Regressor(s.q.data(), s.qd.data(), s.qdd.data(), &Y);
+    err_y = std::max(err_y, (Y * p - tau - tau_f).cwiseAbs().maxCoeff());
+    chain.Regressor(s.q.data(), s.qd.data(), r.qd.data(), r.qdd.data(), &Y);
+    chain.ReferenceDynamics(s.q.data(), s.qd.data(), r.qd.data(), r.qdd.data(), pi.data(), true,
+                            tau_r.data());
+    err_y = std::max(err_y, (Y * p - tau_r - tau_f).cwiseAbs().maxCoeff());
+    EXPECT_LT((tau_r - (L.M * r.qdd + C * r.qd + L.g)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  EXPECT_LT(err_lagrange, 1e-12);
+  EXPECT_LT(err_skew, 1e-12);
+  EXPECT_LT(err_y, 1e-12);
+  RecordProperty("max_lagrange_error", Sci(err_lagrange));
+  RecordProperty("max_skew_error", Sci(err_skew));
+  RecordProperty("max_regressor_error", Sci(err_y));
 }
 
 TEST(SerialChainTest, PendulumClosedForm) {
