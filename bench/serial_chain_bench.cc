@@ -1,8 +1,9 @@
 // Google Benchmark suite of the serial-chain dynamics (models/serial_chain.h) on the 7-joint
 // Panda (modified DH table of ../shared/data/franka-panda-gaz2019/README.md, built in code so the
 // benchmark needs no file): one RNEA, one regressor row block (7 x 91: 70 rigid-body + 21
-// friction columns), the mass matrix (CRBA), the Coriolis matrix and forward dynamics. Real time,
-// nanoseconds. The states cycle through 64 random ones drawn once before timing.
+// friction columns), the base regressor row block (7 x 64), the mass matrix (CRBA), the Coriolis
+// matrix and forward dynamics. Real time, nanoseconds. The states cycle through 64 random ones
+// drawn once before timing.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>
@@ -10,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "models/base_parameters.h"
 #include "models/serial_chain.h"
 
 namespace adaptune::bench {
@@ -94,6 +96,23 @@ void BM_PandaRegressor(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PandaRegressor)->Unit(benchmark::kNanosecond)->UseRealTime();
+
+// The base regressor row block (7 x 64: 43 base dynamic + 21 friction columns): the full block
+// and the column selection of ComputeBaseParameters (computed once, untimed).
+void BM_PandaBaseRegressor(benchmark::State& state) {
+  const PandaProblem& p = Panda();
+  static const BaseParameters base = ComputeBaseParameters(p.chain);
+  Eigen::MatrixXd Y(7, 91), Yb(7, base.rank);
+  int s = 0;
+  for (auto _ : state) {
+    p.chain.Regressor(p.q[s].data(), p.qd[s].data(), p.qdd[s].data(), &Y);
+    for (int i = 0; i < base.rank; ++i) Yb.col(i) = Y.col(base.independent[i]);
+    benchmark::DoNotOptimize(Yb.data());
+    s = (s + 1) % kStates;
+  }
+  state.counters["base_columns"] = base.rank;
+}
+BENCHMARK(BM_PandaBaseRegressor)->Unit(benchmark::kNanosecond)->UseRealTime();
 
 void BM_PandaMassMatrix(benchmark::State& state) {
   const PandaProblem& p = Panda();
