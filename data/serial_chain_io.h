@@ -24,6 +24,9 @@ struct UrdfChainOptions {
   // Last link of the chain. Empty: follow the links while each has a single child (the chain
   // ends at the first link with none or several fixed children).
   std::string tip_link;
+  // With tip_link set: moving joints beyond the tip (e.g. a gripper's fingers) are locked at
+  // q = 0 and their links folded into the tip's link. False: they are an error.
+  bool lock_beyond_tip = false;
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // [m/s^2] in the root link frame
 };
 

@@ -177,7 +177,8 @@ SerialChainDescription ParseUrdfChain(const std::string& xml, const std::string&
   SerialChainBuilder builder(model->getName(), src, root->name);
   builder.SetGravity(options.gravity);
 
-  // Folds a fixed side branch (its every joint fixed) at pose (R, t) of the current frame.
+  // Folds a side branch at pose (R, t) of the current frame, every joint in it at its q = 0 pose
+  // (fixed branches, and moving joints beyond the tip with lock_beyond_tip).
   std::function<void(const urdf::Link&, const Eigen::Matrix3d&, const Eigen::Vector3d&)> fold =
       [&](const urdf::Link& link, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
         builder.AddBody(R, t, LinkInertial(link, src));
@@ -209,10 +210,11 @@ SerialChainDescription ParseUrdfChain(const std::string& xml, const std::string&
     } else if (link->child_joints.size() == 1) {
       next = link->child_joints[0];
     }
-    if (link->name == options.tip_link && !with_motion.empty()) {
+    if (link->name == options.tip_link && !with_motion.empty() && !options.lock_beyond_tip) {
       throw std::invalid_argument(src + ": tip_link = '" + options.tip_link +
                                   "'; expected the end of the chain, but joint '" +
-                                  NonFixedIn(*model, *with_motion[0]) + "' moves beyond it");
+                                  NonFixedIn(*model, *with_motion[0]) +
+                                  "' moves beyond it (lock_beyond_tip locks it at q = 0)");
     }
     if (link->name == options.tip_link) next = nullptr;
     for (const auto& j : link->child_joints) {

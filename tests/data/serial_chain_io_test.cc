@@ -136,15 +136,31 @@ TEST(SerialChainIoTest, UrdfInertialsFrictionAndFixedBranches) {
   EXPECT_EQ(d.joints[1].translation, Eigen::Vector3d(0.4, 0, 0));
 }
 
-std::string UrdfMessage(const std::string& xml, const UrdfChainOptions& o = {}) {
-  return MessageOf<std::invalid_argument>([&] { ParseUrdfChain(xml, "bad.urdf", o); });
-}
-
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const auto at = s.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) s.replace(at, from.size(), to);
   return s;
+}
+
+TEST(SerialChainIoTest, UrdfLocksJointsBeyondTheTip) {
+  // j2 (continuous) beyond the tip l1 is locked at q = 0: l2's 1 kg at its origin, 0.4 m along x
+  // of l1, joins link 1 (2 kg + 0.5 kg sensor before).
+  const std::string xml = Replace(kTwoLinks, "<link name=\"l2\"/>", R"(<link name="l2">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>)");
+  UrdfChainOptions o;
+  o.tip_link = "l1";
+  o.lock_beyond_tip = true;
+  const SerialChainDescription d = ParseUrdfChain(xml, "two.urdf", o);
+  ASSERT_EQ(d.joints.size(), 1u);
+  EXPECT_NEAR(d.joints[0].inertial[0], 3.5, 1e-15);
+  EXPECT_NEAR(d.joints[0].inertial[1], 0.2 + 0.4, 1e-15);
+  EXPECT_EQ(d.tip_translation, Eigen::Vector3d::Zero());
+}
+
+std::string UrdfMessage(const std::string& xml, const UrdfChainOptions& o = {}) {
+  return MessageOf<std::invalid_argument>([&] { ParseUrdfChain(xml, "bad.urdf", o); });
 }
 
 TEST(SerialChainIoTest, BadUrdfNamesFileElementAndRule) {
@@ -177,6 +193,9 @@ TEST(SerialChainIoTest, BadUrdfNamesFileElementAndRule) {
                "bad.urdf: tip_link = 'nowhere'; expected the name of a <link> of robot 'two'"));
   o.tip_link = "l1";
   EXPECT_TRUE(Contains(UrdfMessage(two, o), "joint 'j2' moves beyond it"));
+  o.tip_link = "nowhere";
+  o.lock_beyond_tip = true;
+  EXPECT_TRUE(Contains(UrdfMessage(two, o), "tip_link = 'nowhere'"));
   EXPECT_TRUE(Contains(MessageOf<std::runtime_error>([] { LoadUrdfChain("/nonexistent/x.urdf"); }),
                        "/nonexistent/x.urdf: cannot read"));
 }
