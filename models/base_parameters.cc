@@ -90,15 +90,25 @@ BaseParameters ComputeBaseParameters(const SerialChain& chain,
     for (int k = 0; k < P - r; ++k) out.K(i, out.dependent[k]) = B(i, k);
   }
   const ParameterList params = chain.Parameters();
+  const Eigen::VectorXd nominal = chain.NominalParameters().head(P);
+  const Eigen::VectorXd beta0 = out.K * nominal;
   for (int i = 0; i < r; ++i) {
+    const ParameterInfo& own = params[out.independent[i]];
     std::ostringstream os;
-    os << params[out.independent[i]].name;
+    os << own.name;
+    bool grouped = false;
     for (int k = 0; k < P - r; ++k) {
       const double b = B(i, k);
       if (b == 0.0) continue;
-      os << (b < 0 ? " - " : " + ") << std::abs(b) << " " << params[out.dependent[k]].name;
+      grouped = true;
+      os << (b < 0 ? " - " : " + ");
+      if (std::abs(std::abs(b) - 1.0) > 1e-12) os << std::abs(b) << " ";
+      os << params[out.dependent[k]].name;
     }
     out.names.push_back(os.str());
+    out.parameters.push_back({own.name + (grouped ? "R" : ""), own.unit, beta0[i],
+                              -std::numeric_limits<double>::infinity(),
+                              std::numeric_limits<double>::infinity(), os.str()});
   }
   return out;
 }

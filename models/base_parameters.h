@@ -42,8 +42,12 @@ struct BaseParameters {
   std::vector<int> independent;    // r standard indices (pivot order), the base columns
   std::vector<int> dependent;      // P - r standard indices, regrouped into the base ones
   Eigen::MatrixXd K;               // r x P: beta = K pi
-  std::vector<std::string> names;  // r expressions, e.g. "Izz_1 + 1 Iyy_2 + 0.1089 m_3"
-  Eigen::VectorXd r_diagonal;      // |R_kk| of the pivoted QR, decreasing, P entries
+  std::vector<std::string> names;  // r expressions, e.g. "Izz_1 + Iyy_2 + 0.1089 m_3"
+  // The r base parameters as a ParameterList: name = the independent column's name, with "R"
+  // appended when others are regrouped into it (Khalil's convention, "Izz_1R"); its unit; the
+  // prior K * (the chain's nominal parameters); description = the expression. Unbounded.
+  ParameterList parameters;
+  Eigen::VectorXd r_diagonal;  // |R_kk| of the pivoted QR, decreasing, P entries
   double gap = 0.0;  // |R_{r-1,r-1}| / |R_{r,r}| (infinity when r = P): margin of the rank
   double condition_number = 0.0;  // |R_00| / |R_{r-1,r-1}| of the stacked W (estimate)
 

@@ -381,6 +381,16 @@ TEST_F(SerialChainPandaTest, BaseParametersByQrAndSvd) {
       EXPECT_LT((base.BaseRegressor(Ys) * beta - Ys * p).cwiseAbs().maxCoeff(), 1e-9);
     }
     EXPECT_EQ(static_cast<int>(base.names.size()), base.rank);
+    ASSERT_EQ(static_cast<int>(base.parameters.size()), base.rank);
+    // Link 1 rotates about the vertical only: Izz_1 is identifiable only together with link
+    // 2's inertia (Khalil: ZZ_1R = ZZ_1 + YY_2 + ...), named Izz_1R.
+    const int izz1 = FindParameter(base.parameters, "Izz_1R");
+    ASSERT_GE(izz1, 0);
+    EXPECT_EQ(base.parameters[izz1].unit, "kg m^2");
+    EXPECT_EQ(base.names[izz1].rfind("Izz_1 + Iyy_2", 0), 0u) << base.names[izz1];
+    // Priors: K times the chain's nominal parameters.
+    const VectorXd nominal = chain_.NominalParameters().head(base.num_standard);
+    EXPECT_NEAR(base.parameters[izz1].nominal, (base.K * nominal)[izz1], 1e-15);
   }
 }
 
