@@ -1,5 +1,6 @@
 # data/: logged runs and configuration files in and out (CSV, MATLAB .mat, YAML).
 file(GLOB ADAPTUNE_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM ADAPTUNE_DATA_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
 add_library(adaptune_data STATIC ${ADAPTUNE_DATA_SOURCES})
 target_include_directories(adaptune_data PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${ADAPTUNE_INSTALL_INCLUDEDIR}>)
@@ -29,5 +30,13 @@ if(OpenSSL_FOUND)
   target_link_libraries(adaptune_data PRIVATE OpenSSL::Crypto)
   target_compile_definitions(adaptune_data PRIVATE ADAPTUNE_HAVE_OPENSSL=1)
 endif()
-# For the package config (scripts/cmake/install.cmake): a static adaptune_data needs OpenSSL at link time.
+# For the package config (scripts/cmake/install.cmake): a static adaptune_data needs OpenSSL at
+# link time.
 set(ADAPTUNE_HAVE_OPENSSL ${OpenSSL_FOUND} PARENT_SCOPE)
+
+# URDF robot descriptions (data/urdf_chain.cc, declared in data/serial_chain_io.h) live in their
+# own library so that programs that do not read URDF (the CLI today) do not load urdfdom,
+# console_bridge and tinyxml at start-up (the link line has no --as-needed; docs/benchmarks.md).
+# The urdfdom headers stay private to it.
+add_library(adaptune_data_urdf STATIC ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
+target_link_libraries(adaptune_data_urdf PUBLIC adaptune_data PRIVATE urdfdom::urdfdom_model)
