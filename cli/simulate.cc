@@ -179,26 +179,41 @@ void PrintOne(const SimulationConfig& c, const SimulationSummary& s, const LoopO
 // Side-by-side max|e| of several runs (the thesis's PD-vs-adaptive tables).
 void PrintComparison(const std::vector<SimulationConfig>& cs,
                      const std::vector<SimulationSummary>& ss, std::ostream& out) {
-  out << "comparison (max|e| over the run; 'unstable' = diverged):\n";
-  out << "  " << std::left << std::setw(44) << "config";
-  for (const auto& m : ss[0].metrics)
-    out << std::right << std::setw(16) << (m.name + " [" + m.unit + "]");
-  out << "\n";
-  for (std::size_t k = 0; k < cs.size(); ++k) {
-    std::string name = cs[k].source;
-    if (name.size() > 43) name = "..." + name.substr(name.size() - 40);
-    out << "  " << std::left << std::setw(44) << name << std::right;
-    const bool same = ss[k].metrics.size() == ss[0].metrics.size() &&
-                      std::equal(ss[k].metrics.begin(), ss[k].metrics.end(), ss[0].metrics.begin(),
-                                 [](const auto& a, const auto& b) { return a.name == b.name; });
-    for (const auto& m : ss[k].metrics) {
-      const std::string v = ss[k].IsUsable() ? Num(m.whole.max_abs) : std::string("unstable");
-      if (same)
-        out << std::setw(16) << v;
-      else
-        out << "  " << m.name << "=" << v;
-    }
+  // A second table over the metrics window when every config has the same window.
+  bool windows = true;
+  for (const auto& c : cs)
+    windows = windows && c.options.window_end_s > c.options.window_start_s &&
+              c.options.window_start_s == cs[0].options.window_start_s &&
+              c.options.window_end_s == cs[0].options.window_end_s;
+  for (const bool window : {false, true}) {
+    if (window && !windows) break;
+    if (window)
+      out << "max|e| in the window " << Num(cs[0].options.window_start_s) << "-"
+          << Num(cs[0].options.window_end_s) << " s:\n";
+    else
+      out << "comparison (max|e| over the run; 'unstable' = diverged):\n";
+    out << "  " << std::left << std::setw(44) << "config";
+    for (const auto& m : ss[0].metrics)
+      out << std::right << std::setw(16) << (m.name + " [" + m.unit + "]");
     out << "\n";
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      std::string name = cs[k].source;
+      if (name.size() > 43) name = "..." + name.substr(name.size() - 40);
+      out << "  " << std::left << std::setw(44) << name << std::right;
+      const bool same =
+          ss[k].metrics.size() == ss[0].metrics.size() &&
+          std::equal(ss[k].metrics.begin(), ss[k].metrics.end(), ss[0].metrics.begin(),
+                     [](const auto& a, const auto& b) { return a.name == b.name; });
+      for (const auto& m : ss[k].metrics) {
+        const double e = window ? m.window.max_abs : m.whole.max_abs;
+        const std::string v = ss[k].IsUsable() ? Num(e) : std::string("unstable");
+        if (same)
+          out << std::setw(16) << v;
+        else
+          out << "  " << m.name << "=" << v;
+      }
+      out << "\n";
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #include "data/rfpt_config.h"
 
 #include <cmath>
+#include <set>
 
 #include "data/config_values.h"
 #include "models/controller_model.h"
@@ -88,9 +89,15 @@ double Positive(const Field& f, double fallback, const std::string& unit) {
 
 }  // namespace
 
-RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir) {
-  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "kinematic",
-                "deformation", "squash", "K", "B", "A", "deform_axes", "warmup_cycles", "tuning"});
+RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir,
+                             const std::set<std::string>& extra_keys) {
+  std::set<std::string> keys = {
+      "type",      "model",       "model_parameters", "model_parameters_file",
+      "kinematic", "deformation", "squash",           "K",
+      "B",         "A",           "deform_axes",      "warmup_cycles",
+      "tuning"};
+  keys.insert(extra_keys.begin(), extra_keys.end());
+  cf.CheckKeys(keys);
   RfptOptions o;
   const CommonPart common = ParseCommon(cf, plant, base_dir);
   const int axes = common.axes;
@@ -219,11 +226,39 @@ RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
   return o;
 }
 
+RfptUnderactuatedOptions ParseRfptUnderactuatedOptions(const Field& cf, const Plant& plant,
+                                                       const std::string& base_dir) {
+  RfptUnderactuatedOptions o;
+  o.rfpt = ParseRfptOptions(cf, plant, base_dir, {"safe_region"});
+  const Field sr = cf["safe_region"];
+  if (sr.IsDefined()) {
+    if (!sr.IsMap()) sr.Fail("a map {C_per_s, q1_range_rad, target_rad}");
+    sr.CheckKeys({"C_per_s", "q1_range_rad", "target_rad"});
+    o.C_per_s = Positive(sr["C_per_s"], o.C_per_s, "1/s");
+    if (sr["q1_range_rad"].IsDefined()) {
+      const auto r = sr["q1_range_rad"].AsDoubles();
+      if (r.size() != 2 || !(r[1] > r[0]) || !(r[0] > 0) || !(r[1] < M_PI))
+        sr["q1_range_rad"].Fail("[low, high] with 0 < low < high < pi (sin q1 > 0 there) [rad]");
+      o.safe_low_rad = r[0];
+      o.safe_high_rad = r[1];
+    }
+    o.target_rad = sr.Double("target_rad", o.target_rad);
+    if (!std::isfinite(o.target_rad)) sr["target_rad"].Fail("finite [rad]");
+  }
+  return o;
+}
+
 std::unique_ptr<Controller> ParseRfptController(const Field& cf, const Plant& plant,
                                                 const std::string& base_dir,
                                                 std::vector<double>* model_parameters) {
-  const bool mimo = cf.String("type", "rfpt") == "rfpt_mimo";
+  const std::string type = cf.String("type", "rfpt");
+  const bool mimo = type == "rfpt_mimo";
   try {
+    if (type == "rfpt_underactuated") {
+      const RfptUnderactuatedOptions o = ParseRfptUnderactuatedOptions(cf, plant, base_dir);
+      if (model_parameters) *model_parameters = o.rfpt.model_parameters;
+      return MakeRfptUnderactuated(o, "controller");
+    }
     if (mimo) {
       const RfptMimoOptions o = ParseRfptMimoOptions(cf, plant, base_dir);
       if (model_parameters) *model_parameters = o.model_parameters;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -11,19 +12,27 @@
 #include "models/plant.h"
 #include "models/rfpt.h"
 #include "models/rfpt_mimo.h"
+#include "models/rfpt_underactuated.h"
 
 namespace adaptune {
 
 // Reads the section into RfptOptions (axis names and units from the plant's outputs); throws
 // ConfigError naming the file, line, field, value and rule.
-RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir);
+// `extra_keys`: further keys the section may hold (the types built on the SISO law).
+RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir,
+                             const std::set<std::string>& extra_keys = {});
+
+// Type rfpt_underactuated: the SISO options plus `safe_region: {C_per_s, q1_range_rad,
+// target_rad}`.
+RfptUnderactuatedOptions ParseRfptUnderactuatedOptions(const Field& cf, const Plant& plant,
+                                                       const std::string& base_dir);
 
 // The `controller:` section of type rfpt_mimo (the MIMO FPT/SVD controller, docs/rfpt.md).
 RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
                                      const std::string& base_dir);
 
-// Types rfpt and rfpt_mimo: parses the section and builds the controller; `model_parameters`
-// receives the (inverse / approximate) model's parameters.
+// Types rfpt, rfpt_mimo and rfpt_underactuated: parses the section and builds the controller;
+// `model_parameters` receives the (inverse / approximate) model's parameters.
 std::unique_ptr<Controller> ParseRfptController(const Field& cf, const Plant& plant,
                                                 const std::string& base_dir,
                                                 std::vector<double>* model_parameters);

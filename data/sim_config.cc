@@ -964,7 +964,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const Field cf = root["controller"];
   if (!cf.IsMap()) cf.Fail("a map with `type` and `model`");
   c.controller_type = cf.String("type", "slotine_li");
-  if (c.controller_type == "rfpt" || c.controller_type == "rfpt_mimo") {
+  if (c.controller_type == "rfpt" || c.controller_type == "rfpt_mimo" ||
+      c.controller_type == "rfpt_underactuated") {
     if (units.length != 1.0 || units.force != 1.0)
       root["units"].FailMessage("controller type " + c.controller_type +
                                 " takes SI configs only (units: m, N)");
@@ -972,7 +973,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   } else if (c.controller_type == "slotine_li" || c.controller_type == "pd") {
     ParseSlotineLiController(cf, model, base_dir, c);
   } else {
-    cf["type"].Fail("slotine_li, pd, rfpt or rfpt_mimo");
+    cf["type"].Fail("slotine_li, pd, rfpt, rfpt_mimo or rfpt_underactuated");
   }
 
   // --- run options -------------------------------------------------------------------------

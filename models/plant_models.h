@@ -456,6 +456,31 @@ struct CartTwoPendulumsModel {
   }
 };
 
+// The underactuated cart + two pendulums (rfpt.md §5.3(a), A.6.4): the same mechanism with
+// Q3 = 0; the cart moves only through the reactions of the pendulums. Input Q3 stays in the list
+// (the trajectory and the controller keep three axes) but acts on nothing (B(q) column 3 = 0).
+// Without friction by default (§5.3(a) names none).
+struct CartTwoPendulumsUnderactuatedModel : CartTwoPendulumsModel {
+  static constexpr bool kInputMap = true;
+  static const char* Name() { return "cart_two_pendulums_underactuated"; }
+  static std::string Describe() {
+    return "Cart + two pendulums, underactuated (rfpt.md 5.3(a)): q1, q2 [rad] from the "
+           "horizontal, cart q3 [m]; inputs Q1, Q2 [N m]; Q3 [N] acts on nothing (Q3 = 0).";
+  }
+  static PlantOptions DefaultOptions() {
+    PlantOptions o;
+    o.friction.assign(3, FrictionSpec{});
+    o.actuators.assign(3, ActuatorSpec{});
+    return o;
+  }
+  template <typename T>
+  static void InputMap(const T*, const T*, Eigen::Matrix<T, 3, 3>* B) {
+    B->setZero();
+    (*B)(0, 0) = T(1);
+    (*B)(1, 1) = T(1);
+  }
+};
+
 // Omni-wheel AGV with an unmodelled spring-coupled burden (rfpt.md §5.1, A.6.2): a triangular
 // cart (side 2 m, circumradius R) on three omnidirectional wheels A, B, C at the vertices, each
 // driven along f_i (perpendicular to the centre-vertex direction e_i), theta_i = q3 + phi_i,

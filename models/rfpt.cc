@@ -17,15 +17,13 @@ std::string Num(double v) {
   return os.str();
 }
 
-// Discrete state: [n, then per axis kPerAxis entries]; diagnostics: kDiagPerAxis per axis.
-enum AxisState { kEInt, kQdPrev, kR, kRPrev, kA, kNLast, kPerAxis };
-enum AxisDiag { kQddDes, kQdd, kSigmaEps, kGEst, kDiagPerAxis };
+// Discrete state: [cycle, then per axis kRfptAxisStates entries]; diagnostics:
+// kRfptAxisDiagnostics per axis.
 
 void CheckOptions(const RfptOptions& o, int n, const std::string& field) {
   ValidateKinematicBlock(o.kinematic, n, field);
   auto finite = [&](const char* name, double v, bool ok, const char* rule) {
-    if (!std::isfinite(v) || !ok)
-      Fail(field + "." + name + " = " + Num(v) + "; expected " + rule);
+    if (!std::isfinite(v) || !ok) Fail(field + "." + name + " = " + Num(v) + "; expected " + rule);
   };
   finite("K", o.K, o.K != 0.0, "finite and != 0");
   finite("B", o.B, o.B == 1.0 || o.B == -1.0, "+1 or -1");
@@ -68,8 +66,8 @@ class RfptController final : public Controller {
   bool IsDiscreteTime() const override { return true; }
   const ControllerSignalList& DiscreteStates() const override { return states_; }
   std::vector<double> InitialDiscreteState() const override {
-    std::vector<double> x(1 + n * kPerAxis, 0.0);
-    for (int i = 0; i < n; ++i) x[1 + i * kPerAxis + kA] = o_.A;
+    std::vector<double> x(1 + n * kRfptAxisStates, 0.0);
+    for (int i = 0; i < n; ++i) x[1 + i * kRfptAxisStates + kRfptA] = o_.A;
     return x;
   }
   const ControllerSignalList& Diagnostics() const override { return diagnostics_; }
@@ -79,40 +77,9 @@ class RfptController final : public Controller {
     const double Ts = in.period_s;
     const long cycle = std::lround(xd[0]);
     double r[n];
-    for (int i = 0; i < n; ++i) {
-      double* st = xd + 1 + i * kPerAxis;
-      double* dg = diag + i * kDiagPerAxis;
-      // 1. The response of the previous cycle and the kinematic block.
-      const double response = cycle == 0 ? 0.0 : (s.qd[i] - st[kQdPrev]) / Ts;
-      const double e = s.q_d[i] - s.q[i], ed = s.qd_d[i] - s.qd[i];
-      st[kEInt] += Ts * e;
-      const double qdd_des =
-          KinematicDesiredAcceleration(o_.kinematic, i, e, ed, st[kEInt], s.qdd_d[i]);
-      // 2. Deformation.
-      const bool deform = o_.deformation == RfptOptions::Deformation::kSiso && deform_[i] &&
-                          cycle >= o_.warmup_cycles;
-      r[i] =
-          deform ? RfptDeform(st[kR], response, qdd_des, o_.K, o_.B, st[kA], o_.squash) : qdd_des;
-      // 3. The contraction estimate and the tuning of A.
-      if (deform && cycle >= o_.warmup_cycles + 2) {
-        const double den = st[kR] - st[kRPrev];
-        if (std::abs(den) > o_.eps_denominator * (std::abs(st[kR]) + std::abs(o_.K))) {
-          const double eps = (r[i] - st[kR]) / den - 1.0;
-          dg[kGEst] = eps + 1.0;
-          dg[kSigmaEps] = RfptSigmoid(eps);
-          if (o_.tune_A && cycle - static_cast<long>(st[kNLast]) >= o_.tune_wait_cycles) {
-            const double dt = static_cast<double>(cycle - static_cast<long>(st[kNLast])) * Ts;
-            st[kA] *= std::exp(o_.alpha_per_s * dt * (dg[kSigmaEps] - RfptSigmoid(o_.eps_goal)));
-            st[kNLast] = static_cast<double>(cycle);
-          }
-        }
-      }
-      dg[kQddDes] = qdd_des;
-      dg[kQdd] = response;
-      st[kRPrev] = st[kR];
-      st[kR] = r[i];
-      st[kQdPrev] = s.qd[i];
-    }
+    for (int i = 0; i < n; ++i)
+      r[i] = RfptAxisCycle(o_, i, deform_[i], cycle, Ts, s, xd + 1 + i * kRfptAxisStates,
+                           diag + i * kRfptAxisDiagnostics);
     // 4. The approximate inverse model Q = Y(q, qd, qd, r) a.
     double Y[n * m];
     Regressor::Compute(s.q, s.qd, s.qd, r, Y);
@@ -127,22 +94,9 @@ class RfptController final : public Controller {
  private:
   void Declare() {
     states_.push_back({"cycle", "1", "rfpt_cycle", "control cycles done"});
-    for (int i = 0; i < n; ++i) {
-      const std::string ax = o_.axis_names.empty() ? "axis" + std::to_string(i) : o_.axis_names[i];
-      const std::string u = o_.axis_units.empty() ? "" : o_.axis_units[i];
-      const std::string acc = u.empty() ? "1/s^2" : u + "/s^2";
-      states_.push_back({"e_int_" + ax, u.empty() ? "s" : u + " s", "", "integral of q_N - q"});
-      states_.push_back({"qd_prev_" + ax, u.empty() ? "1/s" : u + "/s", "",
-                         "measured rate of the previous cycle"});
-      states_.push_back({"r_" + ax, acc, "", "deformed input r(n)"});
-      states_.push_back({"r_prev_" + ax, acc, "", "deformed input r(n-1)"});
-      states_.push_back({"A_" + ax, u.empty() ? "s^2" : "s^2/" + u, "", "Actrl (tuned or fixed)"});
-      states_.push_back({"n_tune_" + ax, "1", "", "cycle of the last tuning act of A"});
-      diagnostics_.push_back({"qdd_des_" + ax, acc, "", "desired acceleration (kinematic block)"});
-      diagnostics_.push_back({"qdd_" + ax, acc, "", "response of the previous cycle"});
-      diagnostics_.push_back({"sigma_eps_" + ax, "1", "", "sigma(eps_est), eps_est = G' - 1"});
-      diagnostics_.push_back({"G_est_" + ax, "1", "", "contraction factor estimate G'"});
-    }
+    for (int i = 0; i < n; ++i)
+      DeclareRfptAxis(o_.axis_names.empty() ? "axis" + std::to_string(i) : o_.axis_names[i],
+                      o_.axis_units.empty() ? "" : o_.axis_units[i], &states_, &diagnostics_);
   }
 
   RfptOptions o_;
@@ -151,6 +105,58 @@ class RfptController final : public Controller {
 };
 
 }  // namespace
+
+double RfptAxisCycle(const RfptOptions& o, int i, bool deform_axis, long cycle, double Ts,
+                     const ControllerSignals& s, double* st, double* dg) {
+  enum { kEInt, kQdPrev, kR, kRPrev, kA, kNLast };
+  enum { kQddDes, kQdd, kSigmaEps, kGEst };
+  // 1. The response of the previous cycle and the kinematic block.
+  const double response = cycle == 0 ? 0.0 : (s.qd[i] - st[kQdPrev]) / Ts;
+  const double e = s.q_d[i] - s.q[i], ed = s.qd_d[i] - s.qd[i];
+  st[kEInt] += Ts * e;
+  const double qdd_des = KinematicDesiredAcceleration(o.kinematic, i, e, ed, st[kEInt], s.qdd_d[i]);
+  // 2. Deformation.
+  const bool deform =
+      o.deformation == RfptOptions::Deformation::kSiso && deform_axis && cycle >= o.warmup_cycles;
+  const double r =
+      deform ? RfptDeform(st[kR], response, qdd_des, o.K, o.B, st[kA], o.squash) : qdd_des;
+  // 3. The contraction estimate and the tuning of A.
+  if (deform && cycle >= o.warmup_cycles + 2) {
+    const double den = st[kR] - st[kRPrev];
+    if (std::abs(den) > o.eps_denominator * (std::abs(st[kR]) + std::abs(o.K))) {
+      const double eps = (r - st[kR]) / den - 1.0;
+      dg[kGEst] = eps + 1.0;
+      dg[kSigmaEps] = RfptSigmoid(eps);
+      if (o.tune_A && cycle - static_cast<long>(st[kNLast]) >= o.tune_wait_cycles) {
+        const double dt = static_cast<double>(cycle - static_cast<long>(st[kNLast])) * Ts;
+        st[kA] *= std::exp(o.alpha_per_s * dt * (dg[kSigmaEps] - RfptSigmoid(o.eps_goal)));
+        st[kNLast] = static_cast<double>(cycle);
+      }
+    }
+  }
+  dg[kQddDes] = qdd_des;
+  dg[kQdd] = response;
+  st[kRPrev] = st[kR];
+  st[kR] = r;
+  st[kQdPrev] = s.qd[i];
+  return r;
+}
+
+void DeclareRfptAxis(const std::string& ax, const std::string& u, ControllerSignalList* states,
+                     ControllerSignalList* diagnostics) {
+  const std::string acc = u.empty() ? "1/s^2" : u + "/s^2";
+  states->push_back({"e_int_" + ax, u.empty() ? "s" : u + " s", "", "integral of q_N - q"});
+  states->push_back(
+      {"qd_prev_" + ax, u.empty() ? "1/s" : u + "/s", "", "measured rate of the previous cycle"});
+  states->push_back({"r_" + ax, acc, "", "deformed input r(n)"});
+  states->push_back({"r_prev_" + ax, acc, "", "deformed input r(n-1)"});
+  states->push_back({"A_" + ax, u.empty() ? "s^2" : "s^2/" + u, "", "Actrl (tuned or fixed)"});
+  states->push_back({"n_tune_" + ax, "1", "", "cycle of the last tuning act of A"});
+  diagnostics->push_back({"qdd_des_" + ax, acc, "", "desired acceleration (kinematic block)"});
+  diagnostics->push_back({"qdd_" + ax, acc, "", "response of the previous cycle"});
+  diagnostics->push_back({"sigma_eps_" + ax, "1", "", "sigma(eps_est), eps_est = G' - 1"});
+  diagnostics->push_back({"G_est_" + ax, "1", "", "contraction factor estimate G'"});
+}
 
 void ValidateKinematicBlock(const KinematicBlockOptions& kb, int n, const std::string& field) {
   auto per_axis = [&](const std::vector<double>& v, const std::string& name, bool strict) {

@@ -95,6 +95,18 @@ inline double RfptDeform(double r_prev, double response, double target, double K
   return (r_prev + K) * (1.0 + B * s) - K;
 }
 
+// The per-axis SISO machinery of one control cycle (steps 1-3 above) for axis i, on the axis's
+// block of discrete states `st` (kRfptAxisStates: e_int, qd_prev, r, r_prev, A, n_tune) and
+// diagnostics `dg` (kRfptAxisDiagnostics: qdd_des, qdd, sigma_eps, G_est); returns r(n).
+// `deform_axis` false: r = qdd_Des. Shared by the controllers of the RFPT family.
+constexpr int kRfptAxisStates = 6, kRfptAxisDiagnostics = 4, kRfptA = 4;
+double RfptAxisCycle(const RfptOptions& o, int i, bool deform_axis, long cycle, double Ts,
+                     const ControllerSignals& s, double* st, double* dg);
+// Declares the axis block's states and diagnostics (names suffixed _<ax>, units from the
+// position unit u).
+void DeclareRfptAxis(const std::string& ax, const std::string& u, ControllerSignalList* states,
+                     ControllerSignalList* diagnostics);
+
 // Builds an RFPT controller; throws std::invalid_argument naming `field` (e.g. "controller") for
 // inconsistent sizes or values.
 std::unique_ptr<Controller> MakeRfpt(const RfptOptions& options,

@@ -65,6 +65,27 @@ TEST(RfptMimo, AdaptiveIsAtLeastThreeTimesMorePreciseOnEveryAxis) {
   }
 }
 
+// A.6.4: the underactuated cart + pendulums (Q3 = 0): adaptive beats non-adaptive on q3 after
+// the start (window 2-20 s); the Euler program (1 ms, T_s / 10) and Dormand-Prince agree within
+// 10 %.
+TEST(RfptUnderactuated, AdaptiveBeatsNonAdaptiveOnQ3AndEulerAgreesWithDormandPrince) {
+  constexpr double kIntegratorRelTol = 0.10;  // [-]
+  const std::string adaptive = Example("cart_two_pendulums_underactuated_rfpt.yaml");
+  const nlohmann::json a = RunOk({adaptive});
+  const nlohmann::json b = RunOk({Example("cart_two_pendulums_underactuated_rfpt_baseline.yaml")});
+  EXPECT_LT(WindowMaxError(a, "q3"), 0.1 * WindowMaxError(b, "q3"));
+  const nlohmann::json dp = RunOk({adaptive, "--set", "integrator.method=dopri5"});
+  for (const char* out : {"q1", "q2", "q3"})
+    EXPECT_NEAR(WindowMaxError(dp, out), WindowMaxError(a, out),
+                kIntegratorRelTol * WindowMaxError(a, out))
+        << out;
+  // The tuned variant stays usable (A kept near its start-up value by the dead zone).
+  const nlohmann::json t = RunOk({Example("cart_two_pendulums_underactuated_rfpt_tuned.yaml")});
+  EXPECT_LT(WindowMaxError(t, "q3"), WindowMaxError(b, "q3"));
+  // Q3 is never commanded.
+  EXPECT_EQ(a["peak_command"]["Q3"].get<double>(), 0.0);
+}
+
 TEST(RfptAgv, ContinuousModeIsRefusedWithTheReason) {
   const CliResult r =
       RunCli({"simulate", Example("agv_rfpt_adaptive.yaml"), "--set", "sampling.mode=continuous"});
