@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/app.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune::cli::testing {
 
@@ -50,7 +51,7 @@ inline std::string ReadText(const std::string& path) {
 }
 
 // A fresh, empty directory for the current test (unique per test and process, so that ctest -j
-// does not mix files).
+// does not mix files), removed with its contents when the test ends.
 inline std::filesystem::path TestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::filesystem::path dir = std::filesystem::temp_directory_path() /
@@ -58,6 +59,7 @@ inline std::filesystem::path TestDir() {
                                info->name() + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  adaptune::test_cleanup::RemoveWhenTestEnds(dir);
   return dir;
 }
 

@@ -175,7 +175,9 @@ TEST(DesignCliLong, RtRobotW1BeatsTheHandTunedDesignByFortyPercent) {
   const CliResult poles =
       RunCli({"poles", designed, "--at", "0.27", "--no-actuator-states", "--json"});
   ASSERT_EQ(poles.code, 0) << poles.err;
-  for (const auto& p : nlohmann::json::parse(poles.out).at("poles"))
+  // Named: a range-for over .at() of the temporary would read the destroyed JSON.
+  const nlohmann::json poles_json = nlohmann::json::parse(poles.out);
+  for (const auto& p : poles_json.at("poles"))
     EXPECT_LE(p.at("natural_frequency_rad_s").get<double>(), 25.0 * (1 + 1e-6));
 }
 
