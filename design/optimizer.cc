@@ -266,7 +266,7 @@ const SolverTable* LoadSolvers() {
   void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* error = ::dlerror();
-    throw std::runtime_error(
+    throw SolverModuleError(
         "cannot load " + what + ": " + (error ? error : "unknown dlopen error") +
         (env && *env ? std::string()
                      : "; looked for " + tried +
@@ -277,22 +277,21 @@ const SolverTable* LoadSolvers() {
   void* symbol = ::dlsym(handle, ADAPTUNE_SOLVERS_ENTRY_POINT);
   if (!symbol) {
     const char* error = ::dlerror();
-    throw std::runtime_error("cannot use " + what + ": " +
-                             (error ? error : "no symbol " ADAPTUNE_SOLVERS_ENTRY_POINT));
+    throw SolverModuleError("cannot use " + what + ": " +
+                            (error ? error : "no symbol " ADAPTUNE_SOLVERS_ENTRY_POINT));
   }
   const auto entry = reinterpret_cast<const SolverTable* (*)()>(symbol);
   const SolverTable* table = entry();
   if (!table || table->abi_version != optimizer_internal::kSolversAbiVersion ||
       table->table_size != sizeof(SolverTable))
-    throw std::runtime_error("cannot use " + what + ": its interface version is " +
-                             (table ? std::to_string(table->abi_version) : std::string("unknown")) +
-                             "; expected " +
-                             std::to_string(optimizer_internal::kSolversAbiVersion) +
-                             " (a module from another build; rebuild adaptune_solvers)");
+    throw SolverModuleError("cannot use " + what + ": its interface version is " +
+                            (table ? std::to_string(table->abi_version) : std::string("unknown")) +
+                            "; expected " + std::to_string(optimizer_internal::kSolversAbiVersion) +
+                            " (a module from another build; rebuild adaptune_solvers)");
   if (!(table->type_sizes == optimizer_internal::kSolversTypeSizes))
-    throw std::runtime_error("cannot use " + what +
-                             ": its types differ in size from this program's (a module from "
-                             "another build; rebuild adaptune_solvers)");
+    throw SolverModuleError("cannot use " + what +
+                            ": its types differ in size from this program's (a module from "
+                            "another build; rebuild adaptune_solvers)");
   return table;
 }
 

@@ -7,10 +7,18 @@
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace adaptune {
+
+// The solver module (NLopt/Ipopt backends, target adaptune_solvers) could not be loaded or is
+// from another build: a setup error of the installation, not a failure of the optimisation.
+class SolverModuleError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // The value of the objective and the constraints at one point.
 struct Evaluation {
@@ -106,7 +114,8 @@ struct OptimizerSummary {
 };
 
 // Runs the chosen algorithm. Throws std::invalid_argument for an invalid problem or options, and
-// std::runtime_error when the module holding the NLopt and Ipopt backends (adaptune_solvers,
+// SolverModuleError (a std::runtime_error) when the module holding the NLopt and Ipopt backends
+// (adaptune_solvers,
 // loaded on the first call; docs/optimizer.md) cannot be loaded; solver outcomes are statuses in
 // the summary.
 OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOptions& options);
