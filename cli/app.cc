@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "cli/checks.h"
 #include "cli/design.h"
 #include "cli/emit.h"
 #include "cli/identify.h"
@@ -11,6 +12,7 @@
 #include "cli/poles.h"
 #include "cli/simulate.h"
 #include "data/yaml_reader.h"
+#include "design/optimizer.h"
 
 #ifndef ADAPTUNE_VERSION
 #define ADAPTUNE_VERSION "0.0.0"
@@ -27,8 +29,9 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   app.require_subcommand(1);
   app.footer(
       "Run `adaptune <subcommand> --help` for a worked example.\n"
-      "Exit codes: 0 ok, 1 solver/simulation failure, 2 bad input or usage, 3 regression check "
-      "failed.");
+      "Exit codes: 0 ok, 1 solver/simulation failure (also: design found no feasible point), 2 bad "
+      "input or usage, 3 regression check failed, 4 setup error (the solver module could not be "
+      "loaded).");
 
   SimulateOptions sim;
   CLI::App* simulate = app.add_subcommand(
@@ -77,6 +80,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     const int code = app.exit(e, o, er);
     out << o.str();
     err << er.str();
+    if (code != 0) err << DidYouMean(app, argc, argv);
     return code == 0 ? kExitOk : kExitBadInput;
   }
   try {
@@ -90,6 +94,9 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const SolverModuleError& e) {
+    err << "error: setup: " << e.what() << "\n";
+    return kExitSetup;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitFailure;

@@ -11,6 +11,7 @@ enum ExitCode : int {
   kExitFailure = 1,     // solver or simulation failure (e.g. a diverged closed loop)
   kExitBadInput = 2,    // bad input or usage
   kExitRegression = 3,  // an --expect regression check failed
+  kExitSetup = 4,       // setup error: the solver module (design) could not be loaded
 };
 
 int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);

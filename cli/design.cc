@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/app.h"
+#include "cli/checks.h"
 #include "data/atomic_write.h"
 #include "data/sha256.h"
 #include "design/design_run.h"
@@ -293,7 +294,10 @@ void SetupDesign(CLI::App& app, DesignOptions& o) {
   app.add_option("problem", o.problem, "design problem (YAML, docs/design.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--set", o.overrides, "override a problem field, KEY=VALUE (repeatable)");
+  app.add_option("--set", o.overrides,
+                 "override a problem field, KEY=VALUE in the field's unit (repeatable), e.g. "
+                 "--set optimizer.max_evaluations=50")
+      ->allow_extra_args(false);
   app.add_option("-o,--output", o.output,
                  "write the designed controller config (a simulate config with a design: block)");
   app.add_option("--report", o.report, "write the JSON report");
@@ -304,11 +308,16 @@ void SetupDesign(CLI::App& app, DesignOptions& o) {
       "Example (thesis §4.4, motor/end-effector weighting):\n"
       "  adaptune design data/examples/design_xy_flex_weighting.yaml -o weighting.yaml\n"
       "  adaptune simulate weighting.yaml\n"
-      "Exit codes: 0 ok, 1 no feasible design found, 2 bad input.");
+      "Exit codes: 0 ok, 1 no feasible design found (reports written, no controller config), 2 "
+      "bad input or usage, 4 setup error: the solver module could not be loaded.");
 }
 
 int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
   const DesignProblem problem = LoadDesignProblem(o.problem, o.overrides);
+  // Before the (long) run: a path that cannot be written is a usage error (exit 2).
+  if (!o.output.empty()) CheckOutputPath("-o", o.output);
+  if (!o.report.empty()) CheckOutputPath("--report", o.report);
+  if (!o.markdown.empty()) CheckOutputPath("--markdown", o.markdown);
   DesignRunOptions ro;
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
   if (tty)
@@ -319,12 +328,22 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
   const DesignRunSummary s = adaptune::RunDesign(problem, ro);
   if (tty) err << "\n";
   const nlohmann::json report = ReportJson(problem, s);
-  if (!o.report.empty()) AtomicWriteText(o.report, report.dump(2) + "\n");
+  // Every output or none: the reports, and the controller config when the design is usable.
+  std::vector<OutputFile> files;
+  if (!o.report.empty()) files.push_back({o.report, report.dump(2) + "\n"});
   if (!o.markdown.empty()) {
     std::ostringstream md;
     PrintReport(problem, s, true, md);
-    AtomicWriteText(o.markdown, md.str());
+    files.push_back({o.markdown, md.str()});
   }
+  if (s.IsSolutionUsable() && !o.output.empty()) {
+    DesignProvenance prov;
+    prov.problem_file = o.problem;
+    prov.problem_sha256 = Sha256FileHex(o.problem);
+    prov.tool = std::string("adaptune ") + ADAPTUNE_VERSION;
+    files.push_back({o.output, DesignedConfigYaml(problem, s, prov)});
+  }
+  WriteAllOrNothing(files);
   if (o.json)
     out << report.dump(2) << "\n";
   else
@@ -333,13 +352,6 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
     err << "design: no usable feasible design (" << s.optimizer.message << ")"
         << (o.output.empty() ? "" : "; " + o.output + " not written") << "\n";
     return kExitFailure;
-  }
-  if (!o.output.empty()) {
-    DesignProvenance prov;
-    prov.problem_file = o.problem;
-    prov.problem_sha256 = Sha256FileHex(o.problem);
-    prov.tool = std::string("adaptune ") + ADAPTUNE_VERSION;
-    AtomicWriteText(o.output, DesignedConfigYaml(problem, s, prov));
   }
   return kExitOk;
 }

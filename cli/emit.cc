@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "cli/app.h"
+#include "cli/checks.h"
 #include "data/atomic_write.h"
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
@@ -525,9 +526,13 @@ void SetupEmit(CLI::App& app, EmitOptions& o) {
   app.add_option("-o,--output", o.output, "write to FILE (default: stdout)");
   app.add_option("--name", o.name,
                  "ROS node name (letters, digits, underscores) / C identifier prefix");
-  app.add_option("--joints", o.joints, "joint names, one per axis (default: the plant's)")
-      ->delimiter(',');
-  app.add_option("--set", o.overrides, "override a config field, KEY=VALUE (repeatable)");
+  app.add_option("--joints", o.joints,
+                 "joint names, one per axis, comma-separated (default: the plant's)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  app.add_option("--set", o.overrides,
+                 "override a config field, KEY=VALUE in the field's unit (repeatable)")
+      ->allow_extra_args(false);
   app.footer(
       "Examples:\n  adaptune emit weighting.yaml --format header -o gains.h\n"
       "  adaptune emit weighting.yaml --format ros2_control --ros2-controller "
@@ -539,6 +544,7 @@ void SetupEmit(CLI::App& app, EmitOptions& o) {
 }
 
 int RunEmit(const EmitOptions& o, std::ostream& out, std::ostream& err) {
+  if (!o.output.empty()) CheckOutputPath("-o", o.output);
   std::string text;
   if (o.format == "urdf" || o.format == "mujoco") {
     text = JointSnippet(o.format, o, err);
@@ -559,7 +565,7 @@ int RunEmit(const EmitOptions& o, std::ostream& out, std::ostream& err) {
   if (o.output.empty())
     out << text;
   else
-    AtomicWriteText(o.output, text);
+    WriteAllOrNothing({{o.output, text}});
   return kExitOk;
 }
 

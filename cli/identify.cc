@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli/app.h"
+#include "cli/checks.h"
 #include "data/atomic_write.h"
 #include "identify/identify_spec.h"
 
@@ -129,11 +130,14 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
       ->check(CLI::ExistingFile);
   app.add_option("--set", o.overrides,
                  "override a spec field, KEY=VALUE with a dotted KEY and a YAML VALUE "
-                 "(repeatable), e.g. --set runs.0.file=/data/DATA_EMPS.mat");
+                 "in the field's unit (repeatable), e.g. --set runs.0.file=/data/DATA_EMPS.mat")
+      ->allow_extra_args(false);
   app.add_option("--run", o.runs,
-                 "estimation run (.csv or .mat; repeatable): replaces the spec's estimation runs");
+                 "estimation run (.csv or .mat; repeatable): replaces the spec's estimation runs")
+      ->allow_extra_args(false);
   app.add_option("--validate", o.validate,
-                 "validation run (same channel map; repeatable): cross-test of the fitted model");
+                 "validation run (same channel map; repeatable): cross-test of the fitted model")
+      ->allow_extra_args(false);
   app.add_option("-o,--output", o.output, "write the fitted-parameter YAML (usable by simulate)");
   app.add_option("--report", o.report, "write the full report JSON");
   app.add_flag("--json", o.json, "print the report JSON on stdout instead of the brief report");
@@ -141,8 +145,8 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
                  "expected parameters (YAML); exit 3 naming every parameter out of tolerance")
       ->check(CLI::ExistingFile);
   app.add_option("--rtol", o.rtol,
-                 "relative tolerance for --expect parameters without their own rtol")
-      ->check(CLI::NonNegativeNumber);
+                 "relative tolerance [-] for --expect parameters without their own rtol")
+      ->check(FiniteNumber(0.0));
   app.footer(
       "Example:\n"
       "  adaptune identify data/examples/identify_emps_idim.yaml -o fitted.yaml \\\n"
@@ -163,13 +167,18 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
   for (const auto& f : o.validate) spec.runs.push_back(CommandLineRun(f, true, "--validate"));
   std::vector<ExpectedParameter> expected;
   if (!o.expect.empty()) expected = LoadExpectedParameters(o.expect, o.rtol);
+  if (!o.output.empty()) CheckOutputPath("-o", o.output);
+  if (!o.report.empty()) CheckOutputPath("--report", o.report);
 
   const IdentificationResult res = RunIdentification(spec);
   const bool usable = res.IsSolutionUsable();
   const std::string report = ReportJson(spec, res);
   try {
-    if (usable && !o.output.empty()) AtomicWriteText(o.output, FittedParametersYaml(spec, res));
-    if (!o.report.empty()) AtomicWriteText(o.report, report);
+    // Both or neither: a fitted file is never left without its report.
+    std::vector<OutputFile> files;
+    if (usable && !o.output.empty()) files.push_back({o.output, FittedParametersYaml(spec, res)});
+    if (!o.report.empty()) files.push_back({o.report, report});
+    WriteAllOrNothing(files);
   } catch (const std::exception& e) {
     err << "adaptune identify: cannot write an output: " << e.what() << "\n";
     return kExitBadInput;

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "cli/app.h"
+#include "cli/checks.h"
 #include "cli/design.h"
 #include "cli/emit.h"
 #include "cli/identify.h"
@@ -24,6 +25,7 @@
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
 #include "design/design_problem.h"
+#include "design/optimizer.h"
 #include "models/slotine_li.h"
 
 #ifndef ADAPTUNE_VERSION
@@ -437,7 +439,8 @@ std::vector<std::pair<std::string, double>> FittedAssignments(
 }
 
 // Runs one subcommand call: its stdout goes to `text`, its stderr to the record; exceptions
-// become exit codes as in `adaptune` itself (bad input 2, anything else 1).
+// become exit codes as in `adaptune` itself (bad input 2, solver module missing 4, anything
+// else 1).
 int Call(StepRecord& r, const std::function<int(std::ostream&)>& fn) {
   std::ostringstream se;
   int code = kExitFailure;
@@ -446,6 +449,9 @@ int Call(StepRecord& r, const std::function<int(std::ostream&)>& fn) {
   } catch (const std::invalid_argument& e) {
     se << "error: " << e.what() << "\n";
     code = kExitBadInput;
+  } catch (const SolverModuleError& e) {
+    se << "error: setup: " << e.what() << "\n";
+    code = kExitSetup;
   } catch (const std::exception& e) {
     se << "error: " << e.what() << "\n";
     code = kExitFailure;
@@ -551,7 +557,8 @@ int DesignStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostrea
       r.figures["objective"] = j["objective"];
       r.figures["optimizer"] = {{"algorithm", j["optimizer"].value("algorithm", "")},
                                 {"status", j["optimizer"].value("status", "")},
-                                {"evaluations", j["optimizer"].value("evaluations", 0)}};
+                                {"evaluations", j["optimizer"].value("evaluations", 0)},
+                                {"time_s", j["optimizer"].value("time_s", 0.0)}};
       r.figures["variables"] = nlohmann::json::object();
       for (const auto& v : j.value("variables", nlohmann::json::array()))
         r.figures["variables"][v.value("name", "")] = v["optimum"];
@@ -648,6 +655,8 @@ const char* StatusOf(int code) {
       return "bad_input";
     case kExitRegression:
       return "regression";
+    case kExitSetup:
+      return "setup_error";
     default:
       return "failed";
   }
@@ -668,11 +677,18 @@ std::string Brief(const StepRecord& r) {
   if (r.name == "simulate" && f.contains("status")) {
     parts.push_back(f.value("status", "") + ", " + Num(f["simulated_s"]) + " s");
   } else if (r.name == "identify" && f.contains("parameters")) {
+    // Stopped on the solver's iteration limit rather than a convergence criterion.
+    if (f.value("status", "") == "no_convergence")
+      parts.push_back("stopped on its iteration budget, not converged");
     for (const auto& [name, q] : f["parameters"].items())
       parts.push_back(name + " = " + Num(q["value"]) + " " + q.value("unit", "") + " (sigma " +
                       Num(q["sigma_pct"]) + " %)");
   } else if (r.name == "design" && f.contains("objective")) {
     const nlohmann::json& j = f["objective"];
+    if (f.contains("optimizer") && f["optimizer"].value("status", "") == "budget_exhausted")
+      parts.push_back(
+          "stopped on its budget (max evaluations/time: " + Num(f["optimizer"]["evaluations"]) +
+          " evaluations, " + Num(f["optimizer"]["time_s"]) + " s), not converged");
     parts.push_back("objective " + Num(j["baseline"]) + " -> " + Num(j["optimum"]) + " (ratio " +
                     Num(j["ratio"]) +
                     (j.value("feasible", false) ? "), feasible" : "), NOT feasible"));
@@ -699,22 +715,26 @@ void SetupPipeline(CLI::App& app, PipelineOptions& o) {
   app.add_option("--set", o.overrides,
                  "KEY=VALUE overrides a field of the pipeline file; STEP:KEY=VALUE passes "
                  "--set KEY=VALUE to that step (simulate, identify, design, emit, poles); "
-                 "repeatable");
+                 "repeatable")
+      ->allow_extra_args(false);
   app.add_flag("--json", o.json, "print the pipeline report JSON instead of the step reports");
   app.add_option("--expect", o.expect,
                  "expected parameters (YAML) for the identify step; exit 3 on drift")
       ->check(CLI::ExistingFile);
   app.add_option("--rtol", o.rtol,
-                 "relative tolerance for --expect parameters without their own rtol")
-      ->check(CLI::NonNegativeNumber);
+                 "relative tolerance [-] for --expect parameters without their own rtol")
+      ->check(FiniteNumber(0.0));
   app.add_option("--expect-objective", o.expect_objective,
-                 "largest accepted design objective (the optimum); exit 3 when above");
+                 "largest accepted design objective (the optimum, in the unit of the design "
+                 "report's objective); exit 3 when above")
+      ->check(FiniteNumber());
   app.footer(
       "Example (synthesised XY-table log -> IDIM fit -> PD design -> ros2_control, C header, "
       "poles):\n"
       "  adaptune pipeline data/examples/pipeline_xy_table.yaml -d xy_table_out\n"
-      "Exit codes: those of the first failing step (1 solver/simulation failure, 2 bad input, 3 "
-      "an --expect check failed); 0 when every step succeeded.");
+      "Exit codes: those of the first failing step (1 solver/simulation failure or no feasible "
+      "design, 2 bad input, 3 an --expect check failed, 4 setup error: the solver module could "
+      "not be loaded); 0 when every step succeeded.");
 }
 
 int RunPipeline(const PipelineOptions& o, std::ostream& out, std::ostream& err) {

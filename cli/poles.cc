@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "cli/app.h"
+#include "cli/checks.h"
 #include "data/sim_config.h"
 #include "design/gamma_sweep.h"
 #include "design/linearise.h"
@@ -230,7 +231,8 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--at", o.at_s,
-                 "frozen time t [s] on the trajectory (required unless --sweep-time)");
+                 "frozen time t [s] on the trajectory (required unless --sweep-time)")
+      ->check(FiniteNumber(0.0));
   app.add_option("--mode", o.mode, "pd, adaptation-off or adaptive (default)")
       ->check(CLI::IsMember({"pd", "adaptation-off", "adaptive"}));
   app.add_flag("--without-coulomb", o.without_coulomb,
@@ -240,27 +242,40 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
   app.add_flag("--design-model", o.design_model,
                "plant = the controller's decoupled design model I q'' = tau at q_d(t)");
   app.add_option("--pd-friction-compensation", o.pd_friction_compensation,
-                 "pd mode: fraction of a*'s friction entries as frozen estimates (default: the "
-                 "config's PD compensation; 0 for a slotine_li config)");
-  app.add_option("--set", o.overrides, "override a config field, KEY=VALUE (repeatable)");
-  app.add_option("--sweep-time", o.sweep, "pole map over t: T0:T1:N (ignores --at)");
+                 "pd mode: fraction [-] of a*'s friction entries as frozen estimates (default: "
+                 "the config's PD compensation; 0 for a slotine_li config)")
+      ->check(FiniteNumber(0.0));
+  app.add_option("--set", o.overrides,
+                 "override a config field, KEY=VALUE in the field's unit (repeatable)")
+      ->allow_extra_args(false);
+  app.add_option("--sweep-time", o.sweep,
+                 "pole map over t: T0:T1:N, times T0, T1 [s], N points (ignores --at)");
   app.add_option("--sweep-gamma", o.sweep_gamma,
-                 "App. F procedure: raise gamma_inv[ENTRY] (0-based) by --gamma-factor from "
-                 "--gamma-start until the adaptation pole or the control-pole shift is too large")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--gamma-start", o.gamma_start, "--sweep-gamma: first value (default 1e-6)");
-  app.add_option("--gamma-factor", o.gamma_factor, "--sweep-gamma: factor per step (default 10)");
-  app.add_option("--gamma-steps", o.gamma_steps, "--sweep-gamma: maximum steps (default 12)");
+                 "App. F procedure: raise gamma_inv[ENTRY] (0-based index) by --gamma-factor "
+                 "from --gamma-start until the adaptation pole or the control-pole shift is too "
+                 "large")
+      ->check(FiniteNumber(0.0, 1000.0));
+  app.add_option("--gamma-start", o.gamma_start,
+                 "--sweep-gamma: first value, in the unit of gamma_inv[ENTRY] (default 1e-6)")
+      ->check(FiniteNumber(0.0, HUGE_VAL, /*lo_open=*/true));
+  app.add_option("--gamma-factor", o.gamma_factor,
+                 "--sweep-gamma: factor [-] per step (default 10)")
+      ->check(FiniteNumber(1.0, HUGE_VAL, /*lo_open=*/true));
+  app.add_option("--gamma-steps", o.gamma_steps,
+                 "--sweep-gamma: maximum number of steps (default 12)")
+      ->check(FiniteNumber(1.0, 1000.0));
   app.add_option("--max-adaptation-fraction", o.max_adaptation_fraction,
-                 "--sweep-gamma: largest adaptation pole / control bandwidth (default 0.5)");
+                 "--sweep-gamma: largest adaptation pole / control bandwidth [-] (default 0.5)")
+      ->check(FiniteNumber(0.0, HUGE_VAL, /*lo_open=*/true));
   app.add_option("--max-control-shift", o.max_control_shift,
-                 "--sweep-gamma: largest relative control-pole shift (default 0.1)");
+                 "--sweep-gamma: largest relative control-pole shift [-] (default 0.1)")
+      ->check(FiniteNumber(0.0, HUGE_VAL, /*lo_open=*/true));
   app.add_flag("--sampled", o.sampled,
                "also the sampled loop's poles z (ZOH plant, discrete law and adaptation) at the "
                "config's sampling period");
   app.add_option("--sample-period", o.sample_period_s,
                  "--sampled: sample period T [s] instead of the config's (implies --sampled)")
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteNumber(0.0, HUGE_VAL, /*lo_open=*/true));
   app.add_flag("--json", o.json, "print JSON (keys in docs/poles.md)");
   app.add_flag("--markdown", o.markdown, "print the table as Markdown");
   app.footer(

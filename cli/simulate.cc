@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli/app.h"
+#include "cli/checks.h"
 #include "data/logged_run.h"
 #include "data/sim_config.h"
 #include "design/observer.h"
@@ -209,8 +210,9 @@ void SetupSimulate(CLI::App& app, SimulateOptions& o) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--set", o.overrides,
-                 "override a config field, KEY=VALUE with a dotted KEY and a YAML VALUE "
-                 "(repeatable), e.g. --set controller.gains.beta=0.7");
+                 "override a config field, KEY=VALUE with a dotted KEY and a YAML VALUE in the "
+                 "field's unit (repeatable), e.g. --set controller.gains.beta=0.7")
+      ->allow_extra_args(false);
   app.add_option("-o,--output", o.output, "write the run's log (.csv or .mat; one config only)");
   app.add_flag("--json", o.json, "print the results as JSON (keys in docs/cli.md)");
   app.footer(
@@ -234,6 +236,7 @@ int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) 
       err << "adaptune simulate: -o " << o.output << ": expected a .csv or .mat file name\n";
       return kExitBadInput;
     }
+    CheckOutputPath("-o", o.output);
   }
   std::vector<SimulationConfig> configs;
   for (const auto& path : o.configs) configs.push_back(LoadSimulationConfig(path, o.overrides));
