@@ -168,11 +168,11 @@ TEST(SimulateOutput, FailingRunLeavesNoFile) {
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_TRUE(Has(r.err, "run.txt"));
   EXPECT_TRUE(Has(r.err, ".csv or .mat"));
-  // A directory that does not exist: bad input, not a simulation failure.
+  // A directory that does not exist: bad input, not a simulation failure, found before the run.
   const CliResult d =
       RunCli({"simulate", Example("w1_rt_sim.yaml"), "-o", (dir / "no/such/dir/run.csv").string()});
   EXPECT_EQ(d.code, kExitBadInput);
-  EXPECT_TRUE(Has(d.err, "cannot write the log"));
+  EXPECT_TRUE(Has(d.err, "cannot write the file there: the folder "));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1)
       << "only bad.yaml";
   fs::remove_all(dir);
