@@ -13,7 +13,8 @@ std::vector<std::string> RegressorNames() {
   return {RtRobotRegressor::Name(),          RtRobotRigidRegressor::Name(),
           MassCoulombRegressor<1>::Name(),   MassCoulombRegressor<2>::Name(),
           MassCoulombRegressor<3>::Name(),   EmpsRegressor::Name(),
-          CartTwoPendulumsRegressor::Name(), AgvOmniRegressor::Name()};
+          CartTwoPendulumsRegressor::Name(), AgvOmniRegressor::Name(),
+          PendulumRigidRegressor::Name()};
 }
 
 ParameterList RegressorParameters(const std::string& model, const std::string& field) {

@@ -102,7 +102,7 @@ struct PlantOptions {
 };
 
 // Names of the built-in plants (models/plant_registry.h): rt_robot, xy_table_flexible, xy_table,
-// xy_table_rig, emps, cart_two_pendulums, agv_omni.
+// xy_table_rig, emps, cart_two_pendulums, agv_omni, pendulum_sliding_mass.
 std::vector<std::string> PlantNames();
 // The model's default friction and actuator options (for config defaults and --help).
 PlantOptions DefaultPlantOptions(const std::string& name);

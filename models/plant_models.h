@@ -576,4 +576,75 @@ struct AgvOmniModel {
   }
 };
 
+// Pendulum with a sliding mass (rfpt.md §5.4, A.7.2): the rod angle q1 [rad] from the downward
+// vertical, driven by Q1 [N m]; a point mass m_s slides along the rod at r [m] from the pivot
+// against a spring (rest length L0) and viscous friction b. The slider is hidden: uncontrolled,
+// unmeasured by the controller (output q1 only). With the rigid part's inertia I_p + m_p L_p^2:
+//   Q1 = (I_p + m_p L_p^2 + m_s r^2) q1'' + 2 m_s r r' q1' + (m_p L_p + m_s r) g sin q1
+//   0  = m_s r'' - m_s r q1'^2 - m_s g cos q1 + k (r - L0) + b r'
+// The parameter values are the spec's placeholders [A].
+struct PendulumSlidingMassModel {
+  static constexpr int kDof = 2, kInputs = 1, kOutputs = 1;
+  static constexpr bool kDiagonalMass = true;
+  static constexpr double kMs = 5.0, kK = 500.0, kL0 = 0.5, kG = 9.81;  // nominal m_s, k, L0, g
+  static const char* Name() { return "pendulum_sliding_mass"; }
+  static std::string Describe() {
+    return "Pendulum with a sliding mass (rfpt.md 5.4): q1 [rad] from the downward vertical, "
+           "input Q1 [N m]; hidden slider r [m] on a spring (rest L0) with viscous b; output q1.";
+  }
+  static std::array<CoordinateInfo, 2> Coordinates() {
+    return {{{"q1", "rad", "N m", "rad/s"}, {"r", "m", "N", "m/s"}}};
+  }
+  static std::array<InputInfo, 1> Inputs() { return {{{"Q1", "N m", 0}}}; }
+  static std::array<OutputInfo, 1> Outputs() { return {{{"q1", "rad", 0}}}; }
+  static ParameterList Parameters() {
+    using model_detail::Param;
+    return {Param("I_p", "kg m^2", 2.0, "rigid part's inertia about its mass centre"),
+            Param("m_p", "kg", 10.0, "rigid part's mass"),
+            Param("L_p", "m", 1.0, "pivot to the rigid part's mass centre", -model_detail::kInf),
+            Param("m_s", "kg", kMs, "sliding mass"),
+            Param("k", "N/m", kK, "slider spring stiffness"),
+            Param("L0", "m", kL0, "slider spring rest length", -model_detail::kInf),
+            Param("b", "N s/m", 5.0, "slider viscous friction"),
+            Param("g", "m/s^2", kG, "gravity")};
+  }
+  static PlantOptions DefaultOptions() {
+    PlantOptions o;
+    o.friction.assign(2, FrictionSpec{});
+    o.actuators.assign(1, ActuatorSpec{});
+    return o;
+  }
+  template <typename T>
+  static void Dynamics(const T* q, const T* qd, const T* p, Eigen::Matrix<T, 2, 2>* M,
+                       Eigen::Matrix<T, 2, 1>* h) {
+    using std::cos;
+    using std::sin;
+    const T &Ip = p[0], &mp = p[1], &Lp = p[2], &ms = p[3], &k = p[4], &L0 = p[5], &b = p[6],
+            &g = p[7];
+    const T& r = q[1];
+    (*M)(0, 0) = Ip + mp * Lp * Lp + ms * r * r;
+    (*M)(0, 1) = T(0);
+    (*M)(1, 0) = T(0);
+    (*M)(1, 1) = ms;
+    (*h)[0] = T(2) * ms * r * qd[1] * qd[0] + (mp * Lp + ms * r) * g * sin(q[0]);
+    (*h)[1] = -ms * r * qd[0] * qd[0] - ms * g * cos(q[0]) + k * (r - L0) + b * qd[1];
+  }
+  template <typename T>
+  static void EvalOutputs(const T* q, const T*, const T*, T* y) {
+    y[0] = q[0];
+  }
+  template <typename T>
+  static void Feedback(const T* q, const T* qd, const FeedbackOptions&, T* qc, T* qcd) {
+    qc[0] = q[0];
+    qcd[0] = qd[0];
+  }
+  static double TaskScale(int) { return 1.0; }
+  // q1 from the trajectory; the slider at its static equilibrium r = L0 + m_s g cos q1 / k for the
+  // nominal m_s, k, L0, g (other values start it off equilibrium; plant.initial_state overrides).
+  static void RestPositions(const double* task_q0, double* q0) {
+    q0[0] = task_q0[0];
+    q0[1] = kL0 + kMs * kG * std::cos(task_q0[0]) / kK;
+  }
+};
+
 }  // namespace adaptune

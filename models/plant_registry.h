@@ -17,7 +17,7 @@ struct PlantModelList {};
 
 using BuiltinPlantModels =
     PlantModelList<RtRobotModel, XyTableFlexibleModel, XyTableModel, XyTableRigModel, EmpsModel,
-                   CartTwoPendulumsModel, AgvOmniModel>;
+                   CartTwoPendulumsModel, AgvOmniModel, PendulumSlidingMassModel>;
 
 namespace plant_registry_detail {
 template <class F, class Model, class... Rest>

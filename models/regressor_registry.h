@@ -23,6 +23,7 @@ decltype(auto) VisitRegressor(const std::string& model, const std::string& field
   if (model == CartTwoPendulumsRegressor::Name()) return f(CartTwoPendulumsRegressor{});
   if (model == EmpsAsymmetricRegressor::Name()) return f(EmpsAsymmetricRegressor{});
   if (model == AgvOmniRegressor::Name()) return f(AgvOmniRegressor{});
+  if (model == PendulumRigidRegressor::Name()) return f(PendulumRigidRegressor{});
   std::string known;
   for (const auto& n : RegressorNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument(field + " = '" + model + "'; expected one of " + known);

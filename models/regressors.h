@@ -227,4 +227,28 @@ struct AgvOmniRegressor {
   }
 };
 
+// Rigid pendulum (rfpt.md §5.4, the MRAC's reference / approximate model), a = (J, mgl, Fv):
+//   Q1 = J q1'' + mgl sin q1 + Fv q1',  q1 from the downward vertical.
+// Default: the sliding-mass pendulum with the slider frozen at L0, scaled by 0.8 (rfpt.md §5.4
+// [A]): J = 0.8 (I_p + m_p L_p^2 + m_s L0^2) = 10.6 kg m^2, mgl = 0.8 (m_p L_p + m_s L0) g = 98.1 N
+// m.
+struct PendulumRigidRegressor {
+  static constexpr int kAxes = 1, kParams = 3;
+  static const char* Name() { return "pendulum_rigid"; }
+  static ParameterList Parameters() {
+    return {{"J", "kg m^2", 10.6, 0, 1e9, "inertia about the pivot"},
+            {"mgl", "N m", 98.1, -1e9, 1e9, "gravity moment m g l"},
+            {"Fv", "N m s/rad", 0.0, 0, 1e9, "viscous friction at the pivot"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {false, false, true}; }
+  static void DesignInertia(const double* a, const double*, double* inertia) { inertia[0] = a[0]; }
+  template <typename T>
+  static void Compute(const T* q, const T* qd, const T*, const T* qr_dd, T* Y) {
+    using std::sin;
+    Y[0] = qr_dd[0];
+    Y[1] = sin(q[0]);
+    Y[2] = qd[0];
+  }
+};
+
 }  // namespace adaptune

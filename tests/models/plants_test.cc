@@ -83,6 +83,7 @@ TestPoint PointFor(const std::string& plant) {
       {"cart_two_pendulums", {{0.8, 2.1, 0.5}, {0.6, -0.9, 0.7}, {200.0, -150.0, 100.0}}},
       {"agv_omni",
        {{0.3, -0.2, 0.4, -1.0, -2.3}, {0.5, -0.3, 3.0, 0.1, -0.4}, {100.0, -50.0, 80.0}, 1e-7}},
+      {"pendulum_sliding_mass", {{0.7, 0.62}, {1.2, -0.3}, {60.0}}},
   };
   return points.at(plant);
 }

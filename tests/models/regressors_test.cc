@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "models/slotine_li.h"
 #include "models/plant.h"
 #include "models/plant_models.h"
+#include "models/slotine_li.h"
 
 namespace adaptune {
 namespace {
@@ -283,9 +283,10 @@ TEST(RegressorStructureTest, MassCoulomb3IsDecoupledMassPlusCoulomb) {
 }
 
 TEST(RegressorMetadataTest, NamesMasksAxesAndDesignInertia) {
-  EXPECT_EQ(RegressorNames(), (std::vector<std::string>{
-                                  "rt_robot", "rt_robot_rigid", "mass_coulomb_1", "mass_coulomb_2",
-                                  "mass_coulomb_3", "emps", "cart_two_pendulums", "agv_omni"}));
+  EXPECT_EQ(RegressorNames(),
+            (std::vector<std::string>{"rt_robot", "rt_robot_rigid", "mass_coulomb_1",
+                                      "mass_coulomb_2", "mass_coulomb_3", "emps",
+                                      "cart_two_pendulums", "agv_omni", "pendulum_rigid"}));
   EXPECT_EQ(RegressorFrictionMask("rt_robot", "f"),
             (std::vector<bool>{false, false, false, true, true}));
   EXPECT_EQ(RegressorFrictionMask("mass_coulomb_2", "f"),
