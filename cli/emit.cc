@@ -544,7 +544,7 @@ int RunEmit(const EmitOptions& o, std::ostream& out, std::ostream& err) {
     text = JointSnippet(o.format, o, err);
   } else {
     const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
-    RequireSlotineLiFamily(c, "emit", "no emitted format holds the RFPT law yet");
+    RequireSlotineLiFamily(c, "emit", "no emitted format holds the RFPT or MRAC laws yet");
     const Resolved r = Resolve(c, o.joints);
     if (o.format == "yaml")
       text = Yaml(r, o.config);

@@ -219,11 +219,100 @@ RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
   return o;
 }
 
+MracOptions ParseMracOptions(const Field& cf, const Plant& plant, const std::string& base_dir) {
+  const std::string type = cf.String("type", "rfpt_mrac");
+  MracOptions o;
+  o.law = type == "mrac_lyapunov" ? MracOptions::Law::kLyapunov : MracOptions::Law::kRfpt;
+  if (o.law == MracOptions::Law::kRfpt)
+    cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "kinematic",
+                  "deformation", "squash", "K", "B", "A", "warmup_cycles", "output",
+                  "approximate_parameters", "report_after_s"});
+  else
+    cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "kinematic",
+                  "Lambda", "Gamma", "alpha", "report_after_s"});
+  const CommonPart common = ParseCommon(cf, plant, base_dir);
+  o.model = common.model;
+  o.model_parameters = common.model_parameters;
+  o.axis_names = common.axis_names;
+  o.axis_units = common.axis_units;
+  o.axis_force_units = common.axis_force_units;
+  o.kinematic = common.kinematic;
+  o.report_after_s = cf.Double("report_after_s", o.report_after_s);
+  if (!(o.report_after_s >= 0) || !std::isfinite(o.report_after_s))
+    cf["report_after_s"].Fail(">= 0 [s]");
+  if (o.law == MracOptions::Law::kLyapunov) {
+    auto per_axis = [&](const char* key, bool strict, const std::string& unit) {
+      const Field v = cf[key];
+      if (!v.IsDefined()) cf.FailMessage(std::string("missing `") + key + "` for type " + type);
+      std::vector<double> out = PerAxis(v, common.axes);
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (!std::isfinite(out[i]) || (strict ? !(out[i] > 0) : !(out[i] >= 0)))
+          (v.IsSequence() ? v.At(i) : v).Fail((strict ? "> 0 [" : ">= 0 [") + unit + "]");
+      return out;
+    };
+    o.Lambda = per_axis("Lambda", true, "1/s");
+    o.Gamma = per_axis("Gamma", false, "force unit / position unit");
+    o.alpha = cf.Double("alpha", o.alpha);
+    if (!(o.alpha > 0) || !std::isfinite(o.alpha)) cf["alpha"].Fail("> 0 (a constant factor)");
+    return o;
+  }
+  const std::string deformation = cf.String("deformation", "rfpt");
+  if (deformation == "rfpt")
+    o.deformation = MracOptions::Deformation::kRfpt;
+  else if (deformation == "none")
+    o.deformation = MracOptions::Deformation::kOff;
+  else
+    cf["deformation"].Fail("rfpt (the novel MRAC) or none (the non-adaptive baseline)");
+  const std::string squash = cf.String("squash", "tanh");
+  if (squash == "tanh")
+    o.squash = RfptOptions::Squash::kTanh;
+  else if (squash == "sigmoid")
+    o.squash = RfptOptions::Squash::kSigmoid;
+  else
+    cf["squash"].Fail("tanh or sigmoid (x / (1 + |x|))");
+  o.K = cf.Double("K", o.K);
+  if (!std::isfinite(o.K) || o.K == 0.0) cf["K"].Fail("finite and != 0 [force unit]");
+  o.B = cf.Double("B", o.B);
+  if (o.B != 1.0 && o.B != -1.0) cf["B"].Fail("+1 or -1");
+  if (o.B * o.K > 0)
+    cf["B"].Fail(
+        "the sign rule sign(B K) = -1 (for a reference model with the plant's sign): B = " +
+        std::string(o.K < 0 ? "+1" : "-1") + " for this K");
+  o.A = cf.Double("A", o.A);
+  if (!(o.A > 0) || !std::isfinite(o.A)) cf["A"].Fail("> 0 [1 / force unit]");
+  o.warmup_cycles = cf.Int("warmup_cycles", o.warmup_cycles);
+  if (o.warmup_cycles < 1) cf["warmup_cycles"].Fail(">= 1");
+  const std::string output = cf.String("output", "direct");
+  if (output == "direct") {
+    o.output = MracOptions::Output::kDirect;
+    if (cf["approximate_parameters"].IsDefined())
+      cf["approximate_parameters"].FailMessage(
+          "approximate_parameters needs output: approximate_model");
+  } else if (output == "approximate_model") {
+    o.output = MracOptions::Output::kApproximateModel;
+    const ParameterList a_info = RegressorParameters(o.model, cf["model"].Path());
+    if (!cf["approximate_parameters"].IsDefined())
+      cf.FailMessage("missing `approximate_parameters` for output: approximate_model");
+    o.approximate_parameters =
+        NamedValues(cf["approximate_parameters"], a_info, o.model_parameters);
+  } else {
+    cf["output"].Fail(
+        "direct (Q = Q_Def) or approximate_model (Q = M^ M_ref^-1 (Q_Def - h_ref) + h^)");
+  }
+  return o;
+}
+
 std::unique_ptr<Controller> ParseRfptController(const Field& cf, const Plant& plant,
                                                 const std::string& base_dir,
                                                 std::vector<double>* model_parameters) {
-  const bool mimo = cf.String("type", "rfpt") == "rfpt_mimo";
+  const std::string type = cf.String("type", "rfpt");
+  const bool mimo = type == "rfpt_mimo";
   try {
+    if (type == "rfpt_mrac" || type == "mrac_lyapunov") {
+      const MracOptions o = ParseMracOptions(cf, plant, base_dir);
+      if (model_parameters) *model_parameters = o.model_parameters;
+      return MakeMrac(o, "controller");
+    }
     if (mimo) {
       const RfptMimoOptions o = ParseRfptMimoOptions(cf, plant, base_dir);
       if (model_parameters) *model_parameters = o.model_parameters;

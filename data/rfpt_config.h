@@ -11,6 +11,7 @@
 #include "models/plant.h"
 #include "models/rfpt.h"
 #include "models/rfpt_mimo.h"
+#include "models/rfpt_mrac.h"
 
 namespace adaptune {
 
@@ -22,8 +23,12 @@ RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::str
 RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
                                      const std::string& base_dir);
 
-// Types rfpt and rfpt_mimo: parses the section and builds the controller; `model_parameters`
-// receives the (inverse / approximate) model's parameters.
+// The `controller:` section of types rfpt_mrac (the novel RFPT-based MRAC) and mrac_lyapunov
+// (the traditional Lyapunov MRAC), docs/rfpt.md.
+MracOptions ParseMracOptions(const Field& cf, const Plant& plant, const std::string& base_dir);
+
+// Types rfpt, rfpt_mimo, rfpt_mrac and mrac_lyapunov: parses the section and builds the controller;
+// `model_parameters` receives the (inverse / approximate) model's parameters.
 std::unique_ptr<Controller> ParseRfptController(const Field& cf, const Plant& plant,
                                                 const std::string& base_dir,
                                                 std::vector<double>* model_parameters);

@@ -964,7 +964,8 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   const Field cf = root["controller"];
   if (!cf.IsMap()) cf.Fail("a map with `type` and `model`");
   c.controller_type = cf.String("type", "slotine_li");
-  if (c.controller_type == "rfpt" || c.controller_type == "rfpt_mimo") {
+  if (c.controller_type == "rfpt" || c.controller_type == "rfpt_mimo" ||
+      c.controller_type == "rfpt_mrac" || c.controller_type == "mrac_lyapunov") {
     if (units.length != 1.0 || units.force != 1.0)
       root["units"].FailMessage("controller type " + c.controller_type +
                                 " takes SI configs only (units: m, N)");
@@ -972,7 +973,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   } else if (c.controller_type == "slotine_li" || c.controller_type == "pd") {
     ParseSlotineLiController(cf, model, base_dir, c);
   } else {
-    cf["type"].Fail("slotine_li, pd, rfpt or rfpt_mimo");
+    cf["type"].Fail("slotine_li, pd, rfpt, rfpt_mimo, rfpt_mrac or mrac_lyapunov");
   }
 
   // --- run options -------------------------------------------------------------------------
@@ -1021,7 +1022,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     // step_s.
     if (inf["substeps"].IsDefined())
       inf["step_s"].FailMessage("sampled " + std::string(method == "rk4" ? "RK4" : "Euler") +
-                                 " takes substeps or step_s, not both");
+                                " takes substeps or step_s, not both");
     const double h = inf["step_s"].AsDouble();
     if (!(h > 0)) inf["step_s"].Fail("> 0 s");
     const double n = std::ceil(o.sample_period_s / h * (1 - 1e-12));
@@ -1062,10 +1063,9 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     const Field gf = cf["gains"];
     std::vector<double> inertia;
     try {
-      inertia = DesignInertia(c.controller->Name(), c.controller_model_parameters,
-                              c.controller_type.rfind("rfpt", 0) == 0
-                                  ? std::vector<double>{}
-                                                          : gf.Doubles("working_point", {}));
+      inertia = DesignInertia(
+          c.controller->Name(), c.controller_model_parameters,
+          c.controller->IsDiscreteTime() ? std::vector<double>{} : gf.Doubles("working_point", {}));
     } catch (const std::invalid_argument& e) {
       throw ConfigError(gf.Where() + ": " + e.what());
     }

@@ -495,11 +495,11 @@ DesignProblem ParseDesignProblem(const Field& root) {
     if (p.base_source == p.source) throw;
     bf.FailMessage(std::string("the base config is invalid: ") + e.what());
   }
-  if (base_config.controller_type.rfind("rfpt", 0) == 0)
+  if (base_config.controller_type != "slotine_li" && base_config.controller_type != "pd")
     bf.FailMessage(
         "controller.type = " + base_config.controller_type +
-        ": design takes slotine_li or pd base configs only (tuning RFPT's "
-        "K, A and kinematic gains is not implemented yet)");
+        ": design takes slotine_li or pd base configs only (tuning the discrete-time RFPT and "
+        "MRAC laws' K, A, Gamma and kinematic gains is not implemented yet)");
   for (const auto& o : base_config.plant->Outputs()) {
     p.output_names.push_back(o.name);
     p.output_units.push_back(o.unit);

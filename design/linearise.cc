@@ -167,8 +167,9 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
   if (!c.plant || !c.trajectory) Fail("linearisation: config without plant or trajectory");
   RequireSlotineLiFamily(
       c, "the frozen-time linearisation (poles, design pole constraints)",
-      "RFPT is a discrete-time law whose deformed input r(n) depends on the previous cycle's "
-      "response; a continuous-time Jacobian of it does not exist (docs/rfpt.md, 'Poles')");
+      "RFPT (and either MRAC) is a discrete-time law whose command depends on the previous "
+      "cycle's response or on states updated at control instants; a continuous-time Jacobian of "
+      "it does not exist (docs/rfpt.md, 'Poles')");
   const std::string& model = c.controller_options.model;
 
   return VisitRegressor(model, "controller.model", [&](auto regressor) -> Linearisation {
