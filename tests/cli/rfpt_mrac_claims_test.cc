@@ -1,0 +1,103 @@
+// The MRAC claims (rfpt.md §6, §8) on the sliding-mass pendulum (rfpt.md §5.4) as reproduced by
+// the example configs, bad config values, and the commands that refuse the discrete-time laws.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/cli/cli_test_util.h"
+
+namespace adaptune::cli::testing {
+namespace {
+
+// The claim's factor: the novel MRAC's max |e| at least this many times smaller [-].
+constexpr double kMracMinImprovement = 5.0;
+
+nlohmann::json RunOk(const std::vector<std::string>& args) {
+  CliResult r;
+  nlohmann::json j = SimulateJson(args, &r);
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_TRUE(j.is_object()) << r.out;
+  if (j.is_object()) {
+    EXPECT_EQ(j.value("status", ""), "ok");
+  }
+  return j;
+}
+
+double WindowMaxError(const nlohmann::json& j) {
+  return j.at("metrics").at("q1").at("window").at("max_abs_error").get<double>();
+}
+double MaxForceMismatch(const nlohmann::json& j) {  // max |Q_Recalc - Q_Des| for t >= 1 s [N m]
+  return j.at("final_discrete_state").at("dQ_max_q1").get<double>();
+}
+
+// A.7.2: the novel MRAC tracks q1 far better than the non-adaptive baseline (Q = Q_Des), and its
+// realised response matches the reference model's (Q_Recalc ~ Q_Des).
+TEST(RfptMracPendulum, NovelMracIsAtLeastFiveTimesMorePreciseThanTheBaseline) {
+  const nlohmann::json adaptive = RunOk({Example("pendulum_sliding_mass_mrac_rfpt.yaml")});
+  const nlohmann::json baseline = RunOk({Example("pendulum_sliding_mass_mrac_rfpt_baseline.yaml")});
+  const double a = WindowMaxError(adaptive), b = WindowMaxError(baseline);
+  EXPECT_GE(b / a, kMracMinImprovement) << "adaptive " << a << ", non-adaptive " << b;
+  EXPECT_LT(b, 0.1);  // the baseline is imprecise, not diverging
+  const double dq_a = MaxForceMismatch(adaptive), dq_b = MaxForceMismatch(baseline);
+  EXPECT_LT(dq_a, dq_b) << "max |Q_Recalc - Q_Des|: adaptive " << dq_a << ", baseline " << dq_b;
+  EXPECT_GT(dq_b, 0.0);
+  // The approximate-model variant works as well.
+  const nlohmann::json variant = RunOk({Example("pendulum_sliding_mass_mrac_rfpt.yaml"), "--set",
+                                        "controller.output=approximate_model", "--set",
+                                        "controller.approximate_parameters={J: 12, mgl: 110}"});
+  EXPECT_GE(b / WindowMaxError(variant), kMracMinImprovement);
+}
+
+// The traditional MRAC also improves on the baseline ("both MRACs are acceptable").
+TEST(MracLyapunovPendulum, ImprovesOnTheBaseline) {
+  const nlohmann::json lyapunov = RunOk({Example("pendulum_sliding_mass_mrac_lyapunov.yaml")});
+  const nlohmann::json baseline = RunOk({Example("pendulum_sliding_mass_mrac_rfpt_baseline.yaml")});
+  EXPECT_LT(WindowMaxError(lyapunov), WindowMaxError(baseline));
+  EXPECT_TRUE(lyapunov["final_discrete_state"].contains("D_q1"));
+  EXPECT_EQ(lyapunov["controller"]["type"], "mrac_lyapunov");
+}
+
+TEST(MracLyapunovPendulum, PolesEmitAndContinuousModeRefuseTheDiscreteTimeLaw) {
+  const std::string cfg = Example("pendulum_sliding_mass_mrac_lyapunov.yaml");
+  const CliResult p = RunCli({"poles", cfg, "--at", "1"});
+  EXPECT_EQ(p.code, kExitBadInput);
+  EXPECT_TRUE(Has(p.err, "controller.type = mrac_lyapunov")) << p.err;
+  EXPECT_TRUE(Has(p.err, "discrete-time law")) << p.err;
+  const CliResult e = RunCli({"emit", cfg});
+  EXPECT_EQ(e.code, kExitBadInput);
+  EXPECT_TRUE(Has(e.err, "controller.type = mrac_lyapunov; emit takes slotine_li or pd only"))
+      << e.err;
+  const CliResult c = RunCli({"simulate", cfg, "--set", "sampling.mode=continuous"});
+  EXPECT_EQ(c.code, kExitBadInput);
+  EXPECT_TRUE(Has(c.err, "discrete-time law; expected sampling.mode = sampled")) << c.err;
+}
+
+TEST(RfptMracConfig, BadValuesNameTheFieldAndTheRule) {
+  struct Case {
+    std::string config, set, message;
+  };
+  const std::string rfpt = "pendulum_sliding_mass_mrac_rfpt.yaml";
+  const std::string lyap = "pendulum_sliding_mass_mrac_lyapunov.yaml";
+  for (const Case& c : std::vector<Case>{
+           {rfpt, "controller.B=-1", "the sign rule sign(B K) = -1"},
+           {rfpt, "controller.K=0", "controller.K = 0; expected finite and != 0"},
+           {rfpt, "controller.A=-1e-5", "controller.A = -1e-5; expected > 0"},
+           {rfpt, "controller.deformation=siso", "controller.deformation = siso; expected rfpt"},
+           {rfpt, "controller.output=foo", "controller.output = foo; expected direct"},
+           {rfpt, "controller.output=approximate_model", "missing `approximate_parameters`"},
+           {rfpt, "controller.Gamma=1", "unknown field controller.Gamma"},
+           {rfpt, "controller.model=agv_omni", "a model with 1 axes for plant"},
+           {lyap, "controller.Gamma=-1", "controller.Gamma = -1; expected >= 0"},
+           {lyap, "controller.Lambda=[1, 2]", "controller.Lambda = [1, 2]; expected 1 value"},
+           {lyap, "controller.alpha=0", "controller.alpha = 0; expected > 0"},
+           {lyap, "controller.K=-1e4", "unknown field controller.K"},
+       }) {
+    const CliResult r = RunCli({"simulate", Example(c.config), "--set", c.set});
+    EXPECT_EQ(r.code, kExitBadInput) << c.set;
+    EXPECT_TRUE(Has(r.err, c.message)) << c.set << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace adaptune::cli::testing
