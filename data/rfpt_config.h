@@ -13,6 +13,7 @@
 #include "models/rfpt.h"
 #include "models/rfpt_mimo.h"
 #include "models/rfpt_underactuated.h"
+#include "models/rfpt_mrac.h"
 
 namespace adaptune {
 
@@ -31,7 +32,11 @@ RfptUnderactuatedOptions ParseRfptUnderactuatedOptions(const Field& cf, const Pl
 RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
                                      const std::string& base_dir);
 
-// Types rfpt, rfpt_mimo and rfpt_underactuated: parses the section and builds the controller;
+// The `controller:` section of types rfpt_mrac (the novel RFPT-based MRAC) and mrac_lyapunov
+// (the traditional Lyapunov MRAC), docs/rfpt.md.
+MracOptions ParseMracOptions(const Field& cf, const Plant& plant, const std::string& base_dir);
+
+// Types rfpt, rfpt_mimo, rfpt_underactuated, rfpt_mrac and mrac_lyapunov: parses the section and builds the controller;
 // `model_parameters` receives the (inverse / approximate) model's parameters.
 std::unique_ptr<Controller> ParseRfptController(const Field& cf, const Plant& plant,
                                                 const std::string& base_dir,

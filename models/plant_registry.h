@@ -17,7 +17,8 @@ struct PlantModelList {};
 
 using BuiltinPlantModels =
     PlantModelList<RtRobotModel, XyTableFlexibleModel, XyTableModel, XyTableRigModel, EmpsModel,
-                   CartTwoPendulumsModel, CartTwoPendulumsUnderactuatedModel, AgvOmniModel>;
+                   CartTwoPendulumsModel, CartTwoPendulumsUnderactuatedModel, AgvOmniModel,
+                   PendulumSlidingMassModel>;
 
 namespace plant_registry_detail {
 template <class F, class Model, class... Rest>

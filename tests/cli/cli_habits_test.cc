@@ -194,11 +194,11 @@ TEST(ExitCodes, MissingSolverModuleIsSetupErrorFour) {
 TEST(PipelineSummary, DesignStoppedOnItsBudget) {
   const fs::path dir = TestDir();
   const CliResult r = RunCli({"pipeline", Example("pipeline_xy_table.yaml"), "-d", dir.string(),
-                              "--set", "design:optimizer.max_evaluations=4"});
+                              "--set", "design:optimizer.max_evaluations=20"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_TRUE(HasRegex(r.out,
                        "design +ok +[0-9.]+ s  stopped on its budget \\(max "
-                       "evaluations/time: 4 evaluations, [0-9.e-]+ s\\), not converged; "
+                       "evaluations/time: 20 evaluations, [0-9.e-]+ s\\), not converged; "
                        "objective"));
 }
 

@@ -90,8 +90,8 @@ TEST(SolversModule, AModuleThatCannotBeLoadedIsAnErrorNamingTheFile) {
   const ModuleOverride override_module(missing);
   const auto r =
       RunBinary("design " + Example("design_xy_flex_weighting.yaml") + " -o a.yaml", true);
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_TRUE(Has(r.out, "error: cannot load the optimiser module " + missing)) << r.out;
+  EXPECT_EQ(r.code, 4) << r.out;  // a setup error (docs/cli.md)
+  EXPECT_TRUE(Has(r.out, "error: setup: cannot load the optimiser module " + missing)) << r.out;
   EXPECT_TRUE(Has(r.out, "cannot open shared object file")) << r.out;  // dlerror()
   EXPECT_FALSE(std::filesystem::exists(tmp.dir() / "a.yaml"));
 }
