@@ -32,6 +32,16 @@ class MechanicalPlant final : public Plant {
   //   template <T> InputMap(const T* q, const T* p, Matrix<T, kDof, kInputs>* B)
   // (generalised force B(q) u); the others drive the DOF InputInfo::dof of each input.
   static constexpr bool kHasInputMap = requires { Model::kInputMap; };
+  // Models whose mass matrix is blockdiag(coupled block, diagonal) declare kCoupledDof (<= 4),
+  // the size of the coupled block of the first coordinates (e.g. a cart with a hidden point
+  // mass); the solve then needs no general factorisation.
+  static constexpr int kCoupledDof = [] {
+    if constexpr (requires { Model::kCoupledDof; })
+      return Model::kCoupledDof;
+    else
+      return kDof;
+  }();
+  static_assert(kCoupledDof == kDof || kCoupledDof <= 4, "kCoupledDof: at most 4");
   using ModelType = Model;
 
   explicit MechanicalPlant(const PlantOptions& options) {
@@ -196,8 +206,15 @@ class MechanicalPlant final : public Plant {
       for (int j = 0; j < kDof; ++j) qdd[j] = rhs[j] / M(j, j);
     } else if constexpr (kDof <= 4) {
       qdd = M.inverse() * rhs;  // closed-form cofactor inverse for small fixed sizes
+    } else if constexpr (kCoupledDof < kDof) {
+      // M = blockdiag(M_c (kCoupledDof x kCoupledDof), diagonal): the coupled block by its
+      // closed-form inverse, the rest entry by entry.
+      constexpr int c = kCoupledDof;
+      qdd.template head<c>() =
+          M.template topLeftCorner<c, c>().inverse() * rhs.template head<c>();
+      for (int j = c; j < kDof; ++j) qdd[j] = rhs[j] / M(j, j);
     } else {
-      qdd = M.ldlt().solve(rhs);
+      qdd = M.llt().solve(rhs);  // M is symmetric positive definite; fixed-size Cholesky
     }
     for (int j = 0; j < kDof; ++j) {
       xdot[j] = qd[j];

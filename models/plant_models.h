@@ -496,6 +496,7 @@ struct AgvOmniModel {
   static constexpr int kDof = 5, kInputs = 3, kOutputs = 3;
   static constexpr bool kDiagonalMass = false;
   static constexpr bool kInputMap = true;
+  static constexpr int kCoupledDof = 3;  // M = blockdiag(cart (x, y, q3), burden m_b I)
   static const char* Name() { return "agv_omni"; }
   static std::string Describe() {
     return "Omni-wheel AGV (rfpt.md 5.1): centre x, y [m], yaw q3 [rad], unmodelled burden xb, yb "
@@ -503,6 +504,9 @@ struct AgvOmniModel {
            "directions.";
   }
   static constexpr double kCircumradius = 1.1547005383792515;  // 2 / sqrt(3) [m]
+  // cos and sin of the wheel offsets phi = 2 pi / 3, 4 pi / 3.
+  static constexpr double kCos2Pi3 = -0.5, kSin2Pi3 = 0.8660254037844386;
+  static constexpr double kCos4Pi3 = -0.5, kSin4Pi3 = -0.8660254037844386;
   static std::array<CoordinateInfo, 5> Coordinates() {
     return {{{"x", "m", "N", "m/s"},
              {"y", "m", "N", "m/s"},
@@ -554,9 +558,8 @@ struct AgvOmniModel {
     (*M)(2, 2) = Th + m * (cx * cx + cy * cy);
     (*M)(3, 3) = mb;
     (*M)(4, 4) = mb;
-    // The spring from wheel C (theta_C = q3 + 4 pi / 3) to the burden.
-    const T thC = q[2] + T(4.0 * M_PI / 3.0);
-    const T ecx = cos(thC), ecy = sin(thC);
+    // The spring from wheel C (theta_C = q3 + 4 pi / 3) to the burden; e_C = Rot(4 pi / 3) e(q3).
+    const T ecx = kCos4Pi3 * c3 - kSin4Pi3 * s3, ecy = kSin4Pi3 * c3 + kCos4Pi3 * s3;
     const T dx = q[3] - (q[0] + R * ecx), dy = q[4] - (q[1] + R * ecy);
     const T l = sqrt(dx * dx + dy * dy);
     const T fs = k * (l - L0) / l;  // F_sp = fs (dx, dy), on the cart at r_C
@@ -573,10 +576,13 @@ struct AgvOmniModel {
     using std::cos;
     using std::sin;
     B->setZero();
+    // theta_i = q3 + phi_i: one sin/cos of q3, the fixed offsets by rotation.
+    const T c3 = cos(q[2]), s3 = sin(q[2]);
+    const double cphi[3] = {1.0, kCos2Pi3, kCos4Pi3}, sphi[3] = {0.0, kSin2Pi3, kSin4Pi3};
     for (int i = 0; i < 3; ++i) {
-      const T th = q[2] + T(2.0 * M_PI / 3.0 * i);
-      (*B)(0, i) = -sin(th);
-      (*B)(1, i) = cos(th);
+      const T c = cphi[i] * c3 - sphi[i] * s3, sn = sphi[i] * c3 + cphi[i] * s3;
+      (*B)(0, i) = -sn;
+      (*B)(1, i) = c;
       (*B)(2, i) = p[2];
     }
   }
