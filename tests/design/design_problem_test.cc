@@ -16,6 +16,7 @@
 #include "design/design_evaluator.h"
 #include "design/design_run.h"
 #include "design/gains.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune {
 namespace {
@@ -157,6 +158,7 @@ TEST(DesignProblem, BaseErrorsNameTheirOwnFileAndLine) {
   const std::string base = (std::filesystem::temp_directory_path() /
                             ("adaptune_design_bad_base_" + std::to_string(::getpid()) + ".yaml"))
                                .string();
+  ::adaptune::test_cleanup::RemoveWhenTestEnds(base);
   {
     std::ofstream out(base);
     out << "plant: {model: rt_robot}\ncontroller: {model: rt_robot, gains: {Kd: 1, Lambda: 1}, "

@@ -14,6 +14,7 @@
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
 #include "design/design_problem.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune {
 namespace {
@@ -24,6 +25,7 @@ std::filesystem::path TempDir() {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("adaptune_design_scenarios_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
+  ::adaptune::test_cleanup::RemoveWhenTestEnds(dir);
   return dir;
 }
 

@@ -17,6 +17,7 @@
 
 #include "data/logged_run.h"
 #include "tests/run_binary.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune {
 namespace {
@@ -256,6 +257,7 @@ std::filesystem::path TempDir() {
              ("adaptune_observer_" + std::string(info->name()) + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  ::adaptune::test_cleanup::RemoveWhenTestEnds(dir);
   return dir;
 }
 

@@ -20,6 +20,7 @@
 #include "data/sim_config.h"
 #include "design/gains.h"
 #include "design/linearise.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune {
 namespace {
@@ -36,6 +37,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() /
                     ("adaptune_design_" + name + "_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(path) << text;
+  ::adaptune::test_cleanup::RemoveWhenTestEnds(path);
   return path.string();
 }
 

@@ -15,6 +15,7 @@
 #include "design/linearise.h"
 #include "design/observer.h"
 #include "design/poles.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune {
 namespace {
@@ -29,6 +30,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() /
                     ("adaptune_units_" + name + "_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(path) << text;
+  ::adaptune::test_cleanup::RemoveWhenTestEnds(path);
   return path.string();
 }
 

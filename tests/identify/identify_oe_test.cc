@@ -16,6 +16,7 @@
 #include "identify/oe_emps.h"
 #include "identify/output_error.h"
 #include "tests/identify/identify_test_util.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune {
 namespace {
@@ -30,6 +31,7 @@ std::filesystem::path TestDir() {
       ("adaptune_identify_oe_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  ::adaptune::test_cleanup::RemoveWhenTestEnds(dir);
   return dir;
 }
 

@@ -24,6 +24,7 @@
 #include "identify/regression.h"
 #include "models/simulator.h"
 #include "tests/identify/identify_test_util.h"
+#include "tests/temp_cleanup.h"
 
 namespace adaptune {
 namespace {
@@ -39,7 +40,9 @@ const std::string kPulses = kDataDir + "/emps/DATA_EMPS_PULSES.mat";
   }
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("adaptune_idim_test_" + name)).string();
+  return ::adaptune::test_cleanup::RemoveWhenTestEnds(std::filesystem::temp_directory_path() /
+                                                      ("adaptune_idim_test_" + name))
+      .string();
 }
 
 using identify_testing::ExpectInvalid;
