@@ -9,18 +9,49 @@
 namespace adaptune {
 namespace {
 
+// The required per-axis values f[key] (a list or one value for all axes), each > 0 (`strict`) or
+// >= 0; `unit` (may be empty) is named in the rule; `type` in the message for a missing key.
+std::vector<double> RequiredPerAxis(const Field& f, const char* key, int axes, bool strict,
+                                    const std::string& unit, const std::string& type) {
+  const Field v = f[key];
+  if (!v.IsDefined()) f.FailMessage(std::string("missing `") + key + "` for type " + type);
+  std::vector<double> out = PerAxis(v, axes);
+  const std::string rule =
+      std::string(strict ? "> 0" : ">= 0") + (unit.empty() ? "" : " [" + unit + "]");
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!std::isfinite(out[i]) || (strict ? !(out[i] > 0) : !(out[i] >= 0)))
+      (v.IsSequence() ? v.At(i) : v).Fail(rule);
+  return out;
+}
+
+// The transformation's squash, K, B and A (rfpt.md §2.1) shared by the SISO law and the novel
+// MRAC; `unit` is K's ("acceleration unit", "force unit"), `model_note` the sign rule's premise.
+void ParseTransformation(const Field& cf, const std::string& unit, const std::string& model_note,
+                         RfptOptions::Squash* squash, double* K, double* B, double* A) {
+  const std::string name = cf.String("squash", "tanh");
+  if (name == "tanh")
+    *squash = RfptOptions::Squash::kTanh;
+  else if (name == "sigmoid")
+    *squash = RfptOptions::Squash::kSigmoid;
+  else
+    cf["squash"].Fail("tanh or sigmoid (x / (1 + |x|))");
+  *K = cf.Double("K", *K);
+  if (!std::isfinite(*K) || *K == 0.0) cf["K"].Fail("finite and != 0 [" + unit + "]");
+  *B = cf.Double("B", *B);
+  if (*B != 1.0 && *B != -1.0) cf["B"].Fail("+1 or -1");
+  if (*B * *K > 0)
+    cf["B"].Fail("the sign rule sign(B K) = -1 (" + model_note +
+                 "): B = " + std::string(*K < 0 ? "+1" : "-1") + " for this K");
+  *A = cf.Double("A", *A);
+  if (!(*A > 0) || !std::isfinite(*A)) cf["A"].Fail("> 0 [1 / " + unit + "]");
+}
+
 KinematicBlockOptions ParseKinematicBlock(const Field& f, int axes) {
   KinematicBlockOptions k;
   if (!f.IsMap()) f.Fail("a map {type: third_order_pid, Lambda} or {type: pid, P, D, I}");
   const std::string type = f.String("type", "third_order_pid");
   auto per_axis = [&](const char* key, bool strict) {
-    const Field v = f[key];
-    if (!v.IsDefined()) f.FailMessage(std::string("missing `") + key + "` for type " + type);
-    std::vector<double> out = PerAxis(v, axes);
-    for (std::size_t i = 0; i < out.size(); ++i)
-      if (!std::isfinite(out[i]) || (strict ? !(out[i] > 0) : !(out[i] >= 0)))
-        (v.IsSequence() ? v.At(i) : v).Fail(strict ? "> 0" : ">= 0");
-    return out;
+    return RequiredPerAxis(f, key, axes, strict, "", type);
   };
   if (type == "third_order_pid") {
     f.CheckKeys({"type", "Lambda"});
@@ -114,22 +145,8 @@ RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::str
     o.deformation = RfptOptions::Deformation::kOff;
   else
     cf["deformation"].Fail("siso (component-wise RFPT) or none (the non-adaptive baseline)");
-  const std::string squash = cf.String("squash", "tanh");
-  if (squash == "tanh")
-    o.squash = RfptOptions::Squash::kTanh;
-  else if (squash == "sigmoid")
-    o.squash = RfptOptions::Squash::kSigmoid;
-  else
-    cf["squash"].Fail("tanh or sigmoid (x / (1 + |x|))");
-  o.K = cf.Double("K", o.K);
-  if (!std::isfinite(o.K) || o.K == 0.0) cf["K"].Fail("finite and != 0 [acceleration unit]");
-  o.B = cf.Double("B", o.B);
-  if (o.B != 1.0 && o.B != -1.0) cf["B"].Fail("+1 or -1");
-  if (o.B * o.K > 0)
-    cf["B"].Fail("the sign rule sign(B K) = -1 (for a model with the plant's sign, f' > 0): B = " +
-                 std::string(o.K < 0 ? "+1" : "-1") + " for this K");
-  o.A = cf.Double("A", o.A);
-  if (!(o.A > 0) || !std::isfinite(o.A)) cf["A"].Fail("> 0 [1 / acceleration unit]");
+  ParseTransformation(cf, "acceleration unit", "for a model with the plant's sign, f' > 0",
+                      &o.squash, &o.K, &o.B, &o.A);
   o.warmup_cycles = cf.Int("warmup_cycles", o.warmup_cycles);
   if (o.warmup_cycles < 1) cf["warmup_cycles"].Fail(">= 1");
   if (cf["deform_axes"].IsDefined()) {
@@ -270,17 +287,8 @@ MracOptions ParseMracOptions(const Field& cf, const Plant& plant, const std::str
   if (!(o.report_after_s >= 0) || !std::isfinite(o.report_after_s))
     cf["report_after_s"].Fail(">= 0 [s]");
   if (o.law == MracOptions::Law::kLyapunov) {
-    auto per_axis = [&](const char* key, bool strict, const std::string& unit) {
-      const Field v = cf[key];
-      if (!v.IsDefined()) cf.FailMessage(std::string("missing `") + key + "` for type " + type);
-      std::vector<double> out = PerAxis(v, common.axes);
-      for (std::size_t i = 0; i < out.size(); ++i)
-        if (!std::isfinite(out[i]) || (strict ? !(out[i] > 0) : !(out[i] >= 0)))
-          (v.IsSequence() ? v.At(i) : v).Fail((strict ? "> 0 [" : ">= 0 [") + unit + "]");
-      return out;
-    };
-    o.Lambda = per_axis("Lambda", true, "1/s");
-    o.Gamma = per_axis("Gamma", false, "force unit / position unit");
+    o.Lambda = RequiredPerAxis(cf, "Lambda", common.axes, true, "1/s", type);
+    o.Gamma = RequiredPerAxis(cf, "Gamma", common.axes, false, "force unit / position unit", type);
     o.alpha = cf.Double("alpha", o.alpha);
     if (!(o.alpha > 0) || !std::isfinite(o.alpha)) cf["alpha"].Fail("> 0 (a constant factor)");
     return o;
@@ -292,23 +300,8 @@ MracOptions ParseMracOptions(const Field& cf, const Plant& plant, const std::str
     o.deformation = MracOptions::Deformation::kOff;
   else
     cf["deformation"].Fail("rfpt (the novel MRAC) or none (the non-adaptive baseline)");
-  const std::string squash = cf.String("squash", "tanh");
-  if (squash == "tanh")
-    o.squash = RfptOptions::Squash::kTanh;
-  else if (squash == "sigmoid")
-    o.squash = RfptOptions::Squash::kSigmoid;
-  else
-    cf["squash"].Fail("tanh or sigmoid (x / (1 + |x|))");
-  o.K = cf.Double("K", o.K);
-  if (!std::isfinite(o.K) || o.K == 0.0) cf["K"].Fail("finite and != 0 [force unit]");
-  o.B = cf.Double("B", o.B);
-  if (o.B != 1.0 && o.B != -1.0) cf["B"].Fail("+1 or -1");
-  if (o.B * o.K > 0)
-    cf["B"].Fail(
-        "the sign rule sign(B K) = -1 (for a reference model with the plant's sign): B = " +
-        std::string(o.K < 0 ? "+1" : "-1") + " for this K");
-  o.A = cf.Double("A", o.A);
-  if (!(o.A > 0) || !std::isfinite(o.A)) cf["A"].Fail("> 0 [1 / force unit]");
+  ParseTransformation(cf, "force unit", "for a reference model with the plant's sign", &o.squash,
+                      &o.K, &o.B, &o.A);
   o.warmup_cycles = cf.Int("warmup_cycles", o.warmup_cycles);
   if (o.warmup_cycles < 1) cf["warmup_cycles"].Fail(">= 1");
   const std::string output = cf.String("output", "direct");
