@@ -40,6 +40,13 @@ inline std::string ParameterNames(const ParameterList& list) {
 }
 
 // "[1, 2.5, -3]", for error messages.
+// One value as in messages ("0.5", "1e-05").
+inline std::string FormatValue(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 inline std::string FormatValues(const std::vector<double>& v) {
   std::ostringstream os;
   os << "[";

@@ -1,7 +1,6 @@
 #include "models/rfpt.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "models/regressor_registry.h"
@@ -11,19 +10,14 @@ namespace {
 
 [[noreturn]] void Fail(const std::string& msg) { throw std::invalid_argument(msg); }
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 // Discrete state: [cycle, then per axis kRfptAxisStates entries]; diagnostics:
 // kRfptAxisDiagnostics per axis.
 
 void CheckOptions(const RfptOptions& o, int n, const std::string& field) {
   ValidateKinematicBlock(o.kinematic, n, field);
   auto finite = [&](const char* name, double v, bool ok, const char* rule) {
-    if (!std::isfinite(v) || !ok) Fail(field + "." + name + " = " + Num(v) + "; expected " + rule);
+    if (!std::isfinite(v) || !ok)
+      Fail(field + "." + name + " = " + FormatValue(v) + "; expected " + rule);
   };
   finite("K", o.K, o.K != 0.0, "finite and != 0");
   finite("B", o.B, o.B == 1.0 || o.B == -1.0, "+1 or -1");

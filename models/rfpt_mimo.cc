@@ -2,7 +2,6 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "models/regressor_registry.h"
@@ -11,12 +10,6 @@ namespace adaptune {
 namespace {
 
 [[noreturn]] void Fail(const std::string& msg) { throw std::invalid_argument(msg); }
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 // Discrete state: [cycle, filter weight N, then per axis kPerAxis]; diagnostics: [alpha, lambda,
 // G_est, then per axis kDiagPerAxis].
@@ -28,7 +21,7 @@ void CheckOptions(const RfptMimoOptions& o, int n, const std::string& field) {
   ValidateKinematicBlock(o.kinematic, n, field);
   auto positive = [&](const char* name, double v) {
     if (!(v > 0) || !std::isfinite(v))
-      Fail(field + "." + name + " = " + Num(v) + "; expected > 0");
+      Fail(field + "." + name + " = " + FormatValue(v) + "; expected > 0");
   };
   positive("K", o.K);
   positive("C_cut", o.C_cut);
@@ -36,15 +29,15 @@ void CheckOptions(const RfptMimoOptions& o, int n, const std::string& field) {
   positive("gamma", o.gamma);
   positive("eps1", o.eps1);
   if (!(o.eps2 > 0 && o.eps2 <= 1))
-    Fail(field + ".eps2 = " + Num(o.eps2) + "; expected in (0, 1]");
+    Fail(field + ".eps2 = " + FormatValue(o.eps2) + "; expected in (0, 1]");
   if (!(o.xi_a_shape >= 0) || !std::isfinite(o.xi_a_shape))
-    Fail(field + ".xi_a_shape = " + Num(o.xi_a_shape) + "; expected >= 0 (0 = off)");
+    Fail(field + ".xi_a_shape = " + FormatValue(o.xi_a_shape) + "; expected >= 0 (0 = off)");
   if (!(o.beta >= 0 && o.beta < 1))
-    Fail(field + ".beta = " + Num(o.beta) + "; expected in [0, 1)");
+    Fail(field + ".beta = " + FormatValue(o.beta) + "; expected in [0, 1)");
   if (o.grid_nodes < 2)
     Fail(field + ".grid.nodes = " + std::to_string(o.grid_nodes) + "; expected >= 2");
   if (!(o.grid_max > o.grid_min))
-    Fail(field + ".grid.range: [" + Num(o.grid_min) + ", " + Num(o.grid_max) +
+    Fail(field + ".grid.range: [" + FormatValue(o.grid_min) + ", " + FormatValue(o.grid_max) +
          "]; expected max > min");
   if (o.grid_axes.size() != 2 || o.grid_axes[0] == o.grid_axes[1])
     Fail(field + ".grid.axes: expected two different axis indices");
@@ -83,7 +76,7 @@ class RfptMimoController final : public Controller {
     for (int i = 0; i < n; ++i)
       if (!(rough_[i] > 0))
         Fail(field + ".rough_inertia: the model's M^(0)(" + std::to_string(i) + ", " +
-             std::to_string(i) + ") = " + Num(rough_[i]) +
+             std::to_string(i) + ") = " + FormatValue(rough_[i]) +
              "; expected > 0 (give rough_inertia)");
     PrecomputeGrid(field);
     Declare();

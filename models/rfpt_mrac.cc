@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "models/regressor_registry.h"
@@ -13,12 +12,6 @@ namespace {
 
 [[noreturn]] void Fail(const std::string& msg) { throw std::invalid_argument(msg); }
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 // Discrete state: [n, then per axis kPerAxis entries]; diagnostics: kDiagPerAxis per axis.
 enum AxisState { kEInt, kQdPrev, kQDesPrev, kX, kDQMax, kPerAxis };  // kX: Q_Def or D
 enum AxisDiag { kQddDes, kQdd, kQDes, kQRecalc, kDQ, kDiagPerAxis };
@@ -27,7 +20,8 @@ void CheckOptions(const MracOptions& o, int n, int m, const std::string& model,
                   const std::string& field) {
   ValidateKinematicBlock(o.kinematic, n, field);
   auto check = [&](const char* name, double v, bool ok, const char* rule) {
-    if (!std::isfinite(v) || !ok) Fail(field + "." + name + " = " + Num(v) + "; expected " + rule);
+    if (!std::isfinite(v) || !ok)
+      Fail(field + "." + name + " = " + FormatValue(v) + "; expected " + rule);
   };
   auto sized = [&](const char* name, const std::vector<double>& v, int size, const char* what) {
     if (static_cast<int>(v.size()) != size)
