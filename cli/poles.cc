@@ -51,6 +51,30 @@ nlohmann::json ToJson(const PoleAnalysis& a) {
   j["max_pole_frequency_hz"] = a.max_pole_frequency_hz;
   j["recommended_sampling_hz"] = {{"with_observer", a.recommended_sampling_hz_with_observer},
                                   {"without_observer", a.recommended_sampling_hz_without_observer}};
+  nlohmann::json advice;
+  advice["set_by"] = nullptr;
+  if (a.response_pole >= 0) {
+    const Pole& p = a.poles[static_cast<std::size_t>(a.response_pole)];
+    advice["set_by"] = {{"re", p.re},
+                        {"im", p.im},
+                        {"natural_frequency_hz", p.natural_frequency_hz},
+                        {"kind", StateKindName(p.kind)},
+                        {"dominant_coordinate", p.dominant_coordinate}};
+  }
+  advice["not_covered"] = nlohmann::json::array();
+  for (int i : a.uncovered_poles) {
+    const Pole& p = a.poles[static_cast<std::size_t>(i)];
+    advice["not_covered"].push_back(
+        {{"re", p.re},
+         {"im", p.im},
+         {"natural_frequency_hz", p.natural_frequency_hz},
+         {"kind", StateKindName(p.kind)},
+         {"dominant_coordinate", p.dominant_coordinate},
+         {"sampling_hz_to_cover",
+          {{"with_observer", a.with_observer_factor * p.natural_frequency_hz},
+           {"without_observer", a.without_observer_factor * p.natural_frequency_hz}}}});
+  }
+  j["sampling_advice"] = advice;
   return j;
 }
 
@@ -61,6 +85,27 @@ std::string PoleText(const Pole& p) {
 
 std::string TimeConstant(const Pole& p) {
   return std::isfinite(p.time_constant_s) ? Num(p.time_constant_s) : std::string("inf");
+}
+
+// Which pole sets the sampling advice, and the faster poles it does not cover.
+void PrintAdviceSource(const PoleAnalysis& a, bool markdown, std::ostream& out) {
+  const std::string indent = markdown ? "" : "  ";
+  if (a.response_pole >= 0) {
+    const Pole& p = a.poles[static_cast<std::size_t>(a.response_pole)];
+    out << (markdown ? "\n" : "") << indent << "advice set by the control pole " << PoleText(p)
+        << " rad/s (" << p.dominant_coordinate << ")\n";
+  }
+  for (int i : a.uncovered_poles) {
+    const Pole& p = a.poles[static_cast<std::size_t>(i)];
+    out << (markdown ? "\n" : "") << indent << "not covered: the " << StateKindName(p.kind)
+        << (p.im != 0.0 ? " pole pair " : " pole ") << Num(p.re)
+        << (p.im != 0.0 ? " +/- " + Num(std::abs(p.im)) + "j" : std::string()) << " rad/s ("
+        << Num(p.natural_frequency_hz, 3) << " Hz, " << p.dominant_coordinate
+        << ") is faster; sampling it needs >= "
+        << Num(a.with_observer_factor * p.natural_frequency_hz, 1)
+        << " Hz with an observer, >= " << Num(a.without_observer_factor * p.natural_frequency_hz, 1)
+        << " Hz without\n";
+  }
 }
 
 void PrintTable(const SimulationConfig& c, const PoleAnalysis& a, bool markdown,
@@ -80,7 +125,8 @@ void PrintTable(const SimulationConfig& c, const PoleAnalysis& a, bool markdown,
       out << "  " << std::left << std::setw(26) << PoleText(p) << std::right << std::setw(10)
           << Num(p.natural_frequency_hz) << std::setw(9) << Num(p.damping_ratio, 3) << std::setw(12)
           << TimeConstant(p) << "  " << StateKindName(p.kind) << " (" << p.dominant_coordinate
-          << ")" << (p.structural_zero ? ", structural zero" : "") << "\n";
+          << ")" << (p.structural_zero ? ", structural zero" : "")
+          << (p.note.rfind("merged", 0) == 0 ? ", " + p.note : std::string()) << "\n";
   }
   out << (markdown ? "\n" : "  ") << "max response frequency (control poles) "
       << Num(a.max_response_frequency_hz, 3) << " Hz; largest pole "
@@ -88,6 +134,7 @@ void PrintTable(const SimulationConfig& c, const PoleAnalysis& a, bool markdown,
       << " Hz; sampling >= " << Num(a.recommended_sampling_hz_with_observer, 1)
       << " Hz with a one-step-ahead observer, >= "
       << Num(a.recommended_sampling_hz_without_observer, 1) << " Hz without\n";
+  PrintAdviceSource(a, markdown, out);
 }
 
 nlohmann::json ToJson(const SampledPoleAnalysis& a) {

@@ -30,14 +30,19 @@ struct Pole {
   double damping_ratio = 1.0;
   // -1 / re [s]: the decay time of the envelope; negative for a growing mode; +inf for re = 0.
   double time_constant_s = 0.0;
-  // The largest participation share (unit-invariant participation factors |w_k v_k| of the right
-  // and left eigenvectors in the Linearisation's basis) among control, adaptation and
-  // unmodelled coordinates.
+  // What the pole belongs to. PD and adaptation-off loops: the kind with the largest
+  // participation share (unit-invariant participation factors |w_k v_k| of the right and left
+  // eigenvectors in the Linearisation's basis) among control, adaptation and unmodelled
+  // coordinates. Adaptive loops: the kind of the branch the pole lies on when the adaptation
+  // gain is scaled from 0 (adaptation-off poles, classified as above, plus one pole at the origin
+  // per estimate, "adaptation") up to the configured Gamma^-1; a conjugate pair formed by two
+  // branches of different kinds takes the kind with the larger participation share (see note).
+  // Invariant under changes of units and of the order of states.
   StateKind kind = StateKind::kControl;
-  double share = 0.0;               // that share, in [0, 1]
+  double share = 0.0;               // the participation share of that kind, in [0, 1]
   std::string dominant_coordinate;  // the basis coordinate with the largest participation
   bool structural_zero = false;     // |lambda| below the zero tolerance
-  std::string note;                 // explanation for structural zeros, else empty
+  std::string note;                 // explanation for structural zeros and merged pairs, else empty
 };
 
 struct PoleAnalysis {
@@ -57,7 +62,15 @@ struct PoleAnalysis {
   double max_pole_frequency_hz = 0.0;
   double recommended_sampling_hz_with_observer = 0.0;     // with_observer_factor x the above
   double recommended_sampling_hz_without_observer = 0.0;  // without_observer_factor x the above
-  std::string BriefReport() const;                        // one line
+  // The control pole that sets max_response_frequency_hz (index into poles; -1 without one).
+  int response_pole = -1;
+  // Poles faster than max_response_frequency_hz that are not control poles (unmodelled modes such
+  // as a spring, fast adaptation poles): the sampling advice does not cover them. Indices into
+  // poles, one per conjugate pair (the member with im > 0), fastest first.
+  std::vector<int> uncovered_poles;
+  double with_observer_factor = 4.0;  // the options' factors, for advice on other poles [-]
+  double without_observer_factor = 10.0;
+  std::string BriefReport() const;  // one line
 };
 
 // Eigen-decomposition and classification of lin.A. Throws std::invalid_argument for invalid
