@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "data/atomic_write.h"
+#include "data/interrupt.h"
 
 namespace adaptune::cli {
 namespace {
@@ -74,7 +75,20 @@ void CheckOutputPath(const std::string& flag, const std::string& path) {
   if (!fs::is_directory(ps)) fail(parent.string() + " is not a folder");
 }
 
+void AddWorkLimitOptions(CLI::App& app, WorkLimits& limits) {
+  app.add_option("--max-steps", limits.max_steps,
+                 "refuse a run estimated to take more integrator steps than this, in total "
+                 "(docs/cli.md, Limits)")
+      ->default_val(kDefaultMaxSteps)
+      ->check(FiniteNumber(1));
+  app.add_option("--max-log-rows", limits.max_log_rows,
+                 "refuse a simulation whose log would hold more rows in memory than this")
+      ->default_val(kDefaultMaxLogRows)
+      ->check(FiniteNumber(1));
+}
+
 void WriteAllOrNothing(const std::vector<OutputFile>& files) {
+  const InterruptScope hold_signals(/*reraise=*/true);
   std::vector<std::string> staged;
   const auto discard = [&] {
     std::error_code ec;
@@ -104,36 +118,6 @@ void WriteAllOrNothing(const std::vector<OutputFile>& files) {
       throw std::invalid_argument(what + "; no output written");
     }
   }
-}
-
-std::size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string Nearest(const std::string& word, const std::vector<std::string>& known) {
-  std::string best;
-  std::size_t best_d = std::string::npos;
-  for (const auto& k : known) {
-    const std::size_t d = EditDistance(word, k);
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  // A typo: at most a third of the longer name, and at least one character, differs.
-  const std::size_t limit = std::max<std::size_t>(2, std::max(word.size(), best.size()) / 3);
-  return best_d > 0 && best_d <= limit ? best : std::string();
 }
 
 std::string DidYouMean(const CLI::App& app, int argc, const char* const* argv) {

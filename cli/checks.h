@@ -8,6 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "data/suggest.h"
+#include "data/work_limits.h"
+
 namespace adaptune::cli {
 
 // A CLI11 validator for a finite number (NaN and inf refused) within [lo, hi]; an open end
@@ -21,6 +24,9 @@ CLI::Validator FiniteNumber(double lo = -HUGE_VAL, double hi = HUGE_VAL, bool lo
 // resolved (e.g. a symlink loop). Called before a (possibly long) run.
 void CheckOutputPath(const std::string& flag, const std::string& path);
 
+// Adds --max-steps and --max-log-rows (data/work_limits.h), each a finite number >= 1.
+void AddWorkLimitOptions(CLI::App& app, WorkLimits& limits);
+
 // One output of a command: the path and its full contents.
 struct OutputFile {
   std::string path;
@@ -30,13 +36,12 @@ struct OutputFile {
 // Writes every file or none: each is first written completely beside its target, then all are
 // renamed into place. If one cannot be written, the files staged so far are removed and
 // std::invalid_argument (exit 2) is thrown naming the file; no output of this call is left behind.
+// SIGINT / SIGTERM arriving meanwhile are held until every file is in place (data/interrupt.h).
 void WriteAllOrNothing(const std::vector<OutputFile>& files);
 
-// Levenshtein distance between a and b.
-std::size_t EditDistance(const std::string& a, const std::string& b);
-
-// The known name nearest to `word` when it is close enough to be a typo ("" otherwise).
-std::string Nearest(const std::string& word, const std::vector<std::string>& known);
+// EditDistance and Nearest (data/suggest.h), also under this namespace.
+using ::adaptune::EditDistance;
+using ::adaptune::Nearest;
 
 // "did you mean" for a failed parse of `argv`: an unknown subcommand or an unknown option of the
 // subcommand given, e.g. "error: unknown subcommand 'simulat'; did you mean simulate?\n" ("" when

@@ -1,10 +1,93 @@
 #include "data/yaml_reader.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <system_error>
+
+#include "data/suggest.h"
 
 namespace adaptune {
+namespace {
+
+// "FILE:LINE:COL" (or "FILE" for a node without a place).
+std::string At(const std::string& source, const YAML::Mark& mark) {
+  std::ostringstream os;
+  os << source;
+  if (mark.line >= 0) os << ":" << mark.line + 1 << ":" << mark.column + 1;
+  return os.str();
+}
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// Walks a whole document once: nesting depth, expanded node count, duplicate and non-scalar keys.
+class DocumentCheck {
+ public:
+  explicit DocumentCheck(std::string source) : source_(std::move(source)) {}
+
+  void Walk(const YAML::Node& node, const std::string& path, int depth) {
+    if (++nodes_ > kYamlMaxNodes) {
+      throw ConfigError(At(source_, node.Mark()) + ": " + Name(path) +
+                        ": the document expands to more than " + std::to_string(kYamlMaxNodes) +
+                        " nodes (aliases count their anchor's nodes at every use); expected at "
+                        "most " +
+                        std::to_string(kYamlMaxNodes) + " (an alias bomb?)");
+    }
+    if (depth > kYamlMaxDepth) {
+      throw ConfigError(At(source_, node.Mark()) + ": " + Name(path) + ": nested deeper than " +
+                        std::to_string(kYamlMaxDepth) + " levels; expected at most " +
+                        std::to_string(kYamlMaxDepth));
+    }
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i)
+        Walk(node[i], path + "[" + std::to_string(i) + "]", depth + 1);
+    } else if (node.IsMap()) {
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto& kv : node) {
+        if (!kv.first.IsScalar()) {
+          throw ConfigError(At(source_, kv.first.Mark()) + ": " + Name(path) +
+                            ": a key that is a list or map; expected a plain name");
+        }
+        const std::string& key = kv.first.Scalar();
+        const auto [it, fresh] = seen.emplace(key, kv.first.Mark());
+        if (!fresh) {
+          throw ConfigError(At(source_, kv.first.Mark()) + ": duplicate key " + Join(path, key) +
+                            " (first at " + At(source_, it->second) +
+                            "); expected each key once in a map");
+        }
+        Walk(kv.second, Join(path, key), depth + 1);
+      }
+    }
+  }
+
+ private:
+  static std::string Name(const std::string& path) {
+    return path.empty() ? std::string("the top level") : path;
+  }
+
+  std::string source_;
+  std::size_t nodes_ = 0;
+};
+
+// Parses YAML text and checks it as a whole; `source` names it in messages.
+YAML::Node ParseChecked(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(At(source, e.mark) + ": YAML syntax error: " + e.msg);
+  }
+  DocumentCheck(source).Walk(root, "", 0);
+  return root;
+}
+
+}  // namespace
 
 void ApplyOverride(YAML::Node root, const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -20,6 +103,7 @@ void ApplyOverride(YAML::Node root, const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + key + ": value '" + value + "' is not valid YAML: " + e.msg);
   }
+  DocumentCheck("--set " + key).Walk(parsed, key, 0);
   std::vector<std::string> parts;
   std::stringstream ss(key);
   for (std::string part; std::getline(ss, part, '.');) {
@@ -164,9 +248,11 @@ void Field::CheckKeys(const std::set<std::string>& known) const {
     if (known.count(k)) continue;
     std::string list;
     for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+    const std::string near = Nearest(k, std::vector<std::string>(known.begin(), known.end()));
     // Point at the key itself (its value may start on the next line, or be empty).
-    const Field key(kv.first, path_.empty() ? k : path_ + "." + k, file_, mark_, overridden_);
-    throw ConfigError(key.Where() + ": unknown field " + key.Path() + "; known fields of " +
+    const Field key(kv.first, Join(path_, k), file_, mark_, overridden_);
+    throw ConfigError(key.Where() + ": unknown field " + key.Path() + ";" +
+                      (near.empty() ? "" : " did you mean " + near + "?") + " known fields of " +
                       (path_.empty() ? std::string("the top level") : path_) + ": " + list);
   }
 }
@@ -248,16 +334,7 @@ std::vector<double> Field::Doubles(const std::string& key,
 
 Field LoadYamlText(const std::string& text, const std::string& source,
                    const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    std::ostringstream os;
-    os << source;
-    if (e.mark.line >= 0) os << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
-    os << ": YAML syntax error: " << e.msg;
-    throw ConfigError(os.str());
-  }
+  YAML::Node root = ParseChecked(text, source);
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
   auto keys = std::make_shared<std::vector<std::string>>();
@@ -274,10 +351,29 @@ Field LoadYamlText(const std::string& text, const std::string& source,
 }
 
 Field LoadYamlFile(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec) throw ConfigError(path + ": cannot open the file: " + ec.message());
+  if (fs::is_directory(st))
+    throw ConfigError(path + ": cannot read it: it is a folder, not a file");
+  if (fs::is_regular_file(st)) {
+    const auto bytes = fs::file_size(path, ec);
+    if (!ec && bytes > kYamlMaxBytes) {
+      throw ConfigError(path + ": " + std::to_string(bytes) +
+                        " bytes; expected a YAML file of at "
+                        "most " +
+                        std::to_string(kYamlMaxBytes) + " bytes");
+    }
+  }
   std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file");
+  if (!in) throw ConfigError(path + ": cannot open the file: " + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
+  if (ss.str().size() > kYamlMaxBytes) {
+    throw ConfigError(path + ": expected a YAML file of at most " + std::to_string(kYamlMaxBytes) +
+                      " bytes");
+  }
   return LoadYamlText(ss.str(), path, overrides);
 }
 

@@ -26,6 +26,15 @@ class ConfigError : public std::invalid_argument {
 // map entries. Throws ConfigError for a malformed override.
 void ApplyOverride(YAML::Node root, const std::string& assignment);
 
+// Limits checked once for every YAML document read (each file and each `--set` value), before any
+// field is read; a document past one is refused with ConfigError naming the file, line and key.
+// Also refused: a key given twice in one map, and a key that is not a plain name.
+inline constexpr std::size_t kYamlMaxBytes = 16u << 20;  // file size, bytes
+inline constexpr int kYamlMaxDepth = 64;                 // nesting of maps and lists
+// Nodes after alias expansion: an alias counts all the nodes of its anchor at every use, so a
+// "billion laughs" document is refused at this count instead of being walked.
+inline constexpr std::size_t kYamlMaxNodes = 100000;
+
 // A YAML node with its path, for strict typed reading.
 class Field {
  public:
@@ -69,8 +78,9 @@ class Field {
   [[noreturn]] void Fail(const std::string& rule) const;
   // Throws ConfigError "FILE:LINE:COL: PATH: MESSAGE".
   [[noreturn]] void FailMessage(const std::string& message) const;
-  // Throws for any key of this map not in `known` (typo protection), listing the known keys, and
-  // for a defined value that is not a map.
+  // Throws for any key of this map not in `known` (typo protection), with the nearest known key
+  // when it looks like a typo ("did you mean ...?") and the list of known keys, and for a defined
+  // value that is not a map.
   void CheckKeys(const std::set<std::string>& known) const;
   // "FILE:LINE:COL", "FILE (--set KEY)" for a value given by an override, or "FILE".
   std::string Where() const;
@@ -85,8 +95,10 @@ class Field {
   std::shared_ptr<const std::vector<std::string>> overridden_;
 };
 
-// Loads a YAML file (or a string when `text` is set) and applies overrides. Throws ConfigError
-// naming the file and line for a YAML syntax error, std::runtime_error when it cannot be read.
+// Loads a YAML file (or a string when `text` is set), checks it against the limits above and
+// applies overrides. Throws ConfigError naming the file and line for a YAML syntax error, a
+// duplicate key or a limit, and naming the file and the cause when it cannot be read (missing, a
+// folder, a symlink loop, too large).
 Field LoadYamlFile(const std::string& path, const std::vector<std::string>& overrides);
 Field LoadYamlText(const std::string& text, const std::string& source_name,
                    const std::vector<std::string>& overrides);
