@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -71,6 +72,37 @@ bool UsedChannelsValid(const LoggedRun& run, const Channel* time,
   for (std::size_t j = 0; j < pos.size(); ++j)
     if (!finite(pos[j]) || !finite(force[j])) return false;
   return true;
+}
+
+// Peak |q'| and |q''| over samples [k0, k1) of one axis, and the size of the round-off of its
+// position differences: eps * max|q| / dt and / dt^2 (`gradient` is the central difference).
+struct DerivativePeaks {
+  double velocity = 0.0, acceleration = 0.0;
+  double velocity_round_off = 0.0, acceleration_round_off = 0.0;
+};
+// A derivative within this many times the round-off of the differences is taken to be round-off
+// (the low-pass filter's own rounding adds a few times eps on top of the differences).
+constexpr double kRoundOffMargin = 1e4;
+
+template <class Gradient>
+DerivativePeaks PeakDerivatives(const double* q, std::size_t n, std::size_t k0, std::size_t k1,
+                                const Gradient& gradient, double dt) {
+  std::vector<double> dq(n);
+  double qmax = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    dq[k] = gradient([q](std::size_t t) { return q[t]; }, k);
+    qmax = std::max(qmax, std::abs(q[k]));
+  }
+  DerivativePeaks p;
+  for (std::size_t k = k0; k < k1; ++k) {
+    p.velocity = std::max(p.velocity, std::abs(dq[k]));
+    p.acceleration =
+        std::max(p.acceleration, std::abs(gradient([&dq](std::size_t t) { return dq[t]; }, k)));
+  }
+  const double eps = std::numeric_limits<double>::epsilon();
+  p.velocity_round_off = eps * qmax / dt;
+  p.acceleration_round_off = eps * qmax / (dt * dt);
+  return p;
 }
 
 }  // namespace
@@ -294,6 +326,30 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
 
   const std::size_t k0 = static_cast<std::size_t>(pre.trim_start);
   const std::size_t k1 = n - static_cast<std::size_t>(pre.trim_end);
+  // An axis whose velocity or acceleration over the fitted samples is no larger than the
+  // round-off of its position differences carries no information on its mass (nor, for the
+  // velocity, its friction): those derivatives are set to exactly 0, as for an axis at rest, so
+  // that the fit reports the parameters unidentifiable. Otherwise column scaling blows the
+  // round-off column up to full size and the fit reports full rank and a meaningless mass.
+  std::vector<bool> accelerates(moves);
+  for (int j = 0; j < axes; ++j) {
+    if (!moves[static_cast<std::size_t>(j)]) continue;
+    const double* qj = q.data() + static_cast<std::size_t>(j) * n;
+    const DerivativePeaks peaks = PeakDerivatives(qj, n, k0, k1, gradient, dt);
+    const std::string axis =
+        run.DisplayName() + ": axis " + std::to_string(j) + " (channel `" + pos[j]->name + "`) ";
+    if (peaks.velocity <= kRoundOffMargin * peaks.velocity_round_off) {
+      moves[static_cast<std::size_t>(j)] = accelerates[static_cast<std::size_t>(j)] = false;
+      reg.warnings.push_back(axis + "moves only by round-off (peak velocity " +
+                             Num(peaks.velocity) + "); its velocity and acceleration are 0");
+    } else if (peaks.acceleration <= kRoundOffMargin * peaks.acceleration_round_off) {
+      accelerates[static_cast<std::size_t>(j)] = false;
+      reg.warnings.push_back(axis + "moves at constant velocity (peak acceleration " +
+                             Num(peaks.acceleration) +
+                             ", round-off of the position differences); "
+                             "its acceleration is 0");
+    }
+  }
   const std::size_t rows = k1 - k0;
   const int p = static_cast<int>(model.parameters.size());
   const std::size_t xcols = static_cast<std::size_t>(axes * p);
@@ -332,7 +388,9 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
           }
           const double* dqj = dqs.data() + static_cast<std::size_t>(j) * w;
           dqk[j] = dqj[k - lo];
-          ddqk[j] = gradient([dqj, lo](std::size_t t) { return dqj[t - lo]; }, k);
+          ddqk[j] = accelerates[static_cast<std::size_t>(j)]
+                        ? gradient([dqj, lo](std::size_t t) { return dqj[t - lo]; }, k)
+                        : 0.0;
           if (pre.sign_deadband > 0.0 && std::abs(dqk[j]) <= pre.sign_deadband) dqk[j] = 0.0;
         }
         // With q_r = q the regressor gives the inverse dynamics H q'' + C q' + g + friction.

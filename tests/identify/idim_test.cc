@@ -389,6 +389,43 @@ TEST(SynthesisedLogTest, AxisThatNeverMovesIsReportedUnidentifiable) {
   EXPECT_NE(all.find("sigma = NaN for P2, P4"), std::string::npos) << all;
 }
 
+// The XY-table with the y axis moving at constant velocity (force = its Coulomb friction): the
+// acceleration of y is round-off of the position differences only, so its mass is not
+// identifiable. Column scaling used to blow the round-off column up to full size ("rank 4 of 4",
+// a mass of ~1e-4 kg with a large sigma).
+TEST(SynthesisedLogTest, AxisAtConstantVelocityHasNoIdentifiableMass) {
+  const SimulationConfig c =
+      LoadSimulationConfig(kSourceDir + "/data/examples/identify_xy_table_sim.yaml");
+  const SimulationSummary sim = Simulate(c.Problem(), c.options);
+  LoggedRun run;
+  for (std::size_t i = 0; i < sim.log.names.size(); ++i)
+    run.Add(sim.log.names[i], sim.log.units[i], sim.log.columns[i]);
+  const std::vector<double>& t = run.Find("t")->values;
+  auto& y = run.Find("y_measured")->values;
+  auto& fy = run.Find("Fy_cmd")->values;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    y[k] = 0.1 + 0.05 * t[k];  // 0.05 m/s
+    fy[k] = 15.0;              // P4, the Coulomb friction of y
+  }
+  const std::string log = TempPath("xy_constant_velocity.csv");
+  WriteLoggedRun(run, log);
+  const IdentifySpec s = LoadIdentifySpec(kSourceDir + "/data/examples/identify_xy_table_idim.yaml",
+                                          {"runs.0.file=" + log});
+  const IdentificationResult res = RunIdentification(s);
+  std::filesystem::remove(log);
+  ASSERT_TRUE(res.idim.IsSolutionUsable());
+  EXPECT_EQ(res.idim.rank, 3);
+  EXPECT_TRUE(std::isnan(res.idim.fit.parameters[1].sigma));  // P2, mass of y
+  EXPECT_NEAR(res.idim.fit.parameters[3].value, 15.0, 1e-6);  // P4, Coulomb of y
+  EXPECT_NEAR(res.idim.fit.parameters[0].value, 46.5, 0.01 * 46.5);
+  std::string all;
+  for (const auto& w : res.warnings) all += w + "\n";
+  EXPECT_NE(all.find("axis 1 (channel `y_measured`) moves at constant velocity"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("sigma = NaN for P2"), std::string::npos) << all;
+}
+
 // --- EMPS benchmark through the spec ---------------------------------------------------------
 
 IdentificationResult RunEmpsSpec(const std::string& spec) {
