@@ -149,7 +149,10 @@ std::vector<double> SweepTimes(const std::string& spec) {
   std::stringstream ss(spec);
   std::string item;
   while (std::getline(ss, item, ':')) parts.push_back(item);
-  const std::string rule = "--sweep-time = '" + spec + "'; expected T0:T1:N with N >= 2";
+  // Each point is one frozen-time analysis: the count is bounded like other work.
+  constexpr int kMaxSweepPoints = 100000;
+  const std::string rule = "--sweep-time = '" + spec + "'; expected T0:T1:N with 2 <= N <= " +
+                           std::to_string(kMaxSweepPoints);
   if (parts.size() != 3) throw std::invalid_argument(rule);
   double t0, t1;
   int n;
@@ -163,7 +166,8 @@ std::vector<double> SweepTimes(const std::string& spec) {
   } catch (const std::logic_error&) {
     throw std::invalid_argument(rule);
   }
-  if (n < 2 || !std::isfinite(t0) || !std::isfinite(t1)) throw std::invalid_argument(rule);
+  if (n < 2 || n > kMaxSweepPoints || !std::isfinite(t0) || !std::isfinite(t1))
+    throw std::invalid_argument(rule);
   std::vector<double> t;
   for (int k = 0; k < n; ++k) t.push_back(t0 + (t1 - t0) * k / (n - 1));
   return t;

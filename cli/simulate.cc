@@ -230,6 +230,7 @@ void SetupSimulate(CLI::App& app, SimulateOptions& o) {
       ->allow_extra_args(false);
   app.add_option("-o,--output", o.output, "write the run's log (.csv or .mat; one config only)");
   app.add_flag("--json", o.json, "print the results as JSON (keys in docs/cli.md)");
+  AddWorkLimitOptions(app, o.limits);
   app.footer(
       "Example:\n"
       "  adaptune simulate data/examples/rt_robot_ch3_case2_adaptive_0pct.yaml \\\n"
@@ -255,6 +256,7 @@ int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) 
   }
   std::vector<SimulationConfig> configs;
   for (const auto& path : o.configs) configs.push_back(LoadSimulationConfig(path, o.overrides));
+  for (const auto& c : configs) CheckSimulationWork(c.source, c.options, o.limits);
   // Observer gains (kalman_one_step: dlqe per axis) before any run.
   std::vector<std::optional<LoopObserverDesign>> observers(configs.size());
   for (std::size_t k = 0; k < configs.size(); ++k) {

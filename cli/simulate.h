@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "data/work_limits.h"
+
 namespace adaptune::cli {
 
 struct SimulateOptions {
@@ -13,6 +15,7 @@ struct SimulateOptions {
   std::vector<std::string> overrides;  // --set key=value
   std::string output;                  // -o: log file (.csv or .mat)
   bool json = false;
+  WorkLimits limits;  // --max-steps, --max-log-rows
 };
 
 void SetupSimulate(CLI::App& app, SimulateOptions& options);

@@ -215,6 +215,9 @@ std::vector<DesignScenario> ExpandGenerator(const Field& f, const YAML::Node& no
   const Field g = f["samples"];
   if (!g.IsMap()) g.Fail("a map {from, parameters, count, seed, center}");
   g.CheckKeys({"from", "parameters", "count", "seed", "center"});
+  const int count = g.Int("count", 0);
+  if (count < 1 || static_cast<std::size_t>(count) > kMaxDesignScenarios)
+    g["count"].Fail("within [1, " + std::to_string(kMaxDesignScenarios) + "] samples");
   std::string file = g["from"].AsString();
   const std::string dir = std::filesystem::path(g.File()).parent_path().string();
   if (!std::filesystem::path(file).is_absolute() && !dir.empty())
@@ -226,8 +229,6 @@ std::vector<DesignScenario> ExpandGenerator(const Field& f, const YAML::Node& no
     g["from"].FailMessage(std::string("cannot read the identification result: ") + e.what());
   }
   const auto targets = GeneratorTargets(g["parameters"], c);
-  const int count = g.Int("count", 0);
-  if (count < 1) g["count"].Fail(">= 1 samples");
   const int seed = g.Int("seed", 1);
   if (seed < 0) g["seed"].Fail(">= 0");
   const std::string center = g.String("center", "fit");
@@ -314,6 +315,12 @@ std::string Label(const char* prefix, std::size_t i) {
   return os.str();
 }
 
+[[noreturn]] void TooManyScenarios(const Field& f, std::size_t entries) {
+  f.FailMessage("more than " + std::to_string(kMaxDesignScenarios) + " scenarios (after " +
+                std::to_string(entries) + " entries or factors); expected at most " +
+                std::to_string(kMaxDesignScenarios) + " (use fewer corners, samples or factors)");
+}
+
 std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& base,
                                            const std::string& base_source) {
   std::vector<DesignScenario> out;
@@ -326,6 +333,7 @@ std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& bas
     for (std::size_t i = 0; i < f.Size(); ++i)
       for (auto& s : ExpandEntry(f.At(i), YAML::Clone(base), Label("s", i), base_source))
         out.push_back(std::move(s));
+    if (out.size() > kMaxDesignScenarios) TooManyScenarios(f, f.Size());
   } else if (f.IsMap()) {
     f.CheckKeys({"product"});
     const Field p = f["product"];
@@ -352,6 +360,7 @@ std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& bas
                                       s.assignments.end());
             merged.weight *= s.weight;
             next.push_back(std::move(merged));
+            if (next.size() > kMaxDesignScenarios) TooManyScenarios(p, k + 1);
           }
         }
       }

@@ -86,6 +86,10 @@ struct DesignConstraints {
   std::vector<double> peak_command;  // per plant input [input unit]; empty = none; 0 = none
 };
 
+// Most scenarios a problem may have (lists, generators and products together): a larger
+// product is refused while it is built, before it takes memory or time.
+inline constexpr std::size_t kMaxDesignScenarios = 10000;
+
 // The parsed problem.
 struct DesignProblem {
   std::string source;       // problem file name
