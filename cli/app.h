@@ -12,6 +12,9 @@ enum ExitCode : int {
   kExitBadInput = 2,    // bad input or usage
   kExitRegression = 3,  // an --expect regression check failed
   kExitSetup = 4,       // setup error: the solver module (design) could not be loaded
+  // 128 + the signal: design stopped by SIGINT / SIGTERM (the best point so far is written).
+  kExitInterrupted = 130,
+  kExitTerminated = 143,
 };
 
 int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);

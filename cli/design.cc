@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "cli/app.h"
 #include "cli/checks.h"
 #include "data/atomic_write.h"
+#include "data/interrupt.h"
 #include "data/sha256.h"
 #include "design/design_run.h"
 
@@ -142,6 +144,7 @@ nlohmann::json ReportJson(const DesignProblem& p, const DesignRunSummary& s) {
                     {"num_starts", o.num_starts},         {"status", StatusName(o.status)},
                     {"raw_status", o.raw_status},         {"message", o.message},
                     {"evaluations", o.num_evaluations},   {"time_s", o.time_s}};
+  if (o.interrupted) j["optimizer"]["interrupted"] = true;
   j["variables"] = nlohmann::json::array();
   for (std::size_t i = 0; i < p.variables.size(); ++i) {
     const DesignVariable& v = p.variables[i];
@@ -288,6 +291,18 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
       << (s.optimum.feasible ? ", feasible" : ", NOT feasible") << "\n";
 }
 
+// Refuses a design whose simulations (scenarios x evaluations, each estimated from the base
+// config) would take more than the limits allow.
+void CheckDesignWork(const DesignProblem& p, const WorkLimits& limits) {
+  const SimulationConfig base = BuildConfig(p, p.BaselineValues(), nullptr);
+  // The optimiser's budget, plus the baseline and the optimum evaluated for the report.
+  const double evaluations = p.optimizer.max_evaluations + 2.0;
+  CheckSimulationWork(
+      p.source, base.options, limits, evaluations * static_cast<double>(p.scenarios.size()),
+      std::to_string(p.scenarios.size()) + " scenario(s) x (optimizer.max_evaluations " +
+          std::to_string(p.optimizer.max_evaluations) + " + 2)");
+}
+
 }  // namespace
 
 void SetupDesign(CLI::App& app, DesignOptions& o) {
@@ -304,12 +319,14 @@ void SetupDesign(CLI::App& app, DesignOptions& o) {
   app.add_option("--markdown", o.markdown, "write the Markdown report");
   app.add_flag("--json", o.json, "print the JSON report instead of the table");
   app.add_flag("-q,--quiet", o.quiet, "no progress line on stderr");
+  AddWorkLimitOptions(app, o.limits);
   app.footer(
       "Example (thesis §4.4, motor/end-effector weighting):\n"
       "  adaptune design data/examples/design_xy_flex_weighting.yaml -o weighting.yaml\n"
       "  adaptune simulate weighting.yaml\n"
       "Exit codes: 0 ok, 1 no feasible design found (reports written, no controller config), 2 "
-      "bad input or usage, 4 setup error: the solver module could not be loaded.");
+      "bad input or usage, 4 setup error: the solver module could not be loaded, 130/143 "
+      "stopped by SIGINT/SIGTERM (the best point so far written, labelled interrupted).");
 }
 
 int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
@@ -318,6 +335,7 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
   if (!o.output.empty()) CheckOutputPath("-o", o.output);
   if (!o.report.empty()) CheckOutputPath("--report", o.report);
   if (!o.markdown.empty()) CheckOutputPath("--markdown", o.markdown);
+  CheckDesignWork(problem, o.limits);
   DesignRunOptions ro;
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
   if (tty)
@@ -325,6 +343,9 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
       err << "\r  evaluations " << p.num_evaluations << ", best " << Num(p.best_objective, 6)
           << ", " << Num(p.elapsed_s, 3) << " s   " << std::flush;
     };
+  // SIGINT / SIGTERM stop the optimiser at its next evaluation; the best point so far is then
+  // written like a finished design, labelled interrupted.
+  const InterruptScope interrupt_scope;
   const DesignRunSummary s = adaptune::RunDesign(problem, ro);
   if (tty) err << "\n";
   const nlohmann::json report = ReportJson(problem, s);
@@ -348,6 +369,10 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
     out << report.dump(2) << "\n";
   else
     PrintReport(problem, s, false, out);
+  if (s.optimizer.interrupted) {
+    err << "design: " << s.optimizer.message << "; outputs labelled interrupted\n";
+    return InterruptSignal() == SIGTERM ? kExitTerminated : kExitInterrupted;
+  }
   if (!s.IsSolutionUsable()) {
     err << "design: no usable feasible design (" << s.optimizer.message << ")"
         << (o.output.empty() ? "" : "; " + o.output + " not written") << "\n";

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "data/work_limits.h"
+
 namespace adaptune::cli {
 
 struct DesignOptions {
@@ -19,6 +21,7 @@ struct DesignOptions {
   std::string markdown;                // --markdown: Markdown report file
   bool json = false;                   // --json: the report on stdout instead of the table
   bool quiet = false;                  // --quiet: no progress line on stderr
+  WorkLimits limits;                   // --max-steps, --max-log-rows
 };
 
 void SetupDesign(CLI::App& app, DesignOptions& options);

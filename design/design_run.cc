@@ -59,6 +59,7 @@ std::string DesignedConfigYaml(const DesignProblem& problem, const DesignRunSumm
   opt["max_evaluations"] = problem.optimizer.max_evaluations;
   opt["evaluations"] = summary.optimizer.num_evaluations;
   opt["status"] = summary.optimizer.raw_status;
+  if (summary.optimizer.interrupted) opt["interrupted"] = summary.optimizer.message;
   d["optimizer"] = opt;
   YAML::Node obj(YAML::NodeType::Map);
   obj["baseline"] = summary.baseline.objective;
@@ -87,7 +88,11 @@ std::string DesignedConfigYaml(const DesignProblem& problem, const DesignRunSumm
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << node;
-  return std::string(e.c_str()) + "\n";
+  const std::string label = summary.optimizer.interrupted
+                                ? "# INTERRUPTED: the best point so far, not a finished design (" +
+                                      summary.optimizer.message + ")\n"
+                                : "";
+  return label + e.c_str() + "\n";
 }
 
 }  // namespace adaptune

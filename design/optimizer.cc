@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -16,6 +17,7 @@
 #include <string>
 #include <utility>
 
+#include "data/interrupt.h"
 #include "design/optimizer_backend.h"
 
 namespace adaptune {
@@ -109,11 +111,14 @@ class Evaluator final : public SolverEvaluator {
   bool budget_exhausted() const { return count_ >= options_.max_evaluations; }
   bool limit_reached() const override { return count_ >= limit_; }
   bool time_exhausted() const override { return time_exhausted_; }
-  // True when no further evaluation can be made (share, budget or time).
+  // True when no further evaluation can be made (share, budget, time or SIGINT/SIGTERM within
+  // an InterruptScope).
   bool MustStop() override {
     if (options_.max_time_s > 0 && ElapsedS() >= options_.max_time_s) time_exhausted_ = true;
-    return limit_reached() || time_exhausted_;
+    if (InterruptRequested()) interrupted_ = true;
+    return limit_reached() || time_exhausted_ || interrupted_;
   }
+  bool interrupted() const { return interrupted_; }
 
   // Evaluates the batch (cached points are free, the others go to evaluate_batch as one batch).
   // Returns false and evaluates nothing when the new points would exceed the limit or (unless
@@ -207,6 +212,7 @@ class Evaluator final : public SolverEvaluator {
   int count_ = 0;
   int limit_ = 0;
   bool time_exhausted_ = false;
+  bool interrupted_ = false;
   std::map<std::vector<double>, Evaluation> cache_;
   bool has_feasible_ = false, has_any_ = false;
   Evaluation best_, least_;
@@ -507,6 +513,12 @@ OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOpt
     summary.message =
         "no evaluated point satisfies the constraints (c_i <= " + Num(options.constraint_tol) +
         "); least max violation " + Num(evaluator.least_violation()) + " (" + counts + ")";
+  } else if (evaluator.interrupted()) {
+    summary.status = OptimizerSummary::kBudgetExhausted;
+    summary.interrupted = true;
+    summary.message = std::string("interrupted by ") +
+                      (InterruptSignal() == SIGTERM ? "SIGTERM" : "SIGINT") +
+                      "; the best point so far (" + counts + ")";
   } else if (evaluator.budget_exhausted() || evaluator.time_exhausted()) {
     summary.status = OptimizerSummary::kBudgetExhausted;
     summary.message =

@@ -109,6 +109,9 @@ struct OptimizerSummary {
   int num_starts = 0;
   double time_s = 0.0;
   std::vector<OptimizerHistoryEntry> history;
+  // Stopped early by SIGINT/SIGTERM within an InterruptScope (data/interrupt.h): status is
+  // kBudgetExhausted and x_best the best point so far.
+  bool interrupted = false;
   bool IsSolutionUsable() const { return status == kConverged || status == kBudgetExhausted; }
   std::string BriefReport() const;  // one line
 };
