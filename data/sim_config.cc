@@ -74,6 +74,30 @@ std::string NameList(const std::vector<Info>& items) {
   return s;
 }
 
+// The channels a table trajectory uses, checked in the table's own terms: a bad sample is
+// reported at its file, line and channel ("run.csv: channel `t` at sample 12 (line 13): ..."),
+// followed by the config field that names the file.
+void ValidateTableChannels(const LoggedRun& run, const std::string& time, const Field& f) {
+  LoggedRun used;
+  used.source = run.source;
+  used.source_lines = run.source_lines;
+  const Channel* tc = run.Find(time);
+  used.Add(tc->name, tc->unit, tc->values);
+  for (const char* key : {"axes", "velocities", "accelerations"}) {
+    if (!f[key].IsDefined()) continue;
+    for (const auto& name : f[key].AsStrings()) {
+      const Channel* c = run.Find(name);
+      if (c && !used.Find(name)) used.Add(c->name, c->unit, c->values);
+    }
+  }
+  try {
+    used.Validate(time);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string(e.what()) + " (the table of " + f["file"].Path() + ", " +
+                      f["file"].Where() + ")");
+  }
+}
+
 std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::string& base_dir) {
   const std::string type = f["type"].IsDefined() ? f["type"].AsString() : "";
   auto wrap = [&](auto make) -> std::unique_ptr<Trajectory> {
@@ -193,6 +217,7 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
     if (!tc) f["time"].Fail("a channel of " + file);
     auto q = get(f["axes"]);
     if (q.empty()) f["axes"].Fail("a list of position channel names, one per axis");
+    ValidateTableChannels(run, tname, f);
     return wrap([&] {
       return TableTrajectory(tc->values, std::move(q), get(f["velocities"]),
                              get(f["accelerations"]));
@@ -754,6 +779,17 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
       const auto beta = per_axis("beta", true);
       const auto inertia =
           DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
+      // The gains scale with the model's inertia: a non-positive one is the model parameters'
+      // fault, not the gains'.
+      for (std::size_t i = 0; i < inertia.size(); ++i) {
+        if (inertia[i] > 0) continue;
+        const Field mp = cf["model_parameters"];
+        const Field& at = mp.IsDefined() ? mp : gf;
+        at.FailMessage("the inertia of axis " + std::to_string(i) + " of controller.model " +
+                       so.model + " is " + FormatValue(inertia[i]) +
+                       " with these model parameters; expected > 0 (the omega0_rad_s gains are "
+                       "Kp = omega0^2 x inertia, Kd = 2 beta omega0 x inertia)");
+      }
       so.gains = Gains::FromBandwidth(w0, beta, inertia);
     } else if (gf["Lambda"].IsDefined()) {
       form({"Kd", "Lambda"});
