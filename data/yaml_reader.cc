@@ -251,9 +251,9 @@ void Field::CheckKeys(const std::set<std::string>& known) const {
     const std::string near = Nearest(k, std::vector<std::string>(known.begin(), known.end()));
     // Point at the key itself (its value may start on the next line, or be empty).
     const Field key(kv.first, Join(path_, k), file_, mark_, overridden_);
-    throw ConfigError(key.Where() + ": unknown field " + key.Path() + ";" +
-                      (near.empty() ? "" : " did you mean " + near + "?") + " known fields of " +
-                      (path_.empty() ? std::string("the top level") : path_) + ": " + list);
+    throw ConfigError(key.Where() + ": unknown field " + key.Path() + "; known fields of " +
+                      (path_.empty() ? std::string("the top level") : path_) + ": " + list +
+                      (near.empty() ? "" : "; did you mean " + near + "?"));
   }
 }
 

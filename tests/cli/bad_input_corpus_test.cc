@@ -93,12 +93,12 @@ std::vector<Case> Corpus() {
                {"simulate", "$D/cfg.yaml"},
                kExitBadInput,
                {"a key that is a list or map; expected a plain name"}});
-  c.push_back(
-      {"unknown_key_did_you_mean",
-       {{"cfg.yaml", W1({{"\ncontroller:", "\ncontroler:"}})}},
-       {"simulate", "$D/cfg.yaml"},
-       kExitBadInput,
-       {"unknown field controler; did you mean controller? known fields of the top level"}});
+  c.push_back({"unknown_key_did_you_mean",
+               {{"cfg.yaml", W1({{"\ncontroller:", "\ncontroler:"}})}},
+               {"simulate", "$D/cfg.yaml"},
+               kExitBadInput,
+               {"unknown field controler; known fields of the top level: ",
+                "units; did you mean controller?"}});
   c.push_back({"duplicate_key_in_set_value",
                {{"cfg.yaml", w1}},
                {"simulate", "$D/cfg.yaml", "--set", "sampling={period_s: 0.001, period_s: 0.01}"},
@@ -261,8 +261,8 @@ TEST(BadInputOutputs, EveryUnwritableOutputIsAUsageErrorAndNothingIsWritten) {
   fs::create_directories(dir / "folder.json");
   fs::create_symlink(dir / "loop.json", dir / "loop.json");
   const std::string good = (dir / "c.yaml").string();
-  for (const std::string bad : {(dir / "folder.json").string(), (dir / "loop.json").string(),
-                                (dir / "none" / "r.json").string()}) {
+  for (const std::string& bad : {(dir / "folder.json").string(), (dir / "loop.json").string(),
+                                 (dir / "none" / "r.json").string()}) {
     const CliResult r = RunCli(
         {"design", Example("design_xy_flex_weighting.yaml"), "-q", "-o", good, "--report", bad});
     EXPECT_EQ(r.code, kExitBadInput) << bad << "\n" << r.err;
