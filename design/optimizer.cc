@@ -535,7 +535,8 @@ OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOpt
     summary.status = OptimizerSummary::kFailed;
     summary.message = "every start failed: " + first_failure + " (" + counts + ")";
   }
-  if (failed > 0 && summary.status != OptimizerSummary::kFailed)
+  // An interrupted start stops like a failed one (NLopt's FORCED_STOP): not worth a mention.
+  if (failed > 0 && summary.status != OptimizerSummary::kFailed && !summary.interrupted)
     summary.message += "; " + std::to_string(failed) + " start(s) failed: " + first_failure;
   return summary;
 }
