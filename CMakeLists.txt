@@ -38,6 +38,9 @@ find_package(urdfdom REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# The sanitizer and fuzzer options; the Eigen settings of libceres for every target.
+include(scripts/cmake/sanitize.cmake)
+include(scripts/cmake/eigen_abi.cmake)
 
 include(GNUInstallDirs)
 # Headers install under include/adaptune/ with the source layout (models/, data/, identify/,

@@ -16,7 +16,10 @@ if(ADAPTUNE_DESIGN_SOURCES)
   # the module must not depend on symbols of the program that loads it.
   set_target_properties(adaptune_solvers PROPERTIES CXX_VISIBILITY_PRESET hidden
                                                     VISIBILITY_INLINES_HIDDEN ON)
-  target_link_options(adaptune_solvers PRIVATE "LINKER:--no-undefined")
+  # (Except the sanitizer runtime's symbols in a clang sanitizer build: the program holds them.)
+  if(NOT ADAPTUNE_SANITIZER_RUNTIME_IN_PROGRAM)
+    target_link_options(adaptune_solvers PRIVATE "LINKER:--no-undefined")
+  endif()
 
   add_library(adaptune_design STATIC ${ADAPTUNE_DESIGN_SOURCES})
   target_include_directories(adaptune_design PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -15,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "design/optimizer_backend.h"
 
@@ -229,15 +231,53 @@ class Evaluator final : public SolverEvaluator {
 //  2. relative to the running program, <program dir>/ADAPTUNE_SOLVERS_RELATIVE_DIR/<module>
 //     (the installed layout, bin/ -> lib/adaptune/), so an installed tree works wherever it is
 //     copied;
-//  3. the bare file name through the loader's search, i.e. the program's RUNPATH: the build tree
-//     gives every program the module's build folder, and the exported CMake package gives
-//     programs linked to adaptune::design the installed module folder.
+//  3. the program's library search path (LD_LIBRARY_PATH, its RUNPATH with $ORIGIN expanded,
+//     the system folders) as the dynamic loader reports it for the program (dlinfo): the first
+//     folder holding the module, loaded by its full path. The build tree gives every program
+//     the module's build folder in its RUNPATH, and the exported CMake package gives programs
+//     linked to adaptune::design the installed module folder. The folders are walked here
+//     rather than left to dlopen's own search, because that search uses the RUNPATH of the
+//     object calling dlopen, and a sanitizer runtime that interposes dlopen (GCC's shared
+//     libasan) is that caller, not the program;
+//  4. the bare file name through dlopen's own search (ld.so.cache).
 
 // The folder of the running program ("" when /proc/self/exe cannot be read).
 std::filesystem::path ProgramDir() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::filesystem::path() : exe.parent_path();
+}
+
+// The folders the dynamic loader searches for the program's own dependencies, in its order
+// (empty when the loader cannot tell).
+std::vector<std::filesystem::path> ProgramLibrarySearchPath() {
+  void* program = ::dlopen(nullptr, RTLD_LAZY);
+  if (!program) return {};
+  Dl_serinfo size{};
+  if (::dlinfo(program, RTLD_DI_SERINFOSIZE, &size) != 0 || size.dls_size < sizeof(Dl_serinfo))
+    return {};
+  // Dl_serinfo ends in a flexible array with the strings behind it: a buffer of dls_size bytes,
+  // aligned for the struct.
+  std::vector<std::max_align_t> buffer((size.dls_size + sizeof(std::max_align_t) - 1) /
+                                       sizeof(std::max_align_t));
+  auto* info = reinterpret_cast<Dl_serinfo*>(buffer.data());
+  *info = size;
+  if (::dlinfo(program, RTLD_DI_SERINFOSIZE, info) != 0 ||
+      ::dlinfo(program, RTLD_DI_SERINFO, info) != 0)
+    return {};
+  std::vector<std::filesystem::path> dirs;
+  for (unsigned i = 0; i < info->dls_cnt; ++i) dirs.emplace_back(info->dls_serpath[i].dls_name);
+  return dirs;
+}
+
+// The module's file in the first folder of `dirs` that holds it ("" when none does).
+std::string FindInFolders(const std::vector<std::filesystem::path>& dirs) {
+  for (const std::filesystem::path& dir : dirs) {
+    const std::filesystem::path candidate = dir / ADAPTUNE_SOLVERS_MODULE_NAME;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+  }
+  return {};
 }
 
 std::string ModuleDescription(const std::string& file) {
@@ -260,6 +300,7 @@ const SolverTable* LoadSolvers() {
       if (std::filesystem::is_regular_file(installed, ec)) file = installed.string();
       tried = installed.string() + " (next to the program), ";
     }
+    if (file.empty()) file = FindInFolders(ProgramLibrarySearchPath());
     if (file.empty()) file = ADAPTUNE_SOLVERS_MODULE_NAME;
   }
   const std::string what = ModuleDescription(file);
@@ -270,8 +311,9 @@ const SolverTable* LoadSolvers() {
         "cannot load " + what + ": " + (error ? error : "unknown dlopen error") +
         (env && *env ? std::string()
                      : "; looked for " + tried +
-                           "then in the program's RUNPATH (the build folder of design/ in a "
-                           "build tree); set ADAPTUNE_SOLVERS_MODULE to its path to load it from "
+                           "then in the program's library search path (its RUNPATH: the build "
+                           "folder of design/ in a build tree); set ADAPTUNE_SOLVERS_MODULE to its "
+                           "path to load it from "
                            "elsewhere"));
   }
   void* symbol = ::dlsym(handle, ADAPTUNE_SOLVERS_ENTRY_POINT);

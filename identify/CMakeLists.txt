@@ -6,4 +6,7 @@ if(ADAPTUNE_IDENTIFY_SOURCES)
                              $<INSTALL_INTERFACE:${ADAPTUNE_INSTALL_INCLUDEDIR}>)
   set_target_properties(adaptune_identify PROPERTIES EXPORT_NAME identify)
   target_link_libraries(adaptune_identify PUBLIC adaptune_data Ceres::ceres)
+  # The compile-time check that Eigen's settings are libceres' (scripts/cmake/eigen_abi.cmake).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/ceres_eigen_abi.cc PROPERTIES
+                              COMPILE_DEFINITIONS "${ADAPTUNE_CERES_EIGEN_CHECK_DEFINITIONS}")
 endif()

@@ -39,7 +39,11 @@ add_test(NAME install.consumer
          COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  ${CMAKE_BINARY_DIR}/test-consumer --build-generator ${CMAKE_GENERATOR}
                  --build-options -DCMAKE_PREFIX_PATH=${ADAPTUNE_TEST_PREFIX}
-                 -DCMAKE_BUILD_TYPE=Release
+                 -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 "-DCMAKE_CXX_FLAGS=${ADAPTUNE_SANITIZE_FLAGS_TEXT}"
                  --test-command consumer ${CMAKE_SOURCE_DIR}/data/examples/w1_rt_sim.yaml)
 set_tests_properties(install.relocated install.consumer PROPERTIES FIXTURES_REQUIRED adaptune_prefix
                      ENVIRONMENT ADAPTUNE_SOLVERS_MODULE=)
+
+# libFuzzer targets and the replay of their regression inputs (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
