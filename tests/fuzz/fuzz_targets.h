@@ -26,15 +26,20 @@ struct Target {
   bool example_seeds = false;
 };
 
-// sim_config: a simulate config (data/sim_config.h, ParseSimulationConfig).
-// identify_spec: an identify spec (identify/identify_spec.h, ParseIdentifySpec).
-// design_problem: a design problem (design/design_problem.h, ParseDesignProblem).
-// csv: a logged run as CSV (data/csv.h, ParseCsv), written back with FormatCsv when accepted.
-// mat5: a MAT 5 file through the own reader (data/mat5.cc, ReadMat5, then Assemble).
-const std::vector<Target>& Targets();
+// The entry functions, one per target (the target's name in brackets):
+// [sim_config] a simulate config (data/sim_config.h, ParseSimulationConfig);
+void FuzzSimConfig(const std::uint8_t* data, std::size_t size);
+// [identify_spec] an identify spec (identify/identify_spec.h, ParseIdentifySpec);
+void FuzzIdentifySpec(const std::uint8_t* data, std::size_t size);
+// [design_problem] a design problem (design/design_problem.h, ParseDesignProblem);
+void FuzzDesignProblem(const std::uint8_t* data, std::size_t size);
+// [csv] a logged run as CSV (data/csv.h, ParseCsv), written back with FormatCsv when accepted;
+void FuzzCsv(const std::uint8_t* data, std::size_t size);
+// [mat5] a MAT 5 file through the own reader (data/mat5.cc, ReadMat5, then Assemble).
+void FuzzMat5(const std::uint8_t* data, std::size_t size);
 
-// The target called `name`; nullptr when there is none.
-const Target* FindTarget(const std::string& name);
+// Every target with its entry function (fuzz_targets.cc).
+const std::vector<Target>& Targets();
 
 }  // namespace adaptune::fuzz
 
