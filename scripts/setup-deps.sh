@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages adaptune builds and tests with, skipping those already present.
 # Idempotent: a second run installs nothing. Needs root (or sudo) only when something is missing.
+# --sanitize: also clang and its sanitizer/libFuzzer runtimes (scripts/sanitize.sh, scripts/fuzz.sh).
 set -euo pipefail
 
 packages=(
@@ -19,6 +20,9 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )
+if [ "${1:-}" = "--sanitize" ]; then
+  packages+=(clang libclang-rt-14-dev)  # sanitizer build and libFuzzer (docs/testing.md)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,8 +1,4 @@
-// The entry functions of the data/ readers (fuzz_targets.h).
-#include <string_view>
-
-#include "data/csv.h"
-#include "data/mat_internal.h"
+// The entry function of the simulate config reader (fuzz_targets.h).
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
 #include "tests/fuzz/fuzz_common.h"
@@ -12,20 +8,6 @@ namespace adaptune::fuzz {
 
 void FuzzSimConfig(const std::uint8_t* data, std::size_t size) {
   Rejections([&] { ParseSimulationConfig(LoadYamlText(Text(data, size), YamlSource(), {})); });
-}
-
-void FuzzCsv(const std::uint8_t* data, std::size_t size) {
-  Rejections([&] {
-    const LoggedRun run =
-        ParseCsv(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.csv");
-    FormatCsv(run);
-  });
-}
-
-void FuzzMat5(const std::uint8_t* data, std::size_t size) {
-  Rejections([&] {
-    mat_internal::Assemble("fuzz.mat", mat_internal::ReadMat5("fuzz.mat", data, size, {}));
-  });
 }
 
 }  // namespace adaptune::fuzz
