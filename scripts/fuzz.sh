@@ -27,9 +27,15 @@ for t in "${targets[@]}"; do
   mkdir -p "$out/corpus"
   seeds=()
   for d in "tests/fuzz/corpus/$t" "tests/fuzz/regressions/$t"; do [ -d "$d" ] && seeds+=("$d"); done
-  case "$t" in sim_config | identify_spec | design_problem) seeds+=(data/examples) ;; esac
+  # Inputs up to a few times the largest seed.
+  case "$t" in
+    sim_config | identify_spec | design_problem) seeds+=(data/examples) max_len=8192 ;;
+    csv) max_len=2048 ;;
+    *) max_len=4096 ;;
+  esac
   # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: so is 2 GB of memory.
-  if "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 \
+      -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$out/" "$out/corpus" "${seeds[@]}" \
       > "$out/log.txt" 2>&1; then
     status=ok
