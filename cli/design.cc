@@ -4,177 +4,21 @@
 
 #include <cmath>
 #include <iomanip>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli/app.h"
 #include "cli/checks.h"
+#include "cli/core/design_report.h"
 #include "data/atomic_write.h"
-#include "data/sha256.h"
-#include "design/design_run.h"
-
-#ifndef ADAPTUNE_VERSION
-#define ADAPTUNE_VERSION "0.0.0"
-#endif
 
 namespace adaptune::cli {
 namespace {
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 std::string Num(double v, int prec = 5) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
   std::ostringstream os;
   os << std::setprecision(prec) << v;
   return os.str();
-}
-
-nlohmann::json MetricsJson(const ErrorMetrics& m) {
-  return {{"max_abs", m.max_abs}, {"mean_abs", m.mean_abs}, {"rms", m.rms}, {"samples", m.samples}};
-}
-
-// "ok", "diverged" or "observer_failed" (the observer design failed; nothing was simulated).
-const char* ScenarioStatus(const ScenarioResult& s) {
-  if (!s.observer_error.empty()) return "observer_failed";
-  return s.status == SimulationStatus::kOk ? "ok" : "diverged";
-}
-
-nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
-  nlohmann::json j;
-  j["values"] = nlohmann::json::object();
-  for (std::size_t i = 0; i < p.variables.size() && i < r.values.size(); ++i)
-    j["values"][p.variables[i].name] = r.values[i];
-  j["objective"] = Finite(r.objective);
-  j["feasible"] = r.feasible;
-  j["constraints"] = nlohmann::json::array();
-  for (double c : r.constraints) j["constraints"].push_back(Finite(c));
-  if (!r.error.empty()) j["error"] = r.error;
-  j["scenarios"] = nlohmann::json::array();
-  for (const auto& s : r.scenarios) {
-    nlohmann::json sj = {{"name", s.name},
-                         {"status", ScenarioStatus(s)},
-                         {"observer", s.observer},
-                         {"value", Finite(s.value)},
-                         {"effort_value", s.effort_value}};
-    if (!s.observer_error.empty()) {
-      sj["message"] = s.observer_error;
-    } else if (s.status != SimulationStatus::kOk) {
-      sj["diverged_at_s"] = Finite(s.diverged_at_s);
-      sj["message"] = s.message;
-    }
-    sj["terms"] = nlohmann::json::array();
-    for (std::size_t t = 0; t < s.term_values.size(); ++t)
-      sj["terms"].push_back({{"output", p.objective.terms[t].output},
-                             {"metric", MetricName(p.objective.terms[t].metric)},
-                             {"over", p.objective.terms[t].over_window ? "window" : "run"},
-                             {"value", Finite(s.term_values[t])}});
-    sj["metrics"] = nlohmann::json::array();
-    for (const auto& m : s.metrics) {
-      nlohmann::json mj = {{"output", m.name}, {"unit", m.unit}, {"run", MetricsJson(m.whole)}};
-      if (m.window.samples > 0) mj["window"] = MetricsJson(m.window);
-      sj["metrics"].push_back(mj);
-    }
-    sj["peak_command"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < s.peak_command.size(); ++i)
-      sj["peak_command"].push_back(
-          {{"input", i < p.input_names.size() ? p.input_names[i] : std::to_string(i)},
-           {"unit", i < p.input_units.size() ? p.input_units[i] : ""},
-           {"value", s.peak_command[i]}});
-    sj["final_estimates"] = s.final_estimates;
-    j["scenarios"].push_back(sj);
-  }
-  j["poles"] = nlohmann::json::array();
-  for (const auto& pc : r.poles) {
-    nlohmann::json pj = {{"constraint", pc.constraint}, {"t_s", pc.t_s}, {"ok", pc.ok}};
-    if (!pc.ok) {
-      pj["error"] = pc.error;
-    } else {
-      pj["mode"] = ModeName(pc.analysis.mode);
-      pj["stable"] = pc.analysis.stable;
-      pj["max_abs_rad_s"] = pc.max_abs_rad_s;
-      pj["min_damping"] = pc.min_damping;
-      pj["max_real_rad_s"] = pc.max_real_rad_s;
-      pj["adaptation_fraction"] = Finite(pc.adaptation_fraction);
-      pj["poles"] = nlohmann::json::array();
-      for (const auto& pole : pc.analysis.poles)
-        pj["poles"].push_back({{"re", pole.re},
-                               {"im", pole.im},
-                               {"natural_frequency_rad_s", pole.natural_frequency_rad_s},
-                               {"damping_ratio", pole.damping_ratio},
-                               {"kind", StateKindName(pole.kind)},
-                               {"structural_zero", pole.structural_zero}});
-    }
-    j["poles"].push_back(pj);
-  }
-  return j;
-}
-
-const char* StatusName(OptimizerSummary::Status s) {
-  switch (s) {
-    case OptimizerSummary::kConverged:
-      return "converged";
-    case OptimizerSummary::kBudgetExhausted:
-      return "budget_exhausted";
-    case OptimizerSummary::kInfeasible:
-      return "infeasible";
-    case OptimizerSummary::kFailed:
-      return "failed";
-  }
-  return "?";
-}
-
-nlohmann::json ReportJson(const DesignProblem& p, const DesignRunSummary& s) {
-  nlohmann::json j;
-  j["problem"] = p.source;
-  j["base"] = p.base_source;
-  j["scenarios"] = nlohmann::json::array();
-  for (const auto& sc : p.scenarios) j["scenarios"].push_back(sc.name);
-  // What each scenario changes (also the values generated from corners or samples).
-  j["scenario_changes"] = nlohmann::json::array();
-  for (const auto& sc : p.scenarios)
-    j["scenario_changes"].push_back(
-        {{"name", sc.name}, {"weight", sc.weight}, {"set", sc.assignments}});
-  j["aggregate"] = p.objective.worst_case ? "worst_case" : "weighted_mean";
-  const OptimizerSummary& o = s.optimizer;
-  j["optimizer"] = {{"algorithm", p.optimizer.algorithm}, {"seed", p.optimizer.seed},
-                    {"num_starts", o.num_starts},         {"status", StatusName(o.status)},
-                    {"raw_status", o.raw_status},         {"message", o.message},
-                    {"evaluations", o.num_evaluations},   {"time_s", o.time_s}};
-  j["variables"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < p.variables.size(); ++i) {
-    const DesignVariable& v = p.variables[i];
-    j["variables"].push_back({{"name", v.name},
-                              {"paths", v.paths},
-                              {"complement_paths", v.complement_paths},
-                              {"lower", v.lower},
-                              {"upper", v.upper},
-                              {"scale", v.log_scale ? "log" : "linear"},
-                              {"baseline", s.baseline_values[i]},
-                              {"optimum", s.optimum_values[i]}});
-  }
-  j["constraints"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < s.constraint_names.size(); ++i) {
-    const double cb = i < s.baseline.constraints.size() ? s.baseline.constraints[i] : NAN;
-    const double co = i < s.optimum.constraints.size() ? s.optimum.constraints[i] : NAN;
-    j["constraints"].push_back({{"name", s.constraint_names[i]},
-                                {"baseline", Finite(cb)},
-                                {"optimum", Finite(co)},
-                                {"optimum_margin", Finite(-co)}});
-  }
-  j["objective"] = {{"baseline", Finite(s.baseline.objective)},
-                    {"optimum", Finite(s.optimum.objective)},
-                    {"ratio", Finite(s.ratio)},
-                    {"feasible", s.optimum.feasible}};
-  j["baseline"] = PointJson(p, s.baseline);
-  j["optimum"] = PointJson(p, s.optimum);
-  j["history"] = nlohmann::json::array();
-  for (const auto& h : o.history)
-    j["history"].push_back({{"evaluation", h.evaluation},
-                            {"objective", Finite(h.objective)},
-                            {"best_feasible", Finite(h.best_feasible)}});
-  return j;
 }
 
 // The brief table (stdout) or the Markdown report.
@@ -214,8 +58,9 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
     out << "Base `" << p.base_source << "`, " << p.scenarios.size() << " scenario(s), "
         << p.variables.size() << " variable(s), " << s.constraint_names.size()
         << " constraint(s). Optimiser " << p.optimizer.algorithm << " (seed " << p.optimizer.seed
-        << ", " << o.num_starts << " start(s)): " << StatusName(o.status) << " (" << o.raw_status
-        << "), " << o.num_evaluations << " evaluations, " << Num(o.time_s, 3) << " s.\n\n";
+        << ", " << o.num_starts << " start(s)): " << DesignStatusName(o.status) << " ("
+        << o.raw_status << "), " << o.num_evaluations << " evaluations, " << Num(o.time_s, 3)
+        << " s.\n\n";
     out << "## Variables\n\n";
   } else {
     out << p.source << ": " << p.variables.size() << " variable(s), " << p.scenarios.size()
@@ -327,7 +172,7 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
     };
   const DesignRunSummary s = adaptune::RunDesign(problem, ro);
   if (tty) err << "\n";
-  const nlohmann::json report = ReportJson(problem, s);
+  const nlohmann::json report = DesignReportJson(problem, s);
   // Every output or none: the reports, and the controller config when the design is usable.
   std::vector<OutputFile> files;
   if (!o.report.empty()) files.push_back({o.report, report.dump(2) + "\n"});
@@ -337,11 +182,7 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
     files.push_back({o.markdown, md.str()});
   }
   if (s.IsSolutionUsable() && !o.output.empty()) {
-    DesignProvenance prov;
-    prov.problem_file = o.problem;
-    prov.problem_sha256 = Sha256FileHex(o.problem);
-    prov.tool = std::string("adaptune ") + ADAPTUNE_VERSION;
-    files.push_back({o.output, DesignedConfigYaml(problem, s, prov)});
+    files.push_back({o.output, DesignedConfigYaml(problem, s, FileProvenance(o.problem))});
   }
   WriteAllOrNothing(files);
   if (o.json)

@@ -2,24 +2,15 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "cli/app.h"
 #include "cli/checks.h"
+#include "cli/core/identify_runs.h"
 #include "data/atomic_write.h"
 #include "identify/identify_spec.h"
 
 namespace adaptune::cli {
 namespace {
-
-RunSpec CommandLineRun(const std::string& file, bool validation, const std::string& flag) {
-  RunSpec r;
-  r.file_given = file;
-  r.file = ResolveDataPath(file, "", flag);
-  r.label = std::filesystem::path(file).filename().string();
-  r.validation = validation;
-  return r;
-}
 
 void PrintParameters(const ParameterFit& fit, std::ostream& out) {
   char buf[256];
@@ -157,14 +148,7 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
 
 int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) {
   IdentifySpec spec = LoadIdentifySpec(o.spec, o.overrides);
-  if (!o.runs.empty()) {
-    std::vector<RunSpec> kept;
-    for (auto& r : spec.runs)
-      if (r.validation) kept.push_back(r);
-    for (const auto& f : o.runs) kept.push_back(CommandLineRun(f, false, "--run"));
-    spec.runs = std::move(kept);
-  }
-  for (const auto& f : o.validate) spec.runs.push_back(CommandLineRun(f, true, "--validate"));
+  SelectRuns(spec, o.runs, o.validate, "--run", "--validate");
   std::vector<ExpectedParameter> expected;
   if (!o.expect.empty()) expected = LoadExpectedParameters(o.expect, o.rtol);
   if (!o.output.empty()) CheckOutputPath("-o", o.output);

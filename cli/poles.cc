@@ -2,16 +2,12 @@
 
 #include <cmath>
 #include <iomanip>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "cli/app.h"
 #include "cli/checks.h"
-#include "data/sim_config.h"
-#include "design/gamma_sweep.h"
-#include "design/linearise.h"
-#include "design/poles.h"
+#include "cli/core/poles_report.h"
 
 namespace adaptune::cli {
 namespace {
@@ -20,38 +16,6 @@ std::string Num(double v, int prec = 4) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(prec) << v;
   return os.str();
-}
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json ToJson(const PoleAnalysis& a) {
-  nlohmann::json j;
-  j["t_s"] = a.t_s;
-  j["mode"] = ModeName(a.mode);
-  j["poles"] = nlohmann::json::array();
-  for (const auto& p : a.poles) {
-    nlohmann::json pj = {{"re", p.re},
-                         {"im", p.im},
-                         {"natural_frequency_rad_s", p.natural_frequency_rad_s},
-                         {"natural_frequency_hz", p.natural_frequency_hz},
-                         {"damping_ratio", p.damping_ratio},
-                         {"time_constant_s", Finite(p.time_constant_s)},
-                         {"kind", StateKindName(p.kind)},
-                         {"share", p.share},
-                         {"dominant_coordinate", p.dominant_coordinate},
-                         {"structural_zero", p.structural_zero}};
-    if (!p.note.empty()) pj["note"] = p.note;
-    j["poles"].push_back(pj);
-  }
-  j["stable"] = a.stable;
-  j["num_structural_zeros"] = a.num_structural_zeros;
-  j["max_response_frequency_hz"] = a.max_response_frequency_hz;
-  j["max_pole_frequency_hz"] = a.max_pole_frequency_hz;
-  j["recommended_sampling_hz"] = {{"with_observer", a.recommended_sampling_hz_with_observer},
-                                  {"without_observer", a.recommended_sampling_hz_without_observer}};
-  return j;
 }
 
 std::string PoleText(const Pole& p) {
@@ -88,28 +52,6 @@ void PrintTable(const SimulationConfig& c, const PoleAnalysis& a, bool markdown,
       << " Hz; sampling >= " << Num(a.recommended_sampling_hz_with_observer, 1)
       << " Hz with a one-step-ahead observer, >= "
       << Num(a.recommended_sampling_hz_without_observer, 1) << " Hz without\n";
-}
-
-nlohmann::json ToJson(const SampledPoleAnalysis& a) {
-  nlohmann::json j;
-  j["t_s"] = a.t_s;
-  j["sample_period_s"] = a.sample_period_s;
-  j["poles"] = nlohmann::json::array();
-  for (const auto& p : a.poles)
-    j["poles"].push_back({{"z_re", p.z_re},
-                          {"z_im", p.z_im},
-                          {"z_abs", p.z_abs},
-                          {"s_re", Finite(p.s_re)},
-                          {"s_im", Finite(p.s_im)},
-                          {"natural_frequency_hz", Finite(p.natural_frequency_hz)},
-                          {"damping_ratio", p.damping_ratio},
-                          {"kind", StateKindName(p.kind)},
-                          {"share", p.share},
-                          {"dominant_coordinate", p.dominant_coordinate},
-                          {"structural_zero", p.structural_zero}});
-  j["stable"] = a.stable;
-  j["max_abs"] = a.max_abs;
-  return j;
 }
 
 std::string ComplexText(double re, double im) {
@@ -167,26 +109,6 @@ std::vector<double> SweepTimes(const std::string& spec) {
   std::vector<double> t;
   for (int k = 0; k < n; ++k) t.push_back(t0 + (t1 - t0) * k / (n - 1));
   return t;
-}
-
-nlohmann::json ToJson(const GammaSweepSummary& s) {
-  nlohmann::json steps = nlohmann::json::array();
-  for (const auto& st : s.steps)
-    steps.push_back({{"value", st.value},
-                     {"adaptation_pole_rad_s", st.adaptation_pole_rad_s},
-                     {"adaptation_pole_merged", st.adaptation_pole_merged},
-                     {"adaptation_fraction", st.adaptation_fraction},
-                     {"control_shift_fraction", Finite(st.control_shift_fraction)},
-                     {"stable", st.stable},
-                     {"accepted", st.accepted},
-                     {"reason", st.reason}});
-  return {{"entry", s.entry},
-          {"t_s", s.t_s},
-          {"control_bandwidth_rad_s", s.control_bandwidth_rad_s},
-          {"steps", steps},
-          {"chosen_value", s.chosen_value},
-          {"status", GammaSweepStatusName(s.status)},
-          {"message", s.message}};
 }
 
 void PrintSweep(const SimulationConfig& c, const GammaSweepSummary& s, bool markdown,
@@ -315,7 +237,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     if (!go.IsValid(&why)) throw std::invalid_argument("--sweep-gamma: " + why);
     const GammaSweepSummary s = SweepGamma(c, go, lo);
     if (o.json) {
-      nlohmann::json j = {{"gamma_sweep", ToJson(s)}, {"config", c.source}};
+      nlohmann::json j = {{"gamma_sweep", GammaSweepJson(s)}, {"config", c.source}};
       out << j.dump(2) << "\n";
     } else {
       PrintSweep(c, s, o.markdown, out);
@@ -326,19 +248,13 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
   if (!o.sweep.empty()) times = SweepTimes(o.sweep);
   const bool sampled = o.sampled || o.sample_period_s > 0;
   const double period = o.sample_period_s > 0 ? o.sample_period_s : c.options.sample_period_s;
-  std::vector<PoleAnalysis> results;
-  std::vector<SampledPoleAnalysis> sampled_results;
+  std::vector<PoleReport> results;
   for (double t : times) {
     lo.t_s = t;
-    const Linearisation lin = Linearise(c, lo);
-    results.push_back(AnalysePoles(lin));
-    if (sampled) sampled_results.push_back(AnalyseSampledPoles(lin, period));
+    results.push_back(
+        AnalysePolesAt(c, lo, sampled ? std::optional<double>(period) : std::nullopt));
   }
-  auto one_json = [&](std::size_t k) {
-    nlohmann::json j = ToJson(results[k]);
-    if (sampled) j["sampled"] = ToJson(sampled_results[k]);
-    return j;
-  };
+  auto one_json = [&](std::size_t k) { return PoleReportJson(results[k]); };
   if (o.json) {
     if (o.sweep.empty()) {
       nlohmann::json j = one_json(0);
@@ -362,10 +278,10 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     }
   } else {
     for (std::size_t k = 0; k < results.size(); ++k) {
-      const auto& r = results[k];
+      const auto& r = results[k].continuous;
       if (results.size() > 1) out << (o.markdown ? "### t = " : "t = ") << r.t_s << " s\n";
       PrintTable(c, r, o.markdown, out);
-      if (sampled) PrintSampledTable(c, sampled_results[k], o.markdown, out);
+      if (results[k].sampled) PrintSampledTable(c, *results[k].sampled, o.markdown, out);
     }
   }
   return kExitOk;

@@ -1,0 +1,98 @@
+#include "cli/core/poles_report.h"
+
+#include <cmath>
+
+namespace adaptune {
+namespace {
+
+nlohmann::json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+PoleReport AnalysePolesAt(const SimulationConfig& config, const LinearisationOptions& options,
+                          std::optional<double> sample_period_s) {
+  const Linearisation lin = Linearise(config, options);
+  PoleReport r{AnalysePoles(lin), std::nullopt};
+  if (sample_period_s) r.sampled = AnalyseSampledPoles(lin, *sample_period_s);
+  return r;
+}
+
+nlohmann::json PoleReportJson(const PoleReport& report) {
+  nlohmann::json j = PoleAnalysisJson(report.continuous);
+  if (report.sampled) j["sampled"] = SampledPoleAnalysisJson(*report.sampled);
+  return j;
+}
+
+nlohmann::json PoleAnalysisJson(const PoleAnalysis& a) {
+  nlohmann::json j;
+  j["t_s"] = a.t_s;
+  j["mode"] = ModeName(a.mode);
+  j["poles"] = nlohmann::json::array();
+  for (const auto& p : a.poles) {
+    nlohmann::json pj = {{"re", p.re},
+                         {"im", p.im},
+                         {"natural_frequency_rad_s", p.natural_frequency_rad_s},
+                         {"natural_frequency_hz", p.natural_frequency_hz},
+                         {"damping_ratio", p.damping_ratio},
+                         {"time_constant_s", Finite(p.time_constant_s)},
+                         {"kind", StateKindName(p.kind)},
+                         {"share", p.share},
+                         {"dominant_coordinate", p.dominant_coordinate},
+                         {"structural_zero", p.structural_zero}};
+    if (!p.note.empty()) pj["note"] = p.note;
+    j["poles"].push_back(pj);
+  }
+  j["stable"] = a.stable;
+  j["num_structural_zeros"] = a.num_structural_zeros;
+  j["max_response_frequency_hz"] = a.max_response_frequency_hz;
+  j["max_pole_frequency_hz"] = a.max_pole_frequency_hz;
+  j["recommended_sampling_hz"] = {{"with_observer", a.recommended_sampling_hz_with_observer},
+                                  {"without_observer", a.recommended_sampling_hz_without_observer}};
+  return j;
+}
+
+nlohmann::json SampledPoleAnalysisJson(const SampledPoleAnalysis& a) {
+  nlohmann::json j;
+  j["t_s"] = a.t_s;
+  j["sample_period_s"] = a.sample_period_s;
+  j["poles"] = nlohmann::json::array();
+  for (const auto& p : a.poles)
+    j["poles"].push_back({{"z_re", p.z_re},
+                          {"z_im", p.z_im},
+                          {"z_abs", p.z_abs},
+                          {"s_re", Finite(p.s_re)},
+                          {"s_im", Finite(p.s_im)},
+                          {"natural_frequency_hz", Finite(p.natural_frequency_hz)},
+                          {"damping_ratio", p.damping_ratio},
+                          {"kind", StateKindName(p.kind)},
+                          {"share", p.share},
+                          {"dominant_coordinate", p.dominant_coordinate},
+                          {"structural_zero", p.structural_zero}});
+  j["stable"] = a.stable;
+  j["max_abs"] = a.max_abs;
+  return j;
+}
+
+nlohmann::json GammaSweepJson(const GammaSweepSummary& s) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& st : s.steps)
+    steps.push_back({{"value", st.value},
+                     {"adaptation_pole_rad_s", st.adaptation_pole_rad_s},
+                     {"adaptation_pole_merged", st.adaptation_pole_merged},
+                     {"adaptation_fraction", st.adaptation_fraction},
+                     {"control_shift_fraction", Finite(st.control_shift_fraction)},
+                     {"stable", st.stable},
+                     {"accepted", st.accepted},
+                     {"reason", st.reason}});
+  return {{"entry", s.entry},
+          {"t_s", s.t_s},
+          {"control_bandwidth_rad_s", s.control_bandwidth_rad_s},
+          {"steps", steps},
+          {"chosen_value", s.chosen_value},
+          {"status", GammaSweepStatusName(s.status)},
+          {"message", s.message}};
+}
+
+}  // namespace adaptune
