@@ -39,6 +39,28 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
+# The Python module (cli/python, docs/python.md), built with Debian's pybind11 for Debian's
+# python3 (/usr/bin/python3, not whichever python3 comes first on PATH) when both are found.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+set(_adaptune_python_default OFF)
+if(Python3_FOUND AND pybind11_FOUND)
+  set(_adaptune_python_default ON)
+endif()
+option(ADAPTUNE_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev)"
+       ${_adaptune_python_default})
+if(ADAPTUNE_BUILD_PYTHON)
+  if(NOT (Python3_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "ADAPTUNE_BUILD_PYTHON needs python3-dev and pybind11-dev "
+                        "(scripts/setup-deps.sh)")
+  endif()
+endif()
+
 include(GNUInstallDirs)
 # Headers install under include/adaptune/ with the source layout (models/, data/, identify/,
 # design/), so that `#include "models/plant.h"` works the same against the build and the install.
@@ -57,6 +79,13 @@ add_subdirectory(data)
 add_subdirectory(identify)
 add_subdirectory(design)
 add_subdirectory(cli)
+if(ADAPTUNE_BUILD_PYTHON)
+  # The module is a shared object: the static libraries linked into it are position-independent
+  # code (the programs and tests stay position-independent executables as before).
+  set_target_properties(adaptune_models adaptune_data adaptune_identify adaptune_design
+                        adaptune_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(cli/python)
+endif()
 # install(), the exported CMake package, the man page, bash completion and the Debian package.
 include(scripts/cmake/install.cmake)
 

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -228,7 +229,8 @@ class Evaluator final : public SolverEvaluator {
 //  1. ADAPTUNE_SOLVERS_MODULE, when set: that file (a path, or a name for the loader's search);
 //  2. relative to the running program, <program dir>/ADAPTUNE_SOLVERS_RELATIVE_DIR/<module>
 //     (the installed layout, bin/ -> lib/adaptune/), so an installed tree works wherever it is
-//     copied;
+//     copied; or, when an embedding shared object named it (SetSolversModuleCandidate), the path
+//     it gave;
 //  3. the bare file name through the loader's search, i.e. the program's RUNPATH: the build tree
 //     gives every program the module's build folder, and the exported CMake package gives
 //     programs linked to adaptune::design the installed module folder.
@@ -245,6 +247,21 @@ std::string ModuleDescription(const std::string& file) {
          " (NLopt and Ipopt backends, built as the target adaptune_solvers)";
 }
 
+// Set by SetSolversModuleCandidate: replaces the program-relative path of step 2.
+std::optional<std::filesystem::path>& EmbedderCandidate() {
+  static std::optional<std::filesystem::path> candidate;
+  return candidate;
+}
+
+// Step 2's path: the embedder's, else <program dir>/ADAPTUNE_SOLVERS_RELATIVE_DIR/<module>; ""
+// when there is none.
+std::filesystem::path InstalledCandidate() {
+  if (EmbedderCandidate()) return *EmbedderCandidate();
+  const std::filesystem::path dir = ProgramDir();
+  if (dir.empty()) return {};
+  return (dir / ADAPTUNE_SOLVERS_RELATIVE_DIR / ADAPTUNE_SOLVERS_MODULE_NAME).lexically_normal();
+}
+
 const SolverTable* LoadSolvers() {
   const char* env = std::getenv("ADAPTUNE_SOLVERS_MODULE");
   std::string file;
@@ -252,13 +269,12 @@ const SolverTable* LoadSolvers() {
   if (env && *env) {
     file = env;
   } else {
-    const std::filesystem::path dir = ProgramDir();
-    if (!dir.empty()) {
-      const std::filesystem::path installed =
-          (dir / ADAPTUNE_SOLVERS_RELATIVE_DIR / ADAPTUNE_SOLVERS_MODULE_NAME).lexically_normal();
+    const std::filesystem::path installed = InstalledCandidate();
+    if (!installed.empty()) {
       std::error_code ec;
       if (std::filesystem::is_regular_file(installed, ec)) file = installed.string();
-      tried = installed.string() + " (next to the program), ";
+      tried = installed.string() + (EmbedderCandidate() ? " (installed beside this module), "
+                                                        : " (next to the program), ");
     }
     if (file.empty()) file = ADAPTUNE_SOLVERS_MODULE_NAME;
   }
@@ -526,6 +542,10 @@ OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOpt
   if (failed > 0 && summary.status != OptimizerSummary::kFailed)
     summary.message += "; " + std::to_string(failed) + " start(s) failed: " + first_failure;
   return summary;
+}
+
+void SetSolversModuleCandidate(const std::string& file) {
+  EmbedderCandidate() = std::filesystem::path(file);
 }
 
 }  // namespace adaptune

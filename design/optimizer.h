@@ -120,4 +120,11 @@ struct OptimizerSummary {
 // the summary.
 OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOptions& options);
 
+// For a shared object that embeds the optimiser (the Python module, cli/python) and whose running
+// program is an interpreter: the path of the solver module relative to that object replaces the
+// one relative to the running program (step 2 of the search in design/optimizer.cc); "" drops
+// that step, leaving ADAPTUNE_SOLVERS_MODULE and the loader's search. Call before the first
+// Minimize.
+void SetSolversModuleCandidate(const std::string& file);
+
 }  // namespace adaptune

@@ -18,6 +18,8 @@ packages=(
   liburdfdom-dev       # data/: URDF robot descriptions (serial chains, models/serial_chain.h)
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  pybind11-dev python3-dev  # cli/python/: the Python module (built for /usr/bin/python3)
+  python3-numpy             # the module's arrays (run time) and its tests
 )
 
 missing=()

@@ -72,6 +72,9 @@ set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL runtime dev)
+if(ADAPTUNE_BUILD_PYTHON)
+  list(APPEND CPACK_COMPONENTS_ALL python)
+endif()
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.invalid/adaptune")
@@ -103,4 +106,15 @@ endif()
 list(JOIN _dev_depends ", " CPACK_DEBIAN_DEV_PACKAGE_DEPENDS)
 set(CPACK_DEBIAN_DEV_DESCRIPTION
     "adaptune libraries and CMake package\n Static libraries adaptune::models, adaptune::data, adaptune::identify and adaptune::design\n with their headers, for find_package(adaptune).")
+# Python (when built): the module (cli/python) for the python3 minor version it was built with
+# (its file name carries that ABI); it loads the optimiser module of the runtime package.
+if(ADAPTUNE_BUILD_PYTHON)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-adaptune)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+  math(EXPR _python_next_minor "${Python3_VERSION_MINOR} + 1")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
+      "adaptune (= ${PROJECT_VERSION}), python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${_python_next_minor}), python3-numpy")
+  set(CPACK_DEBIAN_PYTHON_DESCRIPTION
+      "adaptune for Python scripts\n The adaptune module: simulate, identify, poles, gamma_sweep and design on adaptune's\n YAML configs, returning the command line's reports as dicts with numpy arrays.")
+endif()
 include(CPack)
