@@ -43,3 +43,16 @@ add_test(NAME install.consumer
                  --test-command consumer ${CMAKE_SOURCE_DIR}/data/examples/w1_rt_sim.yaml)
 set_tests_properties(install.relocated install.consumer PROPERTIES FIXTURES_REQUIRED adaptune_prefix
                      ENVIRONMENT ADAPTUNE_SOLVERS_MODULE=)
+
+# The Python module (cli/python): each tests/python/test_*.py run by Debian's python3 with the
+# built module on PYTHONPATH; the tests compare its results with the program's output.
+if(ADAPTUNE_BUILD_PYTHON)
+  file(GLOB _python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(_test ${_python_tests})
+    get_filename_component(_name ${_test} NAME_WE)
+    add_test(NAME python.${_name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${_name}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${_name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ADAPTUNE_CLI=$<TARGET_FILE:adaptune>;ADAPTUNE_SOURCE_DIR=${CMAKE_SOURCE_DIR};ADAPTUNE_SHARED_DATA_DIR=${ADAPTUNE_SHARED_DATA_DIR};ADAPTUNE_SOLVERS_MODULE=")
+  endforeach()
+endif()

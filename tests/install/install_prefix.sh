@@ -9,9 +9,18 @@ for f in bin/adaptune lib/adaptune/libadaptune_solvers.so lib/cmake/adaptune/ada
          share/bash-completion/completions/adaptune share/doc/adaptune/copyright; do
   [ -e "$prefix/$f" ] || { echo "missing $prefix/$f"; exit 1; }
 done
-# No build-tree path may remain in the installed program's RUNPATH.
-if readelf -d "$prefix/bin/adaptune" | grep -E 'R(UN)?PATH' | grep -q "$build"; then
-  readelf -d "$prefix/bin/adaptune" | grep -E 'R(UN)?PATH'
-  echo "the installed adaptune still has a build-tree RUNPATH"; exit 1
+# The Python module, when the build has it (ADAPTUNE_BUILD_PYTHON).
+installed=("$prefix/bin/adaptune")
+if grep -q '^ADAPTUNE_BUILD_PYTHON:BOOL=ON' "$build/CMakeCache.txt"; then
+  module=$(ls "$prefix"/lib/python3/dist-packages/adaptune*.so 2>/dev/null || true)
+  [ -n "$module" ] || { echo "missing $prefix/lib/python3/dist-packages/adaptune*.so"; exit 1; }
+  installed+=("$module")
 fi
+# No build-tree path may remain in an installed program's or module's RUNPATH.
+for f in "${installed[@]}"; do
+  if readelf -d "$f" | grep -E 'R(UN)?PATH' | grep -q "$build"; then
+    readelf -d "$f" | grep -E 'R(UN)?PATH'
+    echo "the installed $f still has a build-tree RUNPATH"; exit 1
+  fi
+done
 echo "installed into $prefix"

@@ -25,4 +25,17 @@ run design examples/design_xy_flex_weighting.yaml -o designed.yaml -q \
 grep -q "cobyla" out.txt || { cat out.txt; echo "design did not run the NLopt backend"; exit 1; }
 run emit designed.yaml --format header -o gains.h
 run pipeline examples/pipeline_xy_table.yaml -d pipe
+# The Python module copied with lib/ finds the optimiser module relative to itself.
+if ls opt/lib/python3/dist-packages/adaptune*.so > /dev/null 2>&1; then
+  echo "+ python3: import adaptune; simulate, poles, design"
+  PYTHONPATH=$work/opt/lib/python3/dist-packages /usr/bin/python3 - > out.txt 2>&1 <<'PY' ||
+import adaptune
+assert adaptune.simulate("examples/w1_rt_sim.yaml")["status"] == "ok"
+assert adaptune.poles("examples/emps_quintic_pd.yaml", at=0.5)["stable"]
+d = adaptune.design("examples/design_xy_flex_weighting.yaml", set=["optimizer.max_evaluations=10"])
+assert d["optimizer"]["algorithm"] == "cobyla" and d["usable"], d["optimizer"]
+print(adaptune.__file__)
+PY
+    { cat out.txt; echo "FAILED: the installed Python module"; exit 1; }
+fi
 echo "relocated install ran every subcommand"
