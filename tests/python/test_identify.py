@@ -15,11 +15,19 @@ ADDED = ("names", "units", "values", "sigma", "fitted_yaml")
 MATRICES = ("covariance", "correlation")
 
 
+def without_wall_time(report):
+    """The report without its wall-clock times: "timings_s" and the solver's "time_s" (oe)."""
+    report = without(report, "timings_s")
+    if "solver" in report:
+        report["solver"] = without(report["solver"], "time_s")
+    return report
+
+
 class IdentifyMatchesCli(TempDirTestCase):
     def check_report(self, got, expected):
         """Equal apart from the wall-clock timings; the arrays are the report's numbers."""
-        self.assertEqual(without(got, "timings_s", *ADDED, *MATRICES),
-                         without(expected, "timings_s", *MATRICES))
+        self.assertEqual(without_wall_time(without(got, *ADDED, *MATRICES)),
+                         without_wall_time(without(expected, *MATRICES)))
         self.assertEqual(set(got["timings_s"]), set(expected["timings_s"]))
         for key in MATRICES:
             self.assertIsInstance(got[key], np.ndarray)
@@ -52,12 +60,13 @@ class IdentifyMatchesCli(TempDirTestCase):
 
     def test_runs_replace_the_specs(self):
         spec, log = self.synthesised_xy_table()
-        os.rename(log, os.path.join(self.tmp, "other.csv"))
-        other = os.path.join(self.tmp, "other.csv")
-        expected = cli_json("identify", spec, "--run", other, "--validate", other)
-        got = adaptune.identify(spec, runs=[other], validate=[other])
+        other, check = os.path.join(self.tmp, "other.csv"), os.path.join(self.tmp, "check.csv")
+        shutil.copy(log, other)
+        shutil.copy(log, check)
+        expected = cli_json("identify", spec, "--run", other, "--validate", check)
+        got = adaptune.identify(spec, runs=[other], validate=[check])
         self.check_report(got, expected)
-        self.assertEqual([r["validation"] for r in got["runs"]], [False, True])
+        self.assertEqual([r["label"] for r in got["runs"]], ["other.csv", "check.csv"])
 
     @skip_without_emps()
     def test_emps_idim(self):
