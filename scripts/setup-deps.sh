@@ -19,6 +19,8 @@ packages=(
   liburdfdom-dev       # data/: URDF robot descriptions (serial chains, models/serial_chain.h)
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  pybind11-dev python3-dev  # cli/python/: the Python module (built for /usr/bin/python3)
+  python3-numpy             # the module's arrays (run time) and its tests
 )
 if [ "${1:-}" = "--sanitize" ]; then
   packages+=(clang libclang-rt-14-dev)  # sanitizer build and libFuzzer (docs/testing.md)
