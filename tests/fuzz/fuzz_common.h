@@ -1,4 +1,4 @@
-// Helpers of the fuzz entry functions (fuzz_targets.h).
+// What the fuzz entry functions (fuzz_targets.h) share.
 #ifndef ADAPTUNE_TESTS_FUZZ_FUZZ_COMMON_H_
 #define ADAPTUNE_TESTS_FUZZ_FUZZ_COMMON_H_
 
