@@ -106,6 +106,7 @@ void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::
   out << "  status: " << (s.status == IdimStatus::kConverged ? "converged" : s.ceres_termination)
       << " (" << s.iterations << " Ceres iterations)\n";
   PrintParameters(s.fit, out);
+  out << SerialChainBrief(spec, res);
   for (const auto& r : res.runs) {
     for (const auto& q : r.quality) {
       std::snprintf(buf, sizeof(buf),

@@ -35,8 +35,9 @@ endif()
 set(ADAPTUNE_HAVE_OPENSSL ${OpenSSL_FOUND} PARENT_SCOPE)
 
 # URDF robot descriptions (data/urdf_chain.cc, declared in data/serial_chain_io.h) live in their
-# own library so that programs that do not read URDF (the CLI today) do not load urdfdom,
+# own library so that programs that do not read URDF do not load urdfdom,
 # console_bridge and tinyxml at start-up (the link line has no --as-needed; docs/benchmarks.md).
 # The urdfdom headers stay private to it.
 add_library(adaptune_data_urdf STATIC ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
+set_target_properties(adaptune_data_urdf PROPERTIES EXPORT_NAME data_urdf)
 target_link_libraries(adaptune_data_urdf PUBLIC adaptune_data PRIVATE urdfdom::urdfdom_model)

@@ -5,5 +5,5 @@ if(ADAPTUNE_IDENTIFY_SOURCES)
   target_include_directories(adaptune_identify PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                              $<INSTALL_INTERFACE:${ADAPTUNE_INSTALL_INCLUDEDIR}>)
   set_target_properties(adaptune_identify PROPERTIES EXPORT_NAME identify)
-  target_link_libraries(adaptune_identify PUBLIC adaptune_data Ceres::ceres)
+  target_link_libraries(adaptune_identify PUBLIC adaptune_data adaptune_data_urdf Ceres::ceres)
 endif()

@@ -415,6 +415,14 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
 
 // Reads `file` with only the channels `map` uses (a .mat file's other vectors are skipped
 // unread); if one of them is missing, reads it whole so that the error lists every channel.
+// The digest of a run's file, or of its text files ("+"-joined digests, in order).
+std::string RunSha256(const RunSpec& r) {
+  if (r.text_files.empty()) return Sha256FileHex(r.file);
+  std::string out;
+  for (const auto& f : r.text_files) out += (out.empty() ? "" : "+") + Sha256FileHex(f.path);
+  return out;
+}
+
 LoggedRun ReadMappedRun(const std::string& file, const ChannelMap& map) {
   std::vector<std::string> wanted;
   if (!map.time.empty()) wanted.push_back(map.time);
@@ -440,8 +448,8 @@ struct LoadedRun {
 LoadedRun LoadRun(const RunSpec& r) {
   LoadedRun l;
   const auto t = Clock::now();
-  auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
-  l.run = ReadLoggedRun(r.file);
+  auto hash = std::async(std::launch::async, [&r] { return RunSha256(r); });
+  l.run = r.text_files.empty() ? ReadLoggedRun(r.file) : ReadInterleavedText(r.text_files);
   l.sha256 = hash.get();
   l.load_s = Seconds(t);
   return l;
@@ -831,6 +839,84 @@ nlohmann::json ScaledChannelJson(const ScaledChannel& c) {
       {"scale", c.scale_scalar.empty() ? nlohmann::json(c.scale) : nlohmann::json(c.scale_scalar)}};
 }
 
+// The report's `serial_chain` section (docs/identify.md, "Serial chains").
+nlohmann::json SerialChainJson(const IdentifySpec& spec, const IdentificationResult& res) {
+  const SerialChainRegressor& m = *spec.chain.regressor;
+  const BaseParameters& b = m.base();
+  const BaseParameterOptions& bo = spec.chain.base_options;
+  nlohmann::json j = {{"robot", m.chain().Description().name},
+                      {"file", m.source()},
+                      {"format", spec.chain.format},
+                      {"joints", m.chain().NumJoints()},
+                      {"standard_parameters", b.num_standard},
+                      {"base_parameter_count", b.rank},
+                      {"base_parameter_qr",
+                       {{"samples", bo.num_samples},
+                        {"seed", bo.seed},
+                        {"rank_tolerance", bo.rank_tolerance},
+                        {"gap", Jd(b.gap)},
+                        {"condition_number_random_states", Jd(b.condition_number)}}},
+                      {"relative_error_pct", Jd(res.relative_error_all_pct)}};
+  nlohmann::json map = nlohmann::json::array();
+  const ParameterFit& fit = res.idim.fit;
+  for (int k = 0; k < b.rank; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    const FittedParameter& p = fit.parameters[i];
+    map.push_back({{"name", p.name},
+                   {"expression", b.names[i]},
+                   {"value", Jd(p.value)},
+                   {"sigma", Jd(p.sigma)},
+                   {"sigma_pct", Jd(p.SigmaPercent())},
+                   {"unit", p.unit}});
+  }
+  j["base_parameters"] = map;
+  const FeasibleChainFit& f = res.feasible;
+  if (f.ran) {
+    const ParameterList standard = m.chain().Parameters();
+    nlohmann::json links = nlohmann::json::array();
+    for (std::size_t i = 0; i < f.links.size(); ++i) {
+      const LinkFeasibility& l = f.links[i];
+      links.push_back(
+          {{"link", i + 1},
+           {"mass_kg", l.mass},
+           {"com_m", {l.com(0), l.com(1), l.com(2)}},
+           {"principal_inertia_kg_m2", {l.principal(0), l.principal(1), l.principal(2)}},
+           {"min_pseudo_inertia_eigenvalue", l.min_pseudo_eigenvalue},
+           {"mass_positive", l.mass_positive},
+           {"inertia_positive_definite", l.inertia_positive_definite},
+           {"triangle_inequalities", l.triangle},
+           {"feasible", l.Feasible()}});
+    }
+    nlohmann::json std_values = nlohmann::json::object();
+    for (std::size_t i = 0; i < standard.size(); ++i)
+      std_values[standard[i].name] = Jd(f.standard(static_cast<Eigen::Index>(i)));
+    nlohmann::json base_values = nlohmann::json::object();
+    for (int k = 0; k < b.rank; ++k)
+      base_values[fit.parameters[static_cast<std::size_t>(k)].name] = Jd(f.base(k));
+    nlohmann::json quality = nlohmann::json::array();
+    for (const auto& q : f.quality) quality.push_back(QualityJson(q));
+    const FeasibleChainOptions& fo = spec.chain.feasible;
+    j["feasible"] = {
+        {"parametrisation", "log-Cholesky of the pseudo-inertia (Rucker & Wensing 2022)"},
+        {"converged", f.converged},
+        {"iterations", f.iterations},
+        {"message", f.message},
+        {"regularisation", fo.regularisation},
+        {"start_eigenvalue_floor", fo.start_eigenvalue_floor},
+        {"start_projected", f.start_projected},
+        {"all_links_feasible", f.AllFeasible()},
+        {"ols_rss", Jd(f.ols_rss)},
+        {"feasible_rss", Jd(f.feasible_rss)},
+        {"residual_growth_pct", Jd(f.residual_growth_pct)},
+        {"relative_error_pct", Jd(f.relative_error_pct)},
+        {"links", links},
+        {"standard_parameters", std_values},
+        {"base_parameters", base_values},
+        {"quality", quality}};
+  }
+  return j;
+}
+
 std::string OeReportJson(const IdentifySpec& spec, const IdentificationResult& res) {
   const OutputErrorSummary& s = res.oe;
   const ParameterFit& f = s.fit;
@@ -941,6 +1027,33 @@ std::string ResolveDataPath(const std::string& file, const std::string& spec_dir
                               "); give an absolute path or --set " + field + "=PATH");
 }
 
+namespace {
+
+// `text_files: [{file, channels: [NAME, ...], unit}, ...]` of a run.
+std::vector<InterleavedTextFile> ReadTextFiles(const Field& f, const std::string& spec_dir) {
+  if (!f.IsSequence() || f.Size() == 0)
+    f.Fail("a list of {file, channels: [names], unit} (numbers interleaved channel-fastest)");
+  std::vector<InterleavedTextFile> out;
+  for (std::size_t i = 0; i < f.Size(); ++i) {
+    const Field e = f.At(i);
+    if (!e.IsMap()) e.Fail("a map {file, channels, unit}");
+    e.CheckKeys({"file", "channels", "unit"});
+    InterleavedTextFile t;
+    try {
+      t.path = ResolveDataPath(e["file"].AsString(), spec_dir, e["file"].Path());
+    } catch (const std::invalid_argument& x) {
+      throw ConfigError(e["file"].Where() + ": " + x.what());
+    }
+    t.channels = e["channels"].AsStrings();
+    if (t.channels.empty()) e["channels"].Fail("a list of >= 1 channel names");
+    t.unit = e.String("unit", "");
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
 IdentifySpec ParseIdentifySpec(const Field& root) {
   root.CheckKeys({"description", "method", "model", "runs", "channels", "preprocessing", "idim",
                   "oe", "parameters"});
@@ -952,14 +1065,16 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   if (s.method == "oe" && !root["oe"].IsDefined())
     root["oe"].Fail("an `oe:` section (plant, excitation, channels, estimate, ...)");
   s.has_idim_model = s.method == "idim" || root["model"].IsDefined();
-  if (s.has_idim_model) {
+  const std::string spec_dir = std::filesystem::path(s.source).parent_path().string();
+  if (s.has_idim_model && root["model"].IsMap()) {
+    s.chain = ParseSerialChainModel(root["model"], spec_dir, &s.model);
+  } else if (s.has_idim_model) {
     try {
       s.model = FindIdentifyModel(root["model"].AsString(), "model");
     } catch (const std::invalid_argument& e) {
       throw ConfigError(root["model"].Where() + ": " + e.what());
     }
   }
-  const std::string spec_dir = std::filesystem::path(s.source).parent_path().string();
 
   // --- runs ----------------------------------------------------------------------------------
   const Field rf = root["runs"];
@@ -968,13 +1083,20 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   for (std::size_t i = 0; i < rf.Size(); ++i) {
     const Field r = rf.At(i);
     if (!r.IsMap()) r.Fail("a map {file, label, role, weight, window_s}");
-    r.CheckKeys({"file", "label", "role", "weight", "window_s"});
+    r.CheckKeys({"file", "text_files", "label", "role", "weight", "window_s"});
     RunSpec run;
-    run.file_given = r["file"].AsString();
-    try {
-      run.file = ResolveDataPath(run.file_given, spec_dir, r["file"].Path());
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(r["file"].Where() + ": " + e.what());
+    if (r["text_files"].IsDefined()) {
+      if (r["file"].IsDefined()) r["file"].Fail("absent with text_files (one of them)");
+      run.text_files = ReadTextFiles(r["text_files"], spec_dir);
+      run.file = run.text_files[0].path;
+      run.file_given = r["text_files"].At(0)["file"].AsString();
+    } else {
+      run.file_given = r["file"].AsString();
+      try {
+        run.file = ResolveDataPath(run.file_given, spec_dir, r["file"].Path());
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(r["file"].Where() + ": " + e.what());
+      }
     }
     run.label = r.String("label", std::filesystem::path(run.file_given).filename().string());
     const std::string role = r.String("role", "estimation");
@@ -1018,9 +1140,14 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   for (std::size_t j = 0; j < af.Size(); ++j) {
     const Field a = af.At(j);
     if (!a.IsMap()) a.Fail("a map {position, force, position_scale, force_scale, unit}");
-    a.CheckKeys({"position", "force", "position_scale", "force_scale", "unit"});
+    a.CheckKeys({"position", "force", "position_scale", "force_scale", "unit", "velocity",
+                 "velocity_scale"});
     AxisChannels ax;
     ax.position = a["position"].AsString();
+    ax.velocity = a.String("velocity", "");
+    ax.velocity_scale = a.Double("velocity_scale", 1.0);
+    if (!std::isfinite(ax.velocity_scale) || ax.velocity_scale == 0.0)
+      a["velocity_scale"].Fail("finite and non-zero");
     ax.force = a["force"].AsString();
     ReadScale(a["position_scale"], &ax.position_scale, &ax.position_scale_scalar);
     ReadScale(a["force_scale"], &ax.force_scale, &ax.force_scale_scalar);
@@ -1030,8 +1157,8 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
 
   // --- preprocessing -------------------------------------------------------------------------
   const Field pf = root["preprocessing"];
-  pf.CheckKeys(
-      {"sample_period_s", "lowpass", "trim", "decimate", "sign_deadband", "zoh_force_average"});
+  pf.CheckKeys({"sample_period_s", "lowpass", "trim", "decimate", "sign_deadband",
+                "zoh_force_average", "drop_repeated_samples", "snap_time_s", "resample_s"});
   PreprocessOptions& pre = s.preprocess;
   pre.sample_period_s = pf.Double("sample_period_s", 0.0);
   if (!(pre.sample_period_s >= 0.0)) pf["sample_period_s"].Fail(">= 0 (0 = from the time channel)");
@@ -1060,6 +1187,13 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   pre.zoh_force_average = pf.Bool("zoh_force_average", false);
   pre.sign_deadband = pf.Double("sign_deadband", 0.0);
   if (!(pre.sign_deadband >= 0.0)) pf["sign_deadband"].Fail(">= 0");
+  pre.drop_repeated_samples = pf.Bool("drop_repeated_samples", false);
+  pre.snap_time_s = pf.Double("snap_time_s", 0.0);
+  if (!(pre.snap_time_s >= 0.0)) pf["snap_time_s"].Fail(">= 0 [s] (0 = off)");
+  pre.resample_s = pf.Double("resample_s", 0.0);
+  if (!(pre.resample_s >= 0.0)) pf["resample_s"].Fail(">= 0 [s] (0 = off)");
+  if (pre.resample_s > 0.0 && pre.sample_period_s > 0.0 && pre.sample_period_s != pre.resample_s)
+    pf["sample_period_s"].Fail("0 or equal to resample_s (the grid is the sample period)");
 
   // --- idim ----------------------------------------------------------------------------------
   const Field idf = root["idim"];
@@ -1148,8 +1282,9 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
     const RunSpec& r = spec.runs[i];
     Prepared p;
     auto t = Clock::now();
-    auto hash = std::async(std::launch::async, [&r] { return Sha256FileHex(r.file); });
-    LoggedRun run = ReadMappedRun(r.file, spec.channels);
+    auto hash = std::async(std::launch::async, [&r] { return RunSha256(r); });
+    LoggedRun run = r.text_files.empty() ? ReadMappedRun(r.file, spec.channels)
+                                         : ReadInterleavedText(r.text_files);
     p.outcome.sha256 = hash.get();
     p.load_s = Seconds(t);
     t = Clock::now();
@@ -1195,6 +1330,17 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
   for (const auto& a : spec.channels.axes) units.push_back(a.unit);
   res.idim = SolveIdim(joint, spec.model.parameters, spec.parameters, spec.idim, est_labels, units);
   res.solve_s = Seconds(t0);
+  if (spec.chain.regressor != nullptr && res.idim.IsSolutionUsable()) {
+    res.relative_error_all_pct = RelativeErrorAllRows(joint, ParameterValues(res.idim.fit));
+    if (spec.chain.feasible.enabled) {
+      t0 = Clock::now();
+      res.feasible =
+          FitFeasibleChain(*spec.chain.regressor, joint, res.idim.fit, spec.chain.feasible, units);
+      res.feasible_s = Seconds(t0);
+      if (!res.feasible.AllFeasible())
+        res.warnings.push_back("feasible fit: a link fails the feasibility checks");
+    }
+  }
   res.warnings.insert(res.warnings.end(), res.idim.fit.warnings.begin(),
                       res.idim.fit.warnings.end());
 
@@ -1319,7 +1465,61 @@ std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res
                     {"preprocess", res.preprocess_s},
                     {"solve", res.solve_s},
                     {"validate", res.validate_s}};
+  if (p.drop_repeated_samples || p.snap_time_s > 0.0 || p.resample_s > 0.0)
+    j["preprocessing"]["irregular_time"] = {{"drop_repeated_samples", p.drop_repeated_samples},
+                                            {"snap_time_s", p.snap_time_s},
+                                            {"resample_s", p.resample_s}};
+  nlohmann::json velocity = nlohmann::json::object();
+  for (std::size_t a = 0; a < spec.channels.axes.size(); ++a)
+    if (!spec.channels.axes[a].velocity.empty())
+      velocity[std::to_string(a)] = {{"channel", spec.channels.axes[a].velocity},
+                                     {"scale", spec.channels.axes[a].velocity_scale}};
+  if (!velocity.empty())
+    j["preprocessing"]["measured_velocity"] = {
+        {"axes", velocity},
+        {"derivatives", "q' = the low-passed measured velocity, q'' its central difference"}};
+  if (spec.chain.regressor != nullptr) {
+    j["serial_chain"] = SerialChainJson(spec, res);
+    j["timings_s"]["feasible"] = res.feasible_s;
+  }
   return j.dump(2) + "\n";
+}
+
+std::string SerialChainBrief(const IdentifySpec& spec, const IdentificationResult& res) {
+  if (spec.chain.regressor == nullptr || res.method != "idim") return "";
+  const SerialChainRegressor& m = *spec.chain.regressor;
+  const BaseParameters& b = m.base();
+  std::ostringstream o;
+  char buf[320];
+  std::snprintf(buf, sizeof(buf),
+                "  serial chain %s (%s, %d joints): %d base parameters of %d standard; relative "
+                "error over all joints %.4f %%\n",
+                m.chain().Description().name.c_str(), m.source().c_str(), m.chain().NumJoints(),
+                b.rank, b.num_standard, res.relative_error_all_pct);
+  o << buf << "  base parameters (standard -> base):\n";
+  for (int k = 0; k < b.rank; ++k)
+    o << "    " << b.parameters[static_cast<std::size_t>(k)].name << " = "
+      << b.names[static_cast<std::size_t>(k)] << "\n";
+  const FeasibleChainFit& f = res.feasible;
+  if (f.ran) {
+    std::snprintf(buf, sizeof(buf),
+                  "  feasible (log-Cholesky): %s after %d iterations, %s; residual +%.3f %% vs "
+                  "OLS, relative error %.4f %%\n",
+                  f.converged ? "converged" : "NOT converged", f.iterations,
+                  f.AllFeasible() ? "every link physically consistent" : "A LINK IS INFEASIBLE",
+                  f.residual_growth_pct, f.relative_error_pct);
+    o << buf;
+    for (std::size_t i = 0; i < f.links.size(); ++i) {
+      const LinkFeasibility& l = f.links[i];
+      std::snprintf(buf, sizeof(buf),
+                    "    link %zu: m %.4g kg, com (%.4g, %.4g, %.4g) m, principal inertia at com "
+                    "(%.3g, %.3g, %.3g) kg m^2, min eig(J) %.3g%s\n",
+                    i + 1, l.mass, l.com(0), l.com(1), l.com(2), l.principal(0), l.principal(1),
+                    l.principal(2), l.min_pseudo_eigenvalue, l.Feasible() ? "" : "  INFEASIBLE");
+      o << buf;
+    }
+  }
+  return o.str();
 }
 
 std::vector<ExpectedParameter> LoadExpectedParameters(const std::string& path, double cli_rtol) {

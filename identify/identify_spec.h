@@ -13,10 +13,12 @@
 #include <utility>
 #include <vector>
 
+#include "data/interleaved_text.h"
 #include "data/yaml_reader.h"
 #include "identify/idim.h"
 #include "identify/output_error.h"
 #include "identify/regression.h"
+#include "identify/serial_chain_identify.h"
 
 namespace adaptune {
 
@@ -27,6 +29,9 @@ struct RunSpec {
   std::string label;        // name in reports; default: the file name without folder
   bool validation = false;  // role: estimation (false, default) or validation (true)
   RunSelection selection;   // time window [s] and weight
+  // `text_files:` instead of `file:`: the run spread over plain-text files of interleaved
+  // numbers (data/interleaved_text.h); `file` is then the first of them.
+  std::vector<InterleavedTextFile> text_files;
 };
 
 // A signal taken from a logged run: scale * channel, the scale a number or a run scalar.
@@ -78,6 +83,7 @@ struct IdentifySpec {
   // method idim; for method oe only the starting point of `oe.initial: idim` (then required).
   bool has_idim_model = true;  // false: an oe spec without `model:`
   IdentifyModel model;
+  SerialChainModelSpec chain;  // model: {serial_chain: ...} (chain.regressor null otherwise)
   std::vector<RunSpec> runs;
   ChannelMap channels;
   PreprocessOptions preprocess;
@@ -134,6 +140,11 @@ struct IdentificationResult {
   double solve_s = 0.0;               // the fit [s]
   double validate_s = 0.0;            // cross-tests / validation simulations [s]
   double idim_s = 0.0;                // oe with initial idim: the idim fit [s]
+  // Serial chains: 100 ||tau - Y_b beta|| / ||tau|| over every joint of the estimation runs,
+  // and the feasible fit (when enabled).
+  double relative_error_all_pct = std::numeric_limits<double>::quiet_NaN();
+  FeasibleChainFit feasible;
+  double feasible_s = 0.0;  // the feasible fit [s]
 };
 
 // Method idim: loads every run, builds the joint regression of the estimation runs, fits it and
@@ -147,6 +158,10 @@ IdentificationResult RunIdentification(const IdentifySpec& spec);
 // sha256, and `parameters: {NAME: {value, sigma, sigma_pct, unit, lower, upper, fixed,
 // identifiable}}`, readable by `simulate` through `model_parameters_file:`.
 std::string FittedParametersYaml(const IdentifySpec& spec, const IdentificationResult& result);
+
+// The serial-chain part of the brief report: the standard->base map of every base parameter,
+// the relative error over all joints and the feasible fit. "" for other models.
+std::string SerialChainBrief(const IdentifySpec& spec, const IdentificationResult& result);
 
 // The report JSON with every figure (estimates, sigma, covariance, correlation, condition
 // numbers, quality per run, unidentifiable directions, warnings, preprocessing, timings).

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "identify/filters.h"
+#include "identify/regrid.h"
 #include "models/controller_model.h"
 #include "models/regressor_registry.h"
 
@@ -95,6 +96,13 @@ bool PreprocessOptions::IsValid(std::string* why) const {
     r = "sample_period_s = " + Num(sample_period_s) + "; expected >= 0 (0 = from the time channel)";
   else if (!(sign_deadband >= 0.0) || !std::isfinite(sign_deadband))
     r = "preprocessing.sign_deadband = " + Num(sign_deadband) + "; expected >= 0";
+  else if (!(snap_time_s >= 0.0) || !std::isfinite(snap_time_s))
+    r = "preprocessing.snap_time_s = " + Num(snap_time_s) + "; expected >= 0 (0 = off)";
+  else if (!(resample_s >= 0.0) || !std::isfinite(resample_s))
+    r = "preprocessing.resample_s = " + Num(resample_s) + "; expected >= 0 (0 = off)";
+  else if (resample_s > 0.0 && sample_period_s > 0.0 && sample_period_s != resample_s)
+    r = "preprocessing.sample_period_s = " + Num(sample_period_s) +
+        "; expected 0 or resample_s = " + Num(resample_s);
   if (why != nullptr) *why = r;
   return r.empty();
 }
@@ -140,6 +148,51 @@ IdentifyModel FindIdentifyModel(const std::string& name, const std::string& fiel
   return m;
 }
 
+namespace {
+
+// BuildRegression on the run's used channels after RegridRun (identify/regrid.h).
+Regression BuildRegridded(const LoggedRun& run, const IdentifyModel& model,
+                          const ChannelMap& channels, const PreprocessOptions& pre,
+                          const RunSelection& sel, int run_index) {
+  if (channels.time.empty())
+    throw std::invalid_argument(run.DisplayName() +
+                                ": preprocessing drop_repeated_samples / snap_time_s / resample_s "
+                                "need channels.time; expected a time channel");
+  GetChannel(run, channels.time, "channels.time");
+  std::vector<std::string> used;
+  for (std::size_t j = 0; j < channels.axes.size(); ++j) {
+    const AxisChannels& a = channels.axes[j];
+    const std::string f = "channels.axes." + std::to_string(j);
+    used.push_back(GetChannel(run, a.position, f + ".position").name);
+    used.push_back(GetChannel(run, a.force, f + ".force").name);
+    if (!a.velocity.empty()) used.push_back(GetChannel(run, a.velocity, f + ".velocity").name);
+  }
+  RegridOptions o;
+  o.drop_repeated_samples = pre.drop_repeated_samples;
+  o.snap_time_s = pre.snap_time_s;
+  o.resample_s = pre.resample_s;
+  const RegridResult g = RegridRun(run, channels.time, used, o);
+  PreprocessOptions rest = pre;
+  rest.drop_repeated_samples = false;
+  rest.snap_time_s = 0.0;
+  rest.resample_s = 0.0;
+  if (pre.resample_s > 0.0) rest.sample_period_s = pre.resample_s;
+  Regression reg = BuildRegression(g.run, model, channels, rest, sel, run_index);
+  std::string what;
+  if (g.repeated_dropped > 0)
+    what += std::to_string(g.repeated_dropped) + " repeated sample(s) dropped";
+  if (g.ticks_dropped > 0)
+    what += (what.empty() ? "" : ", ") + std::to_string(g.ticks_dropped) +
+            " sample(s) on an already used tick dropped";
+  if (g.gaps > 0)
+    what += (what.empty() ? "" : ", ") + std::to_string(g.gaps) +
+            " gap(s) above 1.5 periods (largest " + Num(g.max_gap_s) + " s) interpolated";
+  if (!what.empty()) reg.warnings.insert(reg.warnings.begin(), run.DisplayName() + ": " + what);
+  return reg;
+}
+
+}  // namespace
+
 Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
                            const ChannelMap& channels, const PreprocessOptions& pre,
                            const RunSelection& sel, int run_index) {
@@ -152,11 +205,13 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
     throw std::invalid_argument("channels.axes has " + std::to_string(channels.axes.size()) +
                                 " entries; expected " + std::to_string(model.axes) +
                                 " (one per axis of model " + model.name + ")");
+  if (pre.drop_repeated_samples || pre.snap_time_s > 0.0 || pre.resample_s > 0.0)
+    return BuildRegridded(run, model, channels, pre, sel, run_index);
   // Resolve every channel first, so a missing one is reported before the data are checked.
   const Channel* time = nullptr;
   if (!channels.time.empty()) time = &GetChannel(run, channels.time, "channels.time");
   const int axes = model.axes;
-  std::vector<const Channel*> pos(axes), force(axes);
+  std::vector<const Channel*> pos(axes), force(axes), vel(axes, nullptr);
   std::vector<double> pos_scale(axes), force_scale(axes);
   for (int j = 0; j < axes; ++j) {
     const AxisChannels& a = channels.axes[static_cast<std::size_t>(j)];
@@ -166,6 +221,17 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
     pos_scale[j] =
         ResolveScale(run, a.position_scale, a.position_scale_scalar, f + ".position_scale");
     force_scale[j] = ResolveScale(run, a.force_scale, a.force_scale_scalar, f + ".force_scale");
+    if (!a.velocity.empty()) {
+      vel[j] = &GetChannel(run, a.velocity, f + ".velocity");
+      if (!std::isfinite(a.velocity_scale) || a.velocity_scale == 0.0)
+        throw std::invalid_argument(run.DisplayName() + ": " + f + ".velocity_scale = " +
+                                    Num(a.velocity_scale) + "; expected finite and non-zero");
+      for (std::size_t k = 0; k < vel[j]->values.size(); ++k)
+        if (!std::isfinite(vel[j]->values[k]))
+          throw std::invalid_argument(run.DisplayName() + ": channel `" + vel[j]->name +
+                                      "` at sample " + std::to_string(k + 1) + ": " +
+                                      Num(vel[j]->values[k]) + "; expected finite");
+    }
     if (!std::isfinite(pos_scale[j]) || !std::isfinite(force_scale[j]) || force_scale[j] == 0.0 ||
         pos_scale[j] == 0.0)
       throw std::invalid_argument(run.DisplayName() + ": " + f + " scale factors " +
@@ -269,21 +335,46 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
       reg.warnings.push_back(run.DisplayName() + ": axis " + std::to_string(j) + " (channel `" +
                              pos[j]->name + "`) never moves; its velocity and acceleration are 0");
   }
-  if (!moving.empty()) {
+  // Zero-phase low-pass of the channels src[j] (times scale[j]) of the axes `which` into column j
+  // of `dst` (n samples per axis).
+  auto lowpass_into = [&](const std::vector<int>& which, const std::vector<const Channel*>& src,
+                          const std::vector<double>& scale, std::vector<double>* dst) {
+    if (which.empty()) return;
     const TransferFunction butter = ButterLowPass(pre.lowpass_order, wn);
     std::vector<double*> out;
-    for (int j : moving) out.push_back(q.data() + static_cast<std::size_t>(j) * n);
-    const std::size_t m = moving.size();
+    for (int j : which) out.push_back(dst->data() + static_cast<std::size_t>(j) * n);
+    const std::size_t m = which.size();
     FiltFiltPick(
         butter.b, butter.a, n, static_cast<int>(m),
         [&](std::size_t s, std::size_t e, double* d) {
           for (std::size_t k = s; k < e; ++k)
             for (std::size_t i = 0; i < m; ++i) {
-              const int j = moving[i];
-              *d++ = pos[j]->values[first + k] * pos_scale[j];
+              const int j = which[i];
+              *d++ = src[j]->values[first + k] * scale[j];
             }
         },
         0, 1, out.data());
+  };
+  lowpass_into(moving, pos, pos_scale, &q);
+  // Measured velocities (axes with channels.axes.J.velocity), low-passed like the positions.
+  std::vector<double> v;
+  std::vector<int> with_velocity;
+  std::vector<double> vel_scale(static_cast<std::size_t>(axes), 1.0);
+  for (int j = 0; j < axes; ++j)
+    if (vel[j] != nullptr && moves[static_cast<std::size_t>(j)]) {
+      with_velocity.push_back(j);
+      vel_scale[static_cast<std::size_t>(j)] =
+          channels.axes[static_cast<std::size_t>(j)].velocity_scale;
+    }
+  if (!with_velocity.empty()) {
+    v.assign(n * static_cast<std::size_t>(axes), 0.0);
+    if (pre.lowpass) {
+      lowpass_into(with_velocity, vel, vel_scale, &v);
+    } else {
+      for (int j : with_velocity)
+        for (std::size_t k = 0; k < n; ++k)
+          v[static_cast<std::size_t>(j) * n + k] = vel[j]->values[first + k] * vel_scale[j];
+    }
   }
   // MATLAB gradient(x, dt) at sample k of an n-sample record (n >= 3 here).
   auto gradient = [n, dt](auto&& x, std::size_t k) {
@@ -304,27 +395,33 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
   reg.X.resize(total, p);
   reg.y.resize(total);
   std::vector<char> nonzero(xcols, 0);  // columns of X with a non-zero sample before decimation
-  VisitRegressor(model.regressor, "model", [&](auto regressor) {
-    using R = decltype(regressor);
+  // Fills X and y with the regressor `compute(q, q', q'', Y)` (row-major, axes x p).
+  auto build = [&](auto&& compute) {
     // Writes rows [s, e) of the trimmed record, row-major with `cols` values: the regressor
     // Y(q, q', q'') of every axis (row j of Y at columns j * p ..), then tau of every axis.
     std::vector<double> dqs;  // q' of every axis at the samples a call to fill needs
+    std::vector<double> qk(static_cast<std::size_t>(axes)), dqk(qk.size()), ddqk(qk.size());
+    std::vector<double> Y(xcols);
     auto fill = [&](std::size_t s, std::size_t e, double* d) {
       // Samples k0 + s .. k0 + e - 1, whose q'' needs q' on [lo, hi).
       const std::size_t lo = k0 + s > 0 ? k0 + s - 1 : 0, hi = std::min(k0 + e + 1, n);
       const std::size_t w = hi - lo;
-      dqs.resize(static_cast<std::size_t>(R::kAxes) * w);
-      for (int j = 0; j < R::kAxes; ++j) {
+      dqs.resize(static_cast<std::size_t>(axes) * w);
+      for (int j = 0; j < axes; ++j) {
         if (!moves[static_cast<std::size_t>(j)]) continue;
         const double* qj = q.data() + static_cast<std::size_t>(j) * n;
         double* dqj = dqs.data() + static_cast<std::size_t>(j) * w;
+        if (vel[j] != nullptr) {
+          const double* vj = v.data() + static_cast<std::size_t>(j) * n;
+          std::copy(vj + lo, vj + hi, dqj);
+          continue;
+        }
         for (std::size_t k = lo; k < hi; ++k)
           dqj[k - lo] = gradient([qj](std::size_t t) { return qj[t]; }, k);
       }
-      double qk[R::kAxes], dqk[R::kAxes], ddqk[R::kAxes], Y[R::kAxes * R::kParams];
       for (std::size_t i = s; i < e; ++i, d += cols) {
         const std::size_t k = k0 + i;
-        for (int j = 0; j < R::kAxes; ++j) {
+        for (int j = 0; j < axes; ++j) {
           qk[j] = q[static_cast<std::size_t>(j) * n + k];
           if (!moves[static_cast<std::size_t>(j)]) {
             dqk[j] = ddqk[j] = 0.0;
@@ -336,12 +433,12 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
           if (pre.sign_deadband > 0.0 && std::abs(dqk[j]) <= pre.sign_deadband) dqk[j] = 0.0;
         }
         // With q_r = q the regressor gives the inverse dynamics H q'' + C q' + g + friction.
-        R::Compute(qk, dqk, dqk, ddqk, Y);
+        compute(qk.data(), dqk.data(), ddqk.data(), Y.data());
         for (std::size_t c = 0; c < xcols; ++c) {
           d[c] = Y[c];
           if (Y[c] != 0.0) nonzero[c] = 1;
         }
-        for (int j = 0; j < R::kAxes; ++j) {
+        for (int j = 0; j < axes; ++j) {
           const std::vector<double>& f = force[j]->values;
           double t = f[first + k] * force_scale[j];
           // Zero-order-hold average with the previous (scaled) sample.
@@ -375,8 +472,26 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
       for (std::size_t c = 0; c < xcols; ++c)
         if (!nonzero[c]) std::fill(out[c], out[c] + per_axis, 0.0);
     }
-    return 0;
-  });
+  };
+  if (model.runtime != nullptr) {
+    if (model.runtime->Axes() != axes || model.runtime->Params() != p)
+      throw std::invalid_argument("model " + model.name + ": the run-time regressor has " +
+                                  std::to_string(model.runtime->Axes()) + " axes and " +
+                                  std::to_string(model.runtime->Params()) +
+                                  " parameters; expected " + std::to_string(axes) + " and " +
+                                  std::to_string(p));
+    build([&model](const double* qq, const double* dq, const double* ddq, double* Y) {
+      model.runtime->Compute(qq, dq, ddq, Y);
+    });
+  } else {
+    VisitRegressor(model.regressor, "model", [&](auto regressor) {
+      using R = decltype(regressor);
+      build([](const double* qq, const double* dq, const double* ddq, double* Y) {
+        R::Compute(qq, dq, dq, ddq, Y);
+      });
+      return 0;
+    });
+  }
   reg.weight = Eigen::VectorXd::Constant(total, sel.weight);
   for (int j = 0; j < axes; ++j) reg.row_axis.insert(reg.row_axis.end(), per_axis, j);
   reg.row_run.assign(static_cast<std::size_t>(total), run_index);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct AxisChannels {
   double force_scale = 1.0;        // [N or N m per channel unit], default 1
   std::string force_scale_scalar;  // name of a run scalar used as force_scale ("" = none)
   std::string unit;  // unit of tau for reports, e.g. "N" or "N m" ("" = model default)
+  // Measured velocity channel ("" = none: q' from the positions). When given, q' = velocity_scale
+  // * channel (low-passed like the positions) and q'' its central difference.
+  std::string velocity;
+  double velocity_scale = 1.0;  // [m/s or rad/s per channel unit], default 1
 };
 
 // Which channels of a run feed the regression.
@@ -54,6 +59,15 @@ struct PreprocessOptions {
   bool zoh_force_average = false;
   // |q'| at or below this is treated as standstill, sign(q') = 0 [m/s or rad/s]; default 0.
   double sign_deadband = 0.0;
+  // Irregular time axes (identify/regrid.h), applied first, in this order, to the used channels:
+  // drop every sample equal to the previous one in all used channels except time (a stale
+  // repeat); round the timestamps to the nearest multiple of snap_time_s [s] (the logger's tick;
+  // 0 = off), dropping a sample whose tick is already taken; interpolate linearly onto the
+  // uniform grid t_0 + k resample_s [s] on those timestamps (0 = off). With resample_s > 0 the
+  // filters and derivatives run on that grid and sample_period_s must be 0 or equal to it.
+  bool drop_repeated_samples = false;
+  double snap_time_s = 0.0;
+  double resample_s = 0.0;
 
   // True if every field is in its domain; otherwise false with e.g.
   // "preprocessing.decimate = 0; expected >= 1" in *why.
@@ -67,6 +81,17 @@ struct RunSelection {
   double weight = 1.0;  // weight of this run's rows in the joint least squares (> 0)
 };
 
+// A regressor known only at run time (e.g. a serial chain read from a file): Y(q, q', q'') with
+// Axes() rows and Params() columns, row-major, for the identification form q_r = q.
+class RuntimeRegressor {
+ public:
+  virtual ~RuntimeRegressor() = default;
+  virtual int Axes() const = 0;
+  virtual int Params() const = 0;
+  // Thread-safe (const): regressions of several runs are built in parallel.
+  virtual void Compute(const double* q, const double* qd, const double* qdd, double* Y) const = 0;
+};
+
 // The model identified by inverse dynamics: its regressor and display units.
 struct IdentifyModel {
   std::string name;          // as given: "emps", "emps_asymmetric", "rt_robot", "xy_table", ...
@@ -74,6 +99,9 @@ struct IdentifyModel {
   ParameterList parameters;  // names, units, nominal values
   int axes = 0;              // number of axes
   std::vector<std::string> axis_units;  // default unit of each axis's force/torque
+  // Set for a model built at run time (identify/serial_chain_identify.h); `regressor` then only
+  // names it in reports.
+  std::shared_ptr<const RuntimeRegressor> runtime;
 };
 
 // Looks up a model: "xy_table" (mass_coulomb_2 with kg/N units), "emps", "emps_asymmetric",

@@ -13,7 +13,7 @@ install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RE
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/data/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/adaptune/examples
         COMPONENT runtime)
 
-set(_adaptune_libraries adaptune_models adaptune_data)
+set(_adaptune_libraries adaptune_models adaptune_data adaptune_data_urdf)
 foreach(_lib adaptune_identify adaptune_design)
   if(TARGET ${_lib})
     list(APPEND _adaptune_libraries ${_lib})
