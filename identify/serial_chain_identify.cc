@@ -332,9 +332,9 @@ FeasibleChainFit FitFeasibleChain(const SerialChainRegressor& model, const Regre
   so.linear_solver_type = ceres::DENSE_QR;
   so.logging_type = ceres::SILENT;
   so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
   so.num_threads = 1;
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);

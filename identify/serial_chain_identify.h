@@ -25,13 +25,15 @@ namespace adaptune {
 struct FeasibleChainOptions {
   bool enabled = false;
   // Weight of the pull of every link's log-Cholesky coordinates towards the starting point,
-  // relative to the mean squared column norm of the (R-reduced) regressor; it only decides the
-  // directions the data cannot see (e.g. all of link 1 but Izz_1). In [0, 1e-2], default 1e-8.
-  double regularisation = 1e-8;
+  // relative to the mean squared column norm of the (R-reduced) regressor. It decides the
+  // directions the data cannot see (e.g. all of link 1 but Izz_1) and keeps an optimum that the
+  // data push onto the boundary of the feasible set (a zero eigenvalue of J, where the
+  // log-Cholesky coordinates run off to -infinity) inside it. In [0, 1e-2], default 1e-5.
+  double regularisation = 1e-5;
   // Smallest eigenvalue of a starting pseudo-inertia, relative to its largest, when the OLS
   // projection is not feasible (the eigenvalues below are raised to it). In (0, 1), default 1e-3.
   double start_eigenvalue_floor = 1e-3;
-  int max_iterations = 200;  // Ceres iterations, >= 1
+  int max_iterations = 500;  // Ceres iterations, >= 1
   bool IsValid(std::string* why) const;
 };
 

@@ -17,7 +17,7 @@ model:
   serial_chain:
     urdf: ../robots/panda.urdf        # gravity -9.81 m/s^2 along base z
     base_parameters: {samples: 100, seed: 1}
-    feasible: {enabled: true}
+    feasible: {enabled: true, start_eigenvalue_floor: 0.2}   # 1e-3 (default) starts at the boundary: +34 % residual after 500 iterations
 runs:
   - label: gaz2019_trajectory_1
     role: estimation
