@@ -85,8 +85,8 @@ add_subdirectory(cli)
 if(ADAPTUNE_BUILD_PYTHON)
   # The module is a shared object: the static libraries linked into it are position-independent
   # code (the programs and tests stay position-independent executables as before).
-  set_target_properties(adaptune_models adaptune_data adaptune_identify adaptune_design
-                        adaptune_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(adaptune_models adaptune_data adaptune_data_urdf adaptune_identify
+                        adaptune_design adaptune_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
   add_subdirectory(cli/python)
 endif()
 # install(), the exported CMake package, the man page, bash completion and the Debian package.
