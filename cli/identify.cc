@@ -1,12 +1,18 @@
 #include "cli/identify.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 #include "cli/app.h"
 #include "cli/checks.h"
 #include "data/atomic_write.h"
+#include "data/csv.h"
+#include "data/mat.h"
 #include "identify/identify_spec.h"
 
 namespace adaptune::cli {
@@ -32,6 +38,53 @@ void PrintParameters(const ParameterFit& fit, std::ostream& out) {
                   p.fixed ? " (fixed)" : (p.at_bound ? " (at bound)" : ""));
     out << buf;
   }
+}
+
+// The idim parameters: the columns of PrintParameters, then the HAC sigma and the 95 % interval.
+void PrintIdimParameters(const ParameterFit& fit, std::ostream& out) {
+  char buf[320];
+  std::snprintf(buf, sizeof(buf), "  %-10s %17s %13s %9s  %-6s %13s  %s\n", "parameter", "value",
+                "sigma", "sigma %", "unit", "sigma HAC", "95 % CI (HAC)");
+  out << buf;
+  for (const auto& p : fit.parameters) {
+    std::snprintf(buf, sizeof(buf), "  %-10s %17.10g %13.6g %9.4f  %-6s %13.6g  [%.8g, %.8g]%s\n",
+                  p.name.c_str(), p.value, p.sigma, p.SigmaPercent(), p.unit.c_str(), p.sigma_hac,
+                  p.ci95_low, p.ci95_high,
+                  p.fixed ? " (fixed)" : (p.at_bound ? " (at bound)" : ""));
+    out << buf;
+  }
+  std::snprintf(buf, sizeof(buf),
+                "  sigma: %s (idim.covariance: %s); sigma HAC: Newey-West, Bartlett bandwidth "
+                "%.3g samples\n",
+                fit.sigma_method == "hac" ? "the HAC one" : "classical, assumes white residuals",
+                fit.sigma_method.c_str(), fit.hac_bandwidth);
+  out << buf;
+}
+
+// "whiteness ok (2 of 25 lags outside the 99 % band, p 0.31); input independence ok (...)".
+std::string ResidualVerdict(const ResidualAnalysis& a) {
+  char buf[400];
+  const CorrelationTest& w = a.whiteness;
+  std::string s;
+  std::snprintf(buf, sizeof(buf), "whiteness %s (%d of %d lags outside the %.0f %% band, p %.3g)",
+                w.passes ? "ok" : "FAILS", w.lags_outside, w.Lags(), 100.0 * a.confidence,
+                w.p_value);
+  s = buf;
+  if (a.worst_input >= 0) {
+    const CorrelationTest& x = a.independence[static_cast<std::size_t>(a.worst_input)];
+    int outside = 0, lags = 0;
+    for (const auto& t : a.independence) {
+      outside += t.lags_outside;
+      lags += t.Lags();
+    }
+    std::snprintf(buf, sizeof(buf),
+                  "; input independence %s (%d of %d lags outside over %zu inputs; worst %s, "
+                  "p %.3g Bonferroni)",
+                  a.independent ? "ok" : "FAILS", outside, lags, a.independence.size(),
+                  x.input.c_str(), a.independence_p);
+    s += buf;
+  }
+  return s;
 }
 
 void PrintBriefOe(const IdentifySpec& spec, const IdentificationResult& res, std::ostream& out) {
@@ -105,7 +158,7 @@ void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::
   out << buf;
   out << "  status: " << (s.status == IdimStatus::kConverged ? "converged" : s.ceres_termination)
       << " (" << s.iterations << " Ceres iterations)\n";
-  PrintParameters(s.fit, out);
+  PrintIdimParameters(s.fit, out);
   for (const auto& r : res.runs) {
     for (const auto& q : r.quality) {
       std::snprintf(buf, sizeof(buf),
@@ -113,6 +166,7 @@ void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::
                     r.validation ? "cross-test" : "estimation", q.signal.c_str(),
                     q.relative_error_pct, q.fit_pct, q.residual_rms, q.unit.c_str());
       out << buf;
+      if (q.analysed) out << "              residuals: " << ResidualVerdict(q.residuals) << "\n";
     }
   }
   for (const auto& w : res.warnings) out << "  warning: " << w << "\n";
@@ -120,6 +174,29 @@ void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::
                 "  time: load %.3g s, preprocess %.3g s, solve %.3g s, validate %.3g s\n",
                 res.load_s, res.preprocess_s, res.solve_s, res.validate_s);
   out << buf;
+}
+
+// The format of a --residuals file by its extension: "csv" or "mat"; else bad input (exit 2).
+std::string SeriesFormat(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".csv" || ext == ".mat") return ext.substr(1);
+  throw std::invalid_argument("--residuals " + path + ": extension '" + ext +
+                              "'; expected .csv or .mat");
+}
+
+// The bytes of the series file: CSV text, or MAT 5 written beside the target and read back (the
+// MAT writer writes files only), so that the series joins the all-or-nothing write.
+std::string SeriesContents(const LoggedRun& series, const std::string& path) {
+  if (SeriesFormat(path) == "csv") return FormatCsv(series);
+  const std::string tmp = AtomicTempPath(path) + ".series.mat";
+  WriteMat(series, tmp);
+  std::ifstream in(tmp, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+  return bytes.str();
 }
 
 }  // namespace
@@ -140,6 +217,10 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
       ->allow_extra_args(false);
   app.add_option("-o,--output", o.output, "write the fitted-parameter YAML (usable by simulate)");
   app.add_option("--report", o.report, "write the full report JSON");
+  app.add_option("--residuals", o.residuals,
+                 "idim: write the measured, predicted and residual force/torque of every run and "
+                 "axis (.csv or .mat; columns run, validation, axis, t [s], measured, predicted, "
+                 "residual)");
   app.add_flag("--json", o.json, "print the report JSON on stdout instead of the brief report");
   app.add_option("--expect", o.expect,
                  "expected parameters (YAML); exit 3 naming every parameter out of tolerance")
@@ -169,15 +250,21 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
   if (!o.expect.empty()) expected = LoadExpectedParameters(o.expect, o.rtol);
   if (!o.output.empty()) CheckOutputPath("-o", o.output);
   if (!o.report.empty()) CheckOutputPath("--report", o.report);
+  if (!o.residuals.empty()) {
+    CheckOutputPath("--residuals", o.residuals);
+    SeriesFormat(o.residuals);
+  }
 
   const IdentificationResult res = RunIdentification(spec);
   const bool usable = res.IsSolutionUsable();
   const std::string report = ReportJson(spec, res);
   try {
-    // Both or neither: a fitted file is never left without its report.
+    // All or none: a fitted file is never left without its report and series.
     std::vector<OutputFile> files;
     if (usable && !o.output.empty()) files.push_back({o.output, FittedParametersYaml(spec, res)});
     if (!o.report.empty()) files.push_back({o.report, report});
+    if (usable && !o.residuals.empty())
+      files.push_back({o.residuals, SeriesContents(PredictionSeries(res), o.residuals)});
     WriteAllOrNothing(files);
   } catch (const std::exception& e) {
     err << "adaptune identify: cannot write an output: " << e.what() << "\n";

@@ -1,5 +1,6 @@
 // `adaptune identify SPEC.yaml [--set key=value]... [--run FILE]... [--validate FILE]...
-//  [-o fitted.yaml] [--report report.json] [--json] [--expect EXPECTED.yaml [--rtol R]]`
+//  [-o fitted.yaml] [--report report.json] [--residuals series.csv|.mat] [--json]
+//  [--expect EXPECTED.yaml [--rtol R]]`
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@ struct IdentifyOptions {
   std::vector<std::string> validate;   // --validate: add validation runs
   std::string output;                  // -o: fitted-parameter YAML
   std::string report;                  // --report: report JSON
+  std::string residuals;               // --residuals: measured/predicted/residual series
   bool json = false;                   // --json: report JSON on stdout
   std::string expect;                  // --expect: expected-parameter YAML
   double rtol = -1.0;                  // --rtol: default relative tolerance (< 0 = the file's)

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "identify/residual_analysis.h"
+
 namespace adaptune {
 
 // One estimated (or fixed) parameter.
@@ -28,6 +30,16 @@ struct FittedParameter {
   bool fixed = false;                                       // held at `value`, not estimated
   bool at_bound = false;                                    // the estimate sits on lower or upper
   bool identifiable = true;  // false when its σ could not be computed (rank deficiency)
+  // Both standard deviations where the method computes them (idim) [unit], NaN otherwise:
+  // classical s^2 (A^T A)^-1, which assumes white residuals, and the HAC sandwich
+  // (identify/covariance.h), which stays honest when they are coloured. `sigma` is one of them
+  // (ParameterFit::sigma_method).
+  double sigma_classical = std::numeric_limits<double>::quiet_NaN();
+  double sigma_hac = std::numeric_limits<double>::quiet_NaN();
+  // 95 % confidence interval value -+ 1.96 sigma_hac [unit] (ParameterFit::ci_method); NaN
+  // when sigma_hac is.
+  double ci95_low = std::numeric_limits<double>::quiet_NaN();
+  double ci95_high = std::numeric_limits<double>::quiet_NaN();
   // 100 σ / |value| [%]; NaN when value = 0 or σ is NaN.
   double SigmaPercent() const {
     return value == 0.0 ? std::numeric_limits<double>::quiet_NaN()
@@ -70,6 +82,10 @@ struct FitQuality {
   double relative_error_pct = 0.0;
   // 100 (1 - ||y - yhat|| / ||y - mean(y)||) [%] (MATLAB compare's NRMSE fit).
   double fit_pct = 0.0;
+  // Whiteness of the residual and its independence from the inputs (idim: the regressor
+  // columns), when analysed (`analysed`).
+  bool analysed = false;
+  ResidualAnalysis residuals;
 };
 
 // Everything a fit produces. The covariance and correlation are over the free parameters, in
@@ -82,6 +98,13 @@ struct ParameterFit {
   Eigen::MatrixXd correlation;    // [-]; NaN rows/cols likewise
   double condition_number = 0.0;  // of the (column-scaled) regressor or Jacobian
   double noise_variance = 0.0;    // residual variance estimate used to scale the covariance
+  // Which covariance `covariance` and every parameter's `sigma` are: "classical" or "hac".
+  std::string sigma_method = "classical";
+  // Both covariances when the method computes them (idim), else empty; NaN rows/cols likewise.
+  Eigen::MatrixXd covariance_classical;
+  Eigen::MatrixXd covariance_hac;
+  double hac_bandwidth = std::numeric_limits<double>::quiet_NaN();  // Bartlett S [samples]
+  std::string ci_method;  // how ci95_low/high were formed ("" = not computed)
   std::vector<UnidentifiableDirection> unidentifiable;
   std::vector<FitQuality> quality;  // one per fitted signal (and per run, when several)
   std::vector<std::string> warnings;

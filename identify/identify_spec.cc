@@ -70,13 +70,46 @@ nlohmann::json MatrixJson(const Eigen::MatrixXd& m) {
   return j;
 }
 
+nlohmann::json CorrelationJson(const CorrelationTest& t) {
+  nlohmann::json values = nlohmann::json::array();
+  for (double v : t.values) values.push_back(Jd(v));
+  nlohmann::json j = {{"first_lag", t.first_lag},
+                      {"values", values},
+                      {"band", Jd(t.band)},
+                      {"lags_outside", t.lags_outside},
+                      {"lags", t.Lags()},
+                      {"statistic", Jd(t.statistic)},
+                      {"dof", t.dof},
+                      {"p_value", Jd(t.p_value)},
+                      {"passes", t.passes}};
+  if (!t.input.empty()) j["input"] = t.input;
+  return j;
+}
+
 nlohmann::json QualityJson(const FitQuality& q) {
-  return {{"signal", q.signal},
-          {"unit", q.unit},
-          {"samples", q.num_samples},
-          {"residual_rms", Jd(q.residual_rms)},
-          {"relative_error_pct", Jd(q.relative_error_pct)},
-          {"fit_pct", Jd(q.fit_pct)}};
+  nlohmann::json j = {{"signal", q.signal},
+                      {"unit", q.unit},
+                      {"samples", q.num_samples},
+                      {"residual_rms", Jd(q.residual_rms)},
+                      {"relative_error_pct", Jd(q.relative_error_pct)},
+                      {"fit_pct", Jd(q.fit_pct)}};
+  if (q.analysed) {
+    const ResidualAnalysis& a = q.residuals;
+    nlohmann::json inputs = nlohmann::json::array();
+    for (const auto& t : a.independence) inputs.push_back(CorrelationJson(t));
+    j["residual_analysis"] = {
+        {"confidence", a.confidence},
+        {"whiteness", CorrelationJson(a.whiteness)},
+        {"independence",
+         {{"independent", a.independent},
+          {"p_value_bonferroni", Jd(a.independence_p)},
+          {"worst_input",
+           a.worst_input >= 0
+               ? nlohmann::json(a.independence[static_cast<std::size_t>(a.worst_input)].input)
+               : nlohmann::json(nullptr)},
+          {"inputs", inputs}}}};
+  }
+  return j;
 }
 
 const char* LossName(IdimLoss l) {
@@ -91,6 +124,29 @@ const char* LossName(IdimLoss l) {
       break;
   }
   return "squared";
+}
+
+// The rows of one axis of a regression (in time order) and their times.
+struct AxisRows {
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  std::vector<double> t_s;
+};
+AxisRows RowsOfAxis(const Regression& reg, int axis) {
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index k = 0; k < reg.X.rows(); ++k)
+    if (reg.row_axis[static_cast<std::size_t>(k)] == axis) rows.push_back(k);
+  AxisRows out;
+  out.X.resize(static_cast<Eigen::Index>(rows.size()), reg.X.cols());
+  out.y.resize(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    out.X.row(static_cast<Eigen::Index>(k)) = reg.X.row(rows[k]);
+    out.y(static_cast<Eigen::Index>(k)) = reg.y(rows[k]);
+    out.t_s.push_back(static_cast<std::size_t>(rows[k]) < reg.row_time_s.size()
+                          ? reg.row_time_s[static_cast<std::size_t>(rows[k])]
+                          : std::numeric_limits<double>::quiet_NaN());
+  }
+  return out;
 }
 
 // --- the oe: section ---------------------------------------------------------------------------
@@ -783,6 +839,13 @@ nlohmann::json ParametersJson(const ParameterFit& f) {
                  {"fixed", p.fixed},
                  {"at_bound", p.at_bound},
                  {"identifiable", p.identifiable}});
+  if (f.method == "idim")
+    for (std::size_t i = 0; i < f.parameters.size(); ++i) {
+      const FittedParameter& p = f.parameters[i];
+      a[i]["sigma_classical"] = Jd(p.sigma_classical);
+      a[i]["sigma_hac"] = Jd(p.sigma_hac);
+      a[i]["ci95"] = {Jd(p.ci95_low), Jd(p.ci95_high)};
+    }
   return a;
 }
 
@@ -797,6 +860,13 @@ void AddFitJson(const ParameterFit& f, nlohmann::json* j) {
   (*j)["correlation"] = MatrixJson(f.correlation);
   (*j)["condition_number_scaled"] = Jd(f.condition_number);
   (*j)["noise_variance"] = Jd(f.noise_variance);
+  if (f.method == "idim") {
+    (*j)["sigma_method"] = f.sigma_method;
+    (*j)["covariance_classical"] = MatrixJson(f.covariance_classical);
+    (*j)["covariance_hac"] = MatrixJson(f.covariance_hac);
+    (*j)["hac_bandwidth_samples"] = Jd(f.hac_bandwidth);
+    (*j)["ci95_method"] = f.ci_method;
+  }
   nlohmann::json unidentifiable = nlohmann::json::array();
   for (const auto& u : f.unidentifiable)
     unidentifiable.push_back({{"parameters", u.parameters},
@@ -1030,8 +1100,8 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
 
   // --- preprocessing -------------------------------------------------------------------------
   const Field pf = root["preprocessing"];
-  pf.CheckKeys(
-      {"sample_period_s", "lowpass", "trim", "decimate", "sign_deadband", "zoh_force_average"});
+  pf.CheckKeys({"sample_period_s", "lowpass", "force_lowpass", "trim", "decimate", "sign_deadband",
+                "zoh_force_average"});
   PreprocessOptions& pre = s.preprocess;
   pre.sample_period_s = pf.Double("sample_period_s", 0.0);
   if (!(pre.sample_period_s >= 0.0)) pf["sample_period_s"].Fail(">= 0 (0 = from the time channel)");
@@ -1049,6 +1119,29 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   pre.lowpass_cutoff_normalised = lf.Double("cutoff_normalised", 0.2);
   if (!(pre.lowpass_cutoff_normalised > 0.0 && pre.lowpass_cutoff_normalised < 1.0))
     lf["cutoff_normalised"].Fail("in (0, 1)");
+  // The force/torque low-pass: present = on (enabled: true), its order and cut-off defaulting
+  // to the position low-pass's.
+  const Field ff = pf["force_lowpass"];
+  ff.CheckKeys({"enabled", "order", "cutoff_hz", "cutoff_normalised"});
+  if (ff.IsDefined() && !ff.IsMap())
+    ff.Fail("a map {enabled, order, cutoff_hz | cutoff_normalised}");
+  pre.force_lowpass = ff.IsDefined() && ff.Bool("enabled", true);
+  pre.force_lowpass_order = ff.Int("order", pre.lowpass_order);
+  if (pre.force_lowpass_order < 1 || pre.force_lowpass_order > 20) ff["order"].Fail("1..20");
+  if (ff["cutoff_hz"].IsDefined() && ff["cutoff_normalised"].IsDefined())
+    ff["cutoff_normalised"].Fail("absent when cutoff_hz is given (one of them)");
+  pre.force_lowpass_cutoff_hz = pre.lowpass_cutoff_hz;
+  pre.force_lowpass_cutoff_normalised = pre.lowpass_cutoff_normalised;
+  if (ff["cutoff_hz"].IsDefined()) {
+    pre.force_lowpass_cutoff_hz = ff["cutoff_hz"].AsDouble();
+    if (!(pre.force_lowpass_cutoff_hz > 0.0)) ff["cutoff_hz"].Fail("> 0");
+  }
+  if (ff["cutoff_normalised"].IsDefined()) {
+    pre.force_lowpass_cutoff_hz = std::numeric_limits<double>::quiet_NaN();
+    pre.force_lowpass_cutoff_normalised = ff["cutoff_normalised"].AsDouble();
+    if (!(pre.force_lowpass_cutoff_normalised > 0.0 && pre.force_lowpass_cutoff_normalised < 1.0))
+      ff["cutoff_normalised"].Fail("in (0, 1)");
+  }
   const Field tf = pf["trim"];
   tf.CheckKeys({"start_samples", "end_samples"});
   pre.trim_start = tf.Int("start_samples", 0);
@@ -1064,7 +1157,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   // --- idim ----------------------------------------------------------------------------------
   const Field idf = root["idim"];
   idf.CheckKeys({"loss", "loss_scale", "noise_variance", "rank_tolerance", "residual_blocks",
-                 "max_iterations"});
+                 "max_iterations", "covariance", "hac_bandwidth_samples", "residual_analysis"});
   const std::string loss = idf.String("loss", "squared");
   if (loss == "squared")
     s.idim.loss = IdimLoss::kSquared;
@@ -1094,6 +1187,26 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   s.idim.dense_block = blocks == "dense";
   s.idim.max_iterations = idf.Int("max_iterations", 50);
   if (s.idim.max_iterations < 1) idf["max_iterations"].Fail(">= 1");
+  const std::string cov = idf.String("covariance", "classical");
+  if (cov == "classical")
+    s.idim.covariance = IdimCovariance::kClassical;
+  else if (cov == "hac")
+    s.idim.covariance = IdimCovariance::kHac;
+  else
+    idf["covariance"].Fail("classical or hac");
+  const Field bw = idf["hac_bandwidth_samples"];
+  if (bw.IsDefined() && !(bw.IsScalar() && bw.AsString() == "auto")) {
+    s.idim.hac.bandwidth = bw.AsDouble();
+    if (!(s.idim.hac.bandwidth >= 0.0) || !std::isfinite(s.idim.hac.bandwidth))
+      bw.Fail("auto or a number >= 0 [samples]");
+  }
+  const Field raf = idf["residual_analysis"];
+  raf.CheckKeys({"max_lags", "confidence"});
+  s.idim.residual_analysis.max_lags = raf.Int("max_lags", 25);
+  if (s.idim.residual_analysis.max_lags < 1) raf["max_lags"].Fail(">= 1");
+  s.idim.residual_analysis.confidence = raf.Double("confidence", 0.99);
+  if (!(s.idim.residual_analysis.confidence > 0.0 && s.idim.residual_analysis.confidence < 1.0))
+    raf["confidence"].Fail("in (0, 1)");
 
   // --- parameters ----------------------------------------------------------------------------
   s.parameters.assign(s.model.parameters.size(), ParameterSetup{});
@@ -1175,6 +1288,7 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
   std::vector<Regression> est;
   std::vector<std::string> est_labels;
   std::vector<Regression> val(spec.runs.size());
+  std::vector<std::size_t> est_of_run(spec.runs.size(), 0);  // index into est
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
     Prepared& p = prepared[i];
     res.load_s = std::max(res.load_s, p.load_s);
@@ -1186,6 +1300,7 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
       val[i] = std::move(p.regression);
     } else {
       est_labels.push_back(spec.runs[i].label);
+      est_of_run[i] = est.size();
       est.push_back(std::move(p.regression));
     }
   }
@@ -1201,30 +1316,61 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
   t0 = Clock::now();
   const Eigen::VectorXd theta = ParameterValues(res.idim.fit);
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
-    if (!spec.runs[i].validation) {
+    const bool validation = spec.runs[i].validation;
+    const Regression& reg = validation ? val[i] : est[est_of_run[i]];
+    if (!validation) {
       const std::string prefix = spec.runs[i].label + " axis ";
       for (const auto& q : res.idim.fit.quality)
         if (q.signal.rfind(prefix, 0) == 0) res.runs[i].quality.push_back(q);
-      continue;
     }
-    const Regression& reg = val[i];
     for (int a = 0; a < spec.model.axes; ++a) {
-      std::vector<Eigen::Index> rows;
-      for (Eigen::Index k = 0; k < reg.X.rows(); ++k)
-        if (reg.row_axis[static_cast<std::size_t>(k)] == a) rows.push_back(k);
-      Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), reg.X.cols());
-      Eigen::VectorXd y(static_cast<Eigen::Index>(rows.size()));
-      for (std::size_t k = 0; k < rows.size(); ++k) {
-        X.row(static_cast<Eigen::Index>(k)) = reg.X.row(rows[k]);
-        y(static_cast<Eigen::Index>(k)) = reg.y(rows[k]);
-      }
-      res.runs[i].quality.push_back(
-          EvaluateFit(X, y, theta, spec.runs[i].label + " axis " + std::to_string(a),
-                      spec.channels.axes[static_cast<std::size_t>(a)].unit));
+      const AxisRows part = RowsOfAxis(reg, a);
+      const std::string& unit = spec.channels.axes[static_cast<std::size_t>(a)].unit;
+      if (validation)
+        res.runs[i].quality.push_back(
+            EvaluateFit(part.X, part.y, theta, spec.runs[i].label + " axis " + std::to_string(a),
+                        unit, &spec.idim.residual_analysis, &spec.model.parameters));
+      RunOutcome::Series s;
+      s.axis = a;
+      s.unit = unit;
+      s.t_s = part.t_s;
+      s.measured.assign(part.y.data(), part.y.data() + part.y.size());
+      const Eigen::VectorXd yhat = part.X * theta;
+      s.predicted.assign(yhat.data(), yhat.data() + yhat.size());
+      res.runs[i].series.push_back(std::move(s));
     }
   }
   res.validate_s = Seconds(t0);
   return res;
+}
+
+LoggedRun PredictionSeries(const IdentificationResult& res) {
+  LoggedRun out;
+  if (res.method == "oe") return out;
+  std::vector<double> run, validation, axis, t, measured, predicted, residual;
+  for (std::size_t i = 0; i < res.runs.size(); ++i)
+    for (const auto& s : res.runs[i].series)
+      for (std::size_t k = 0; k < s.measured.size(); ++k) {
+        run.push_back(static_cast<double>(i));
+        validation.push_back(res.runs[i].validation ? 1.0 : 0.0);
+        axis.push_back(s.axis);
+        t.push_back(s.t_s[k]);
+        measured.push_back(s.measured[k]);
+        predicted.push_back(s.predicted[k]);
+        residual.push_back(s.measured[k] - s.predicted[k]);
+      }
+  std::string units;  // e.g. "N; N m": the force/torque unit of each axis
+  if (!res.runs.empty())
+    for (const auto& s : res.runs[0].series)
+      units += (units.empty() ? "" : "; ") + (s.unit.empty() ? std::string("-") : s.unit);
+  out.Add("run", "-", run);
+  out.Add("validation", "-", validation);
+  out.Add("axis", "-", axis);
+  out.Add("t", "s", t);
+  out.Add("measured", units, measured);
+  out.Add("predicted", units, predicted);
+  out.Add("residual", units, residual);
+  return out;
 }
 
 std::string FittedParametersYaml(const IdentifySpec& spec, const IdentificationResult& res) {
@@ -1305,6 +1451,11 @@ std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res
                           {"cutoff_normalised", p.lowpass_cutoff_normalised}}},
                         {"derivatives", "central differences (MATLAB gradient), twice"},
                         {"trim", {{"start_samples", p.trim_start}, {"end_samples", p.trim_end}}},
+                        {"force_lowpass",
+                         {{"enabled", p.force_lowpass},
+                          {"order", p.force_lowpass_order},
+                          {"cutoff_hz", Jd(p.force_lowpass_cutoff_hz)},
+                          {"cutoff_normalised", p.force_lowpass_cutoff_normalised}}},
                         {"decimate", p.decimation},
                         {"sign_deadband", p.sign_deadband},
                         {"zoh_force_average", p.zoh_force_average}};
@@ -1314,7 +1465,14 @@ std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res
       {"noise_variance",
        spec.idim.noise_variance == NoiseVariance::kMatlabStd ? "matlab_std" : "residual_dof"},
       {"rank_tolerance", spec.idim.rank_tolerance},
-      {"residual_blocks", spec.idim.dense_block ? "dense" : "per_sample"}};
+      {"residual_blocks", spec.idim.dense_block ? "dense" : "per_sample"},
+      {"covariance", spec.idim.covariance == IdimCovariance::kHac ? "hac" : "classical"},
+      {"hac_bandwidth_samples", std::isnan(spec.idim.hac.bandwidth)
+                                    ? nlohmann::json("auto")
+                                    : nlohmann::json(spec.idim.hac.bandwidth)},
+      {"residual_analysis",
+       {{"max_lags", spec.idim.residual_analysis.max_lags},
+        {"confidence", spec.idim.residual_analysis.confidence}}}};
   j["timings_s"] = {{"load", res.load_s},
                     {"preprocess", res.preprocess_s},
                     {"solve", res.solve_s},

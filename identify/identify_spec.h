@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "data/logged_run.h"
 #include "data/yaml_reader.h"
 #include "identify/idim.h"
 #include "identify/output_error.h"
@@ -113,6 +114,14 @@ struct RunOutcome {
   std::vector<std::string> state_names;
   std::vector<double> initial_state;
   std::string simulation_message;  // oe: why the simulation of this run failed ("" = ok)
+  // idim: per axis, the measured force/torque of every regression row, the fitted model's
+  // prediction X theta and the row's time (validation runs: the cross-test).
+  struct Series {
+    int axis = 0;
+    std::string unit;
+    std::vector<double> t_s, measured, predicted;
+  };
+  std::vector<Series> series;
 };
 
 struct IdentificationResult {
@@ -142,6 +151,12 @@ struct IdentificationResult {
 // every validation run with the fitted parameters. Throws std::invalid_argument (bad data, naming
 // the file) or std::runtime_error (unreadable files); a solver failure is IdimSummary::status.
 IdentificationResult RunIdentification(const IdentifySpec& spec);
+
+// The measured, predicted and residual series of every run and axis of an idim result as one
+// table, row by row: channels run (index into result.runs), validation (0/1), axis, t [s],
+// measured, predicted, residual (= measured - predicted) [the axis's force/torque unit]. Empty
+// (no channels) for method oe.
+LoggedRun PredictionSeries(const IdentificationResult& result);
 
 // The fitted-parameter YAML (docs/identify.md): method, model, regressor, spec, inputs with
 // sha256, and `parameters: {NAME: {value, sigma, sigma_pct, unit, lower, upper, fixed,

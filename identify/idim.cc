@@ -75,6 +75,64 @@ TallSvd SvdOfTall(const Eigen::MatrixXd& M) {
   return {svd.singularValues(), svd.matrixV()};
 }
 
+// The HAC scores h_t = sum over the rows i of sample t of omega_i e_i a_i (a_i the row of A):
+// the rows of one run and sample (its axes) are summed, since they share the instant; the runs
+// are independent segments. Rows are grouped by run, then axis, each group in time order, so a
+// row's sample is its position within its (run, axis) group. Without row_run/row_axis every row
+// is a sample of one segment.
+struct SampleScores {
+  Eigen::MatrixXd h;
+  std::vector<Segment> segments;
+};
+SampleScores ScoresBySample(const Regression& reg, const Eigen::MatrixXd& A,
+                            const Eigen::VectorXd& weighted_score) {
+  const Eigen::Index n = A.rows();
+  SampleScores out;
+  if (reg.row_run.size() != static_cast<std::size_t>(n) ||
+      reg.row_axis.size() != static_cast<std::size_t>(n)) {
+    out.h = weighted_score.asDiagonal() * A;
+    out.segments.push_back({0, n});
+    return out;
+  }
+  // Sample index of each row within its run, and each run's length in samples.
+  std::vector<Eigen::Index> sample(static_cast<std::size_t>(n));
+  std::vector<int> runs;  // runs in order of appearance
+  std::vector<Eigen::Index> run_length;
+  std::vector<std::vector<Eigen::Index>> counts;  // per run, per axis
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int r = reg.row_run[static_cast<std::size_t>(i)];
+    const int a = reg.row_axis[static_cast<std::size_t>(i)];
+    std::size_t ri = 0;
+    while (ri < runs.size() && runs[ri] != r) ++ri;
+    if (ri == runs.size()) {
+      runs.push_back(r);
+      counts.emplace_back();
+      run_length.push_back(0);
+    }
+    auto& c = counts[ri];
+    if (c.size() <= static_cast<std::size_t>(a)) c.resize(static_cast<std::size_t>(a) + 1, 0);
+    sample[static_cast<std::size_t>(i)] = c[static_cast<std::size_t>(a)]++;
+    run_length[ri] = std::max(run_length[ri], c[static_cast<std::size_t>(a)]);
+  }
+  std::vector<Eigen::Index> offset(runs.size(), 0);
+  Eigen::Index total = 0;
+  for (std::size_t ri = 0; ri < runs.size(); ++ri) {
+    offset[ri] = total;
+    out.segments.push_back({total, total + run_length[ri]});
+    total += run_length[ri];
+  }
+  out.h = Eigen::MatrixXd::Zero(total, A.cols());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    std::size_t ri = 0;
+    while (runs[ri] != reg.row_run[static_cast<std::size_t>(i)]) ++ri;
+    out.h.row(offset[ri] + sample[static_cast<std::size_t>(i)]) += weighted_score(i) * A.row(i);
+  }
+  return out;
+}
+
+// sqrt of the diagonal; NaN where the covariance is NaN.
+double SigmaOf(const Eigen::MatrixXd& cov, Eigen::Index c) { return std::sqrt(cov(c, c)); }
+
 }  // namespace
 
 bool IdimOptions::IsValid(std::string* why) const {
@@ -87,6 +145,8 @@ bool IdimOptions::IsValid(std::string* why) const {
     r = "idim.max_iterations = " + std::to_string(max_iterations) + "; expected >= 1";
   else if (!(function_tolerance > 0.0) || !std::isfinite(function_tolerance))
     r = "idim.function_tolerance = " + Num(function_tolerance) + "; expected finite and > 0";
+  else if (!hac.IsValid(&r) || !residual_analysis.IsValid(&r))
+    r = "idim." + r;
   if (why != nullptr) *why = r;
   return r.empty();
 }
@@ -128,7 +188,8 @@ std::string IdimSummary::BriefReport() const {
 
 FitQuality EvaluateFit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                        const Eigen::VectorXd& theta, const std::string& signal,
-                       const std::string& unit) {
+                       const std::string& unit, const ResidualAnalysisOptions* analysis,
+                       const ParameterList* parameters) {
   FitQuality q;
   q.signal = signal;
   q.unit = unit;
@@ -141,6 +202,15 @@ FitQuality EvaluateFit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
   q.relative_error_pct = yn > 0.0 ? 100.0 * en / yn : kNaN;
   const double dev = (y.array() - y.mean()).matrix().norm();
   q.fit_pct = dev > 0.0 ? 100.0 * (1.0 - en / dev) : kNaN;
+  if (analysis != nullptr) {
+    std::vector<std::string> names;
+    for (Eigen::Index c = 0; c < X.cols(); ++c)
+      names.push_back(parameters != nullptr && static_cast<std::size_t>(c) < parameters->size()
+                          ? "regressor of " + (*parameters)[static_cast<std::size_t>(c)].name
+                          : "column " + std::to_string(c));
+    q.residuals = AnalyseResiduals(e, X, names, *analysis);
+    q.analysed = true;
+  }
   return q;
 }
 
@@ -347,6 +417,32 @@ IdimSummary SolveIdim(const Regression& reg, const ParameterList& parameters,
       cov.col(c).setConstant(kNaN);
     }
   }
+  // HAC sandwich with the same bread, (A^T Omega A)^-1 = cov / s^2, its unidentifiable
+  // rows/cols NaN like the classical one's.
+  Eigen::MatrixXd bread = Eigen::MatrixXd::Zero(nf, nf);
+  if (s2 > 0.0) bread = cov.unaryExpr([s2](double v) { return std::isfinite(v) ? v / s2 : 0.0; });
+  const SampleScores scores = ScoresBySample(reg, A, omega.cwiseProduct(e_w));
+  const HacCovariance hac = HacSandwich(bread, scores.h, scores.segments, options.hac);
+  Eigen::MatrixXd cov_hac = hac.covariance;
+  for (Eigen::Index c = 0; c < nf; ++c) {
+    if (identifiable[static_cast<std::size_t>(c)]) continue;
+    cov_hac.row(c).setConstant(kNaN);
+    cov_hac.col(c).setConstant(kNaN);
+  }
+  out.fit.covariance_classical = cov;
+  out.fit.covariance_hac = cov_hac;
+  out.fit.hac_bandwidth = hac.bandwidth;
+  out.fit.ci_method = "value -+ 1.959964 sigma_hac (normal, 95 %)";
+  const bool use_hac = options.covariance == IdimCovariance::kHac;
+  out.fit.sigma_method = use_hac ? "hac" : "classical";
+  if (use_hac) {
+    cov = cov_hac;
+    out.covariance_method =
+        "Newey-West HAC sandwich (A^T A)^-1 Omega (A^T A)^-1, Bartlett kernel, bandwidth " +
+        Num(hac.bandwidth) + " samples" +
+        (std::isnan(options.hac.bandwidth) ? " (Andrews AR(1) plug-in)" : "") +
+        ", scores summed over the axes of each sample, runs independent, times N / (N - p)";
+  }
   out.fit.covariance = cov;
   out.fit.correlation.resize(nf, nf);
   for (Eigen::Index i = 0; i < nf; ++i)
@@ -368,11 +464,17 @@ IdimSummary SolveIdim(const Regression& reg, const ParameterList& parameters,
     fp.fixed = s.fixed;
     if (s.fixed) {
       fp.value = s.initial;
-      fp.sigma = 0.0;
+      fp.sigma = fp.sigma_classical = fp.sigma_hac = 0.0;
+      fp.ci95_low = fp.ci95_high = fp.value;
     } else {
       fp.value = theta(c);
       fp.identifiable = identifiable[static_cast<std::size_t>(c)];
       fp.sigma = fp.identifiable ? std::sqrt(cov(c, c)) : kNaN;
+      fp.sigma_classical = fp.identifiable ? SigmaOf(out.fit.covariance_classical, c) : kNaN;
+      fp.sigma_hac = fp.identifiable ? SigmaOf(cov_hac, c) : kNaN;
+      const double half = ConfidenceHalfWidth(fp.sigma_hac);
+      fp.ci95_low = fp.value - half;
+      fp.ci95_high = fp.value + half;
       const double tol = 1e-12 * std::max(1.0, std::abs(fp.value));
       fp.at_bound = (std::isfinite(s.lower) && fp.value <= s.lower + tol) ||
                     (std::isfinite(s.upper) && fp.value >= s.upper - tol);
@@ -425,8 +527,8 @@ IdimSummary SolveIdim(const Regression& reg, const ParameterList& parameters,
         const std::string unit = static_cast<std::size_t>(a) < axis_units.size()
                                      ? axis_units[static_cast<std::size_t>(a)]
                                      : "";
-        out.fit.quality.push_back(
-            EvaluateFit(Xg, yg, all, label + " axis " + std::to_string(a), unit));
+        out.fit.quality.push_back(EvaluateFit(Xg, yg, all, label + " axis " + std::to_string(a),
+                                              unit, &options.residual_analysis, &parameters));
       }
     }
   } else {

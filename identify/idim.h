@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "identify/covariance.h"
 #include "identify/fit_result.h"
 #include "identify/regression.h"
 #include "models/parameters.h"
@@ -25,6 +26,12 @@ enum class NoiseVariance {
   kMatlabStd,    // std(e)^2 (mean removed, N - 1), the EMPS benchmark script's std(e)
 };
 
+// Which covariance is `sigma` (and ParameterFit::covariance); both are always computed.
+enum class IdimCovariance {
+  kClassical,  // s^2 (A^T A)^-1: assumes white residuals (default; the EMPS benchmark's figure)
+  kHac,        // the Newey-West HAC sandwich (identify/covariance.h): honest under coloured ones
+};
+
 // Options of SolveIdim.
 struct IdimOptions {
   IdimLoss loss = IdimLoss::kSquared;  // default: plain least squares
@@ -36,7 +43,10 @@ struct IdimOptions {
   // One dense residual block for the whole regression (analytic Jacobian X) when true; one block
   // per row otherwise. A robust loss always uses one block per row (the loss acts per residual).
   bool dense_block = true;
-  int max_iterations = 50;  // Ceres iterations (>= 1)
+  IdimCovariance covariance = IdimCovariance::kClassical;
+  HacOptions hac;                             // the HAC covariance's bandwidth
+  ResidualAnalysisOptions residual_analysis;  // lags and confidence of the residual tests
+  int max_iterations = 50;                    // Ceres iterations (>= 1)
   // Ceres stops when |cost change| / cost < function_tolerance (> 0), default 1e-15.
   double function_tolerance = 1e-15;
 
@@ -86,10 +96,13 @@ IdimSummary SolveIdim(const Regression& regression, const ParameterList& paramet
                       const std::vector<std::string>& run_labels = {},
                       const std::vector<std::string>& axis_units = {});
 
-// Quality of the prediction X theta of y (all rows, unweighted).
+// Quality of the prediction X theta of y (all rows, unweighted). With `analysis`, also the
+// residual analysis (`analysed` true) of y - X theta against the columns of X as inputs, named
+// by `parameters`.
 FitQuality EvaluateFit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                        const Eigen::VectorXd& theta, const std::string& signal,
-                       const std::string& unit);
+                       const std::string& unit, const ResidualAnalysisOptions* analysis = nullptr,
+                       const ParameterList* parameters = nullptr);
 
 // Full parameter vector (fixed and free) of a fit, in the model's order.
 Eigen::VectorXd ParameterValues(const ParameterFit& fit);

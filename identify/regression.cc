@@ -85,6 +85,16 @@ bool PreprocessOptions::IsValid(std::string* why) const {
   else if (!(lowpass_cutoff_normalised > 0.0 && lowpass_cutoff_normalised < 1.0))
     r = "preprocessing.lowpass.cutoff_normalised = " + Num(lowpass_cutoff_normalised) +
         "; expected in (0, 1)";
+  else if (force_lowpass_order < 1 || force_lowpass_order > 20)
+    r = "preprocessing.force_lowpass.order = " + std::to_string(force_lowpass_order) +
+        "; expected 1..20";
+  else if (!std::isnan(force_lowpass_cutoff_hz) &&
+           !(force_lowpass_cutoff_hz > 0.0 && std::isfinite(force_lowpass_cutoff_hz)))
+    r = "preprocessing.force_lowpass.cutoff_hz = " + Num(force_lowpass_cutoff_hz) +
+        "; expected > 0";
+  else if (!(force_lowpass_cutoff_normalised > 0.0 && force_lowpass_cutoff_normalised < 1.0))
+    r = "preprocessing.force_lowpass.cutoff_normalised = " + Num(force_lowpass_cutoff_normalised) +
+        "; expected in (0, 1)";
   else if (trim_start < 0)
     r = "preprocessing.trim.start_samples = " + std::to_string(trim_start) + "; expected >= 0";
   else if (trim_end < 0)
@@ -223,6 +233,8 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
   const std::size_t trims = static_cast<std::size_t>(pre.trim_start + pre.trim_end);
   std::size_t need = trims + 3;
   if (pre.lowpass) need = std::max(need, static_cast<std::size_t>(3 * pre.lowpass_order + 1));
+  if (pre.force_lowpass)
+    need = std::max(need, static_cast<std::size_t>(3 * pre.force_lowpass_order + 1));
   if (pre.decimation > 1) need = std::max(need, trims + 25);
   need = std::max(need, trims + static_cast<std::size_t>(model.parameters.size()) + 1);
   if (n < need) {
@@ -238,16 +250,30 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
 
   Regression reg;
   reg.sample_period_s.push_back(dt);
-  double fs = 1.0 / dt;
-  double wn = pre.lowpass_cutoff_normalised;
-  if (!std::isnan(pre.lowpass_cutoff_hz)) {
-    wn = pre.lowpass_cutoff_hz / (fs / 2.0);
-    if (!(wn > 0.0 && wn < 1.0))
-      throw std::invalid_argument(
-          "preprocessing.lowpass.cutoff_hz = " + Num(pre.lowpass_cutoff_hz) +
-          "; expected below the Nyquist "
-          "frequency " +
-          Num(fs / 2.0) + " Hz of " + run.DisplayName());
+  const double fs = 1.0 / dt;
+  // The normalised cut-off of a low-pass given in Hz (or normalised when hz is NaN).
+  auto normalised_cutoff = [&](double hz, double normalised, const std::string& field) {
+    if (std::isnan(hz)) return normalised;
+    const double w = hz / (fs / 2.0);
+    if (!(w > 0.0 && w < 1.0))
+      throw std::invalid_argument(field + " = " + Num(hz) + "; expected below the Nyquist " +
+                                  "frequency " + Num(fs / 2.0) + " Hz of " + run.DisplayName());
+    return w;
+  };
+  const double wn = normalised_cutoff(pre.lowpass_cutoff_hz, pre.lowpass_cutoff_normalised,
+                                      "preprocessing.lowpass.cutoff_hz");
+  // Forces/torques (scaled), low-passed when asked; empty otherwise (then read in place).
+  std::vector<std::vector<double>> filtered_force;
+  if (pre.force_lowpass) {
+    const TransferFunction fb = ButterLowPass(
+        pre.force_lowpass_order,
+        normalised_cutoff(pre.force_lowpass_cutoff_hz, pre.force_lowpass_cutoff_normalised,
+                          "preprocessing.force_lowpass.cutoff_hz"));
+    for (int j = 0; j < axes; ++j) {
+      std::vector<double> f(n);
+      for (std::size_t k = 0; k < n; ++k) f[k] = force[j]->values[first + k] * force_scale[j];
+      filtered_force.push_back(FiltFilt(fb.b, fb.a, f));
+    }
   }
   // Positions q (low-passed), one column of n samples per axis; velocities and accelerations are
   // formed from them row by row below.
@@ -342,10 +368,17 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
           if (Y[c] != 0.0) nonzero[c] = 1;
         }
         for (int j = 0; j < R::kAxes; ++j) {
-          const std::vector<double>& f = force[j]->values;
-          double t = f[first + k] * force_scale[j];
-          // Zero-order-hold average with the previous (scaled) sample.
-          if (pre.zoh_force_average && k >= 1) t = 0.5 * (t + f[first + k - 1] * force_scale[j]);
+          double t = 0.0;
+          if (filtered_force.empty()) {
+            const std::vector<double>& f = force[j]->values;
+            t = f[first + k] * force_scale[j];
+            // Zero-order-hold average with the previous (scaled) sample.
+            if (pre.zoh_force_average && k >= 1) t = 0.5 * (t + f[first + k - 1] * force_scale[j]);
+          } else {
+            const std::vector<double>& f = filtered_force[static_cast<std::size_t>(j)];
+            t = f[k];
+            if (pre.zoh_force_average && k >= 1) t = 0.5 * (t + f[k - 1]);
+          }
           d[xcols + static_cast<std::size_t>(j)] = t;
         }
       }
@@ -380,6 +413,13 @@ Regression BuildRegression(const LoggedRun& run, const IdentifyModel& model,
   reg.weight = Eigen::VectorXd::Constant(total, sel.weight);
   for (int j = 0; j < axes; ++j) reg.row_axis.insert(reg.row_axis.end(), per_axis, j);
   reg.row_run.assign(static_cast<std::size_t>(total), run_index);
+  // Row times: the kept samples k0 + DecimationFirst + i r of the window, for every axis.
+  const std::size_t kept0 = k0 + (r == 1 ? 0 : DecimationFirst(rows, pre.decimation));
+  for (int j = 0; j < axes; ++j)
+    for (std::size_t i = 0; i < per_axis; ++i) {
+      const std::size_t k = first + kept0 + i * r;
+      reg.row_time_s.push_back(time != nullptr ? time->values[k] : static_cast<double>(k) * dt);
+    }
   return reg;
 }
 
@@ -405,6 +445,7 @@ Regression StackRegressions(const std::vector<Regression>& parts) {
     at += r.X.rows();
     out.row_run.insert(out.row_run.end(), r.row_run.begin(), r.row_run.end());
     out.row_axis.insert(out.row_axis.end(), r.row_axis.begin(), r.row_axis.end());
+    out.row_time_s.insert(out.row_time_s.end(), r.row_time_s.begin(), r.row_time_s.end());
     out.sample_period_s.insert(out.sample_period_s.end(), r.sample_period_s.begin(),
                                r.sample_period_s.end());
     out.warnings.insert(out.warnings.end(), r.warnings.begin(), r.warnings.end());

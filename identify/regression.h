@@ -33,7 +33,8 @@ struct ChannelMap {
   std::vector<AxisChannels> axes;  // one per axis of the model, in the model's axis order
 };
 
-// Preprocessing of every run, in this order: time window, low-pass of the positions, velocity and
+// Preprocessing of every run, in this order: time window, low-pass of the positions (and, when
+// asked, of the forces/torques), velocity and
 // acceleration by central differences (MATLAB gradient, applied twice), edge trimming, decimation
 // of every regressor column and the force in parallel (the EMPS benchmark recipe).
 struct PreprocessOptions {
@@ -42,6 +43,14 @@ struct PreprocessOptions {
   // Cut-off [Hz]; NaN = use lowpass_cutoff_normalised. Must lie below the Nyquist frequency.
   double lowpass_cutoff_hz = std::numeric_limits<double>::quiet_NaN();
   double lowpass_cutoff_normalised = 0.2;  // cut-off / Nyquist in (0, 1) when no Hz is given
+  // Zero-phase Butterworth on the force/torque channels too (after scaling, before the
+  // zero-order-hold average), so that tau and q'' see the same filter (the usual IDIM recipe
+  // filters both). Default false. Order and cut-off: force_lowpass_order (1..20),
+  // force_lowpass_cutoff_hz [Hz] or, when NaN, force_lowpass_cutoff_normalised (in (0, 1)).
+  bool force_lowpass = false;
+  int force_lowpass_order = 4;
+  double force_lowpass_cutoff_hz = std::numeric_limits<double>::quiet_NaN();
+  double force_lowpass_cutoff_normalised = 0.2;
   int trim_start = 0;  // samples dropped at the start after differentiation (>= 0); default 0
   int trim_end = 0;    // samples dropped at the end after differentiation (>= 0); default 0
   int decimation = 1;  // MATLAB decimate factor r (Chebyshev I 8th order, zero phase); 1 = off
@@ -92,6 +101,7 @@ struct Regression {
   Eigen::VectorXd weight;  // row weights (the run's weight), > 0
   std::vector<int> row_run;
   std::vector<int> row_axis;
+  std::vector<double> row_time_s;  // time of each row's sample [s] (the time channel, else k dt)
   std::vector<double> sample_period_s;  // per run, the period used for the derivatives
   std::vector<std::string> warnings;    // e.g. an axis that never moves
 };
