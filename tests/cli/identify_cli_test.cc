@@ -127,6 +127,50 @@ std::string OneAxisSpec(const std::filesystem::path& dir, const std::string& run
   return path.string();
 }
 
+TEST(IdentifyCliTest, ResidualAnalysisIsPrintedAndSeriesAreWrittenAsCsvAndMat) {
+  SKIP_IF_NO_EMPS();
+  const auto dir = TestDir();
+  const std::string csv = (dir / "series.csv").string();
+  const std::string mat = (dir / "series.mat").string();
+  const std::string report = (dir / "report.json").string();
+  const auto r =
+      test::RunBinary(EmpsArgs() + " --residuals " + Q(csv) + " --report " + Q(report), true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  // The existing columns keep their numbers; HAC sigma and the interval follow the unit.
+  EXPECT_TRUE(HasRegex(r.out, R"(M\s+95\.10893511\s+0\.10848\s+0\.1141\s+kg\s+[0-9.]+\s+\[9)"))
+      << r.out;
+  EXPECT_TRUE(Has(r.out, "sigma: classical, assumes white residuals (idim.covariance: classical)"));
+  EXPECT_TRUE(
+      HasRegex(r.out, R"(residuals: whiteness (ok|FAILS) \(\d+ of 25 lags outside the 99 % band)"))
+      << r.out;
+  EXPECT_TRUE(Has(r.out, "input independence")) << r.out;
+  const LoggedRun series = ReadLoggedRun(csv);
+  const nlohmann::json j = nlohmann::json::parse(ReadText(report));
+  // 2480 estimation rows and the PULSES cross-test rows.
+  EXPECT_EQ(series.NumSamples(), 2480u + j["runs"][1]["rows"].get<std::size_t>());
+  EXPECT_EQ(series.Get("validation").values.back(), 1.0);
+  EXPECT_EQ(series.Get("residual").unit, "N");
+  const auto& p0 = j["parameters"][0];
+  EXPECT_GT(p0["sigma_hac"].get<double>(), 0.0);
+  EXPECT_EQ(p0["sigma"], p0["sigma_classical"]);
+  EXPECT_EQ(j["sigma_method"], "classical");
+  EXPECT_EQ(j["runs"][0]["quality"][0]["residual_analysis"]["whiteness"]["lags"], 25);
+  EXPECT_TRUE(j["runs"][1]["quality"][0].contains("residual_analysis"));
+  // .mat: the same table.
+  const auto m = test::RunBinary(EmpsArgs() + " --residuals " + Q(mat));
+  ASSERT_EQ(m.code, 0) << m.out;
+  const LoggedRun from_mat = ReadLoggedRun(mat);
+  EXPECT_EQ(from_mat.Get("predicted").values, series.Get("predicted").values);
+  // Another extension is bad input, before anything is written.
+  const std::string txt = (dir / "series.txt").string();
+  const auto bad = test::RunBinary(
+      EmpsArgs() + " --residuals " + Q(txt) + " -o " + Q((dir / "fitted.yaml").string()), true);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(Has(bad.out, "--residuals " + txt + ": extension '.txt'; expected .csv or .mat"))
+      << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "fitted.yaml"));
+}
+
 TEST(IdentifyCliTest, BadRunsExitTwoWithTheReason) {
   const auto dir = TestDir();
   const std::string good = WriteRun(dir / "good.csv", 3000);

@@ -531,5 +531,155 @@ TEST(IdentifySpecTest, FittedYamlRoundTripsThroughExpectAndDriftIsNamed) {
   std::filesystem::remove(drift);
 }
 
+// --- uncertainty, residual analysis, series, force filter ----------------------------------
+
+TEST(IdimUncertaintyTest, WhiteNoiseHacAgreesWithClassicalAndIntervalsUseIt) {
+  // White noise: the HAC sigma estimates the same as the classical one (within the HAC's own
+  // sampling error of a few per cent at 4000 rows), the classical one is the default `sigma`,
+  // and the 95 % interval is value -+ 1.96 sigma_hac.
+  const Eigen::VectorXd theta = (Eigen::VectorXd(3) << 1.0, -2.0, 0.5).finished();
+  Regression r = RandomRegression(4000, theta, 0.1, 11);
+  r.weight.setOnes();
+  const IdimSummary s = SolveIdim(r, Names(3), {}, IdimOptions{});
+  EXPECT_EQ(s.fit.sigma_method, "classical");
+  for (const auto& p : s.fit.parameters) {
+    EXPECT_EQ(p.sigma, p.sigma_classical) << p.name;
+    EXPECT_NEAR(p.sigma_hac / p.sigma_classical, 1.0, 0.1) << p.name;
+    EXPECT_NEAR(p.ci95_high - p.value, 1.959963984540054 * p.sigma_hac, 1e-12 * p.sigma_hac);
+    EXPECT_NEAR(p.value - p.ci95_low, 1.959963984540054 * p.sigma_hac, 1e-12 * p.sigma_hac);
+  }
+  ASSERT_EQ(s.fit.quality.size(), 1u);
+  EXPECT_TRUE(s.fit.quality[0].analysed);
+  EXPECT_EQ(s.fit.quality[0].residuals.independence.size(), 3u);
+  // idim.covariance: hac makes the HAC one `sigma` and `covariance`.
+  IdimOptions o;
+  o.covariance = IdimCovariance::kHac;
+  const IdimSummary h = SolveIdim(r, Names(3), {}, o);
+  EXPECT_EQ(h.fit.sigma_method, "hac");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(h.fit.parameters[i].sigma, h.fit.parameters[i].sigma_hac);
+    EXPECT_EQ(h.fit.parameters[i].sigma_classical, s.fit.parameters[i].sigma_classical);
+  }
+  EXPECT_NE(h.covariance_method.find("Newey-West"), std::string::npos) << h.covariance_method;
+  // A fixed bandwidth of 0 is White's heteroscedasticity-only estimate: (A^T A)^-1 A^T diag(e^2)
+  // A (A^T A)^-1 N / (N - p).
+  o.hac.bandwidth = 0.0;
+  const IdimSummary w = SolveIdim(r, Names(3), {}, o);
+  const Eigen::VectorXd e = r.y - r.X * ParameterValues(w.fit);
+  const Eigen::MatrixXd bread = (r.X.transpose() * r.X).inverse();
+  const Eigen::MatrixXd white =
+      bread * r.X.transpose() * e.cwiseAbs2().asDiagonal() * r.X * bread * (4000.0 / 3997.0);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(w.fit.parameters[i].sigma_hac, std::sqrt(white(i, i)),
+                1e-9 * std::sqrt(white(i, i)));
+  o.hac.bandwidth = -2.0;
+  ExpectInvalid([&] { SolveIdim(r, Names(3), {}, o); }, {"idim.hac.bandwidth = -2"});
+}
+
+TEST(IdimUncertaintyTest, RtRobotLogHasSeriesTimesAndForceLowpassRecoversTheParameters) {
+  const SimulationConfig c =
+      LoadSimulationConfig(kSourceDir + "/data/examples/identify_rt_robot_sim.yaml");
+  const SimulationSummary sim = Simulate(c.Problem(), c.options);
+  LoggedRun run;
+  for (std::size_t i = 0; i < sim.log.names.size(); ++i)
+    run.Add(sim.log.names[i], sim.log.units[i], sim.log.columns[i]);
+  const std::string dir = kSourceDir + "/data/examples/";
+  const IdentifySpec spec = LoadIdentifySpec(dir + "identify_rt_robot_idim.yaml",
+                                             {"runs.0.file=" + dir + "identify_rt_robot_sim.yaml"});
+  const Regression reg =
+      BuildRegression(run, spec.model, spec.channels, spec.preprocess, spec.runs[0].selection);
+  // Rows per axis: 12001 samples, 300 trimmed, decimated by 10 end-aligned: 1171, the last one
+  // at the last kept sample 12001 - 100 - 1 = 11900 (t = 11.9 s); both axes share the times.
+  ASSERT_EQ(reg.row_time_s.size(), static_cast<std::size_t>(reg.X.rows()));
+  const std::size_t per_axis = reg.row_time_s.size() / 2;
+  EXPECT_EQ(per_axis, 1171u);
+  EXPECT_NEAR(reg.row_time_s[per_axis - 1], 11.9, 1e-9);
+  EXPECT_NEAR(reg.row_time_s[1] - reg.row_time_s[0], 0.01, 1e-9);
+  EXPECT_EQ(reg.row_time_s[0], reg.row_time_s[per_axis]);
+  // The force/torque low-pass (same Butterworth as the positions) still recovers P1..P5.
+  IdentifySpec filtered = spec;
+  filtered.preprocess.force_lowpass = true;
+  filtered.preprocess.force_lowpass_cutoff_hz = 100.0;
+  const Regression freg = BuildRegression(run, filtered.model, filtered.channels,
+                                          filtered.preprocess, filtered.runs[0].selection);
+  EXPECT_GT((freg.y - reg.y).norm(), 0.0);
+  const IdimSummary s = SolveIdim(freg, spec.model.parameters, spec.parameters, spec.idim);
+  const double truth[] = {15.0, 5.0, 25.0 / 3.0, 20.0, 5.0};
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(s.fit.parameters[i].value, truth[i], 0.01 * truth[i]) << s.fit.parameters[i].name;
+  // Two axes at one instant are one HAC sample: the bandwidth is from 1171 samples, and every
+  // estimation quality entry carries its residual analysis.
+  EXPECT_TRUE(std::isfinite(s.fit.hac_bandwidth));
+  EXPECT_LT(s.fit.hac_bandwidth, 1171.0);
+  ASSERT_EQ(s.fit.quality.size(), 2u);
+  for (const auto& q : s.fit.quality) {
+    EXPECT_TRUE(q.analysed);
+    EXPECT_EQ(q.residuals.whiteness.Lags(), 25);
+  }
+  // The series of a result: one row per regression row, residual = measured - predicted.
+  const std::string log = TempPath("rt_series.csv");
+  WriteLoggedRun(run, log);
+  IdentifySpec from_file = spec;
+  from_file.runs[0].file = log;
+  const IdentificationResult res = RunIdentification(from_file);
+  const LoggedRun series = PredictionSeries(res);
+  ASSERT_EQ(series.NumSamples(), static_cast<std::size_t>(res.idim.rows));
+  EXPECT_EQ(series.ChannelNames(), (std::vector<std::string>{"run", "validation", "axis", "t",
+                                                             "measured", "predicted", "residual"}));
+  const auto& m = series.Get("measured").values;
+  const auto& p = series.Get("predicted").values;
+  const auto& e = series.Get("residual").values;
+  double ss = 0.0;
+  for (std::size_t k = 0; k < per_axis; ++k) ss += e[k] * e[k];
+  EXPECT_NEAR(std::sqrt(ss / static_cast<double>(per_axis)), res.runs[0].quality[0].residual_rms,
+              1e-9 * res.runs[0].quality[0].residual_rms);
+  EXPECT_EQ(e[5], m[5] - p[5]);
+  EXPECT_EQ(series.Get("axis").values.back(), 1.0);
+  EXPECT_EQ(series.Get("t").unit, "s");
+  EXPECT_EQ(series.Get("measured").unit, "N; N m");
+}
+
+TEST(IdimUncertaintyTest, BadUncertaintyAndFilterKeysNameTheRule) {
+  const std::string dir = kSourceDir + "/data/examples/";
+  const std::string file = "runs.0.file=" + dir + "identify_rt_robot_sim.yaml";
+  auto load = [&](const std::string& set) {
+    LoadIdentifySpec(dir + "identify_rt_robot_idim.yaml", {file, set});
+  };
+  ExpectInvalid([&] { load("idim.covariance=sandwich"); },
+                {"idim.covariance = sandwich", "expected classical or hac"});
+  ExpectInvalid([&] { load("idim.hac_bandwidth_samples=-1"); },
+                {"idim.hac_bandwidth_samples", "auto or a number >= 0"});
+  ExpectInvalid([&] { load("idim.residual_analysis={max_lags: 0}"); }, {"max_lags", ">= 1"});
+  ExpectInvalid([&] { load("idim.residual_analysis={confidence: 1}"); },
+                {"confidence", "in (0, 1)"});
+  ExpectInvalid([&] { load("preprocessing.force_lowpass={order: 0}"); },
+                {"preprocessing.force_lowpass.order", "1..20"});
+  ExpectInvalid([&] { load("preprocessing.force_lowpass={cuttoff_hz: 5}"); }, {"cuttoff_hz"});
+  const IdentifySpec on = LoadIdentifySpec(dir + "identify_rt_robot_idim.yaml",
+                                           {file, "preprocessing.force_lowpass={}"});
+  EXPECT_TRUE(on.preprocess.force_lowpass);
+  EXPECT_EQ(on.preprocess.force_lowpass_cutoff_hz, 100.0);  // the position low-pass's
+  EXPECT_EQ(on.preprocess.force_lowpass_order, 4);
+  const IdentifySpec off = LoadIdentifySpec(dir + "identify_rt_robot_idim.yaml", {file});
+  EXPECT_FALSE(off.preprocess.force_lowpass);
+  // A cut-off above the Nyquist frequency of the run names the field.
+  IdentifySpec high = on;
+  high.preprocess.force_lowpass_cutoff_hz = 600.0;
+  LoggedRun run;
+  std::vector<double> t(400), q(400), f(400);
+  for (int k = 0; k < 400; ++k) {
+    t[k] = 1e-3 * k;
+    q[k] = std::sin(t[k] * 10.0);
+    f[k] = q[k];
+  }
+  for (const char* name : {"r_measured", "phi_measured"}) run.Add(name, "", q);
+  run.Add("t", "s", t);
+  run.Add("F_cmd", "N", f);
+  run.Add("M_cmd", "N m", f);
+  ExpectInvalid(
+      [&] { BuildRegression(run, high.model, high.channels, high.preprocess, RunSelection{}); },
+      {"preprocessing.force_lowpass.cutoff_hz = 600", "below the Nyquist frequency 500 Hz"});
+}
+
 }  // namespace
 }  // namespace adaptune
