@@ -119,15 +119,15 @@ ResidualAnalysis AnalyseResiduals(const Eigen::VectorXd& e, const Eigen::MatrixX
   a.confidence = o.confidence;
   a.samples = static_cast<int>(e.size());
   a.whiteness = AutocorrelationTest(e, o);
-  std::vector<double> sd(static_cast<std::size_t>(inputs.cols()));
-  double sd_max = 0.0;
-  for (Eigen::Index c = 0; c < inputs.cols(); ++c) {
-    sd[static_cast<std::size_t>(c)] = Centred(inputs.col(c)).norm();
-    sd_max = std::max(sd_max, sd[static_cast<std::size_t>(c)]);
-  }
+  // A column is constant (an offset's, also after the decimation filter's rounding) when its
+  // spread is below 1e-9 of its size.
+  std::vector<bool> constant(static_cast<std::size_t>(inputs.cols()));
+  for (Eigen::Index c = 0; c < inputs.cols(); ++c)
+    constant[static_cast<std::size_t>(c)] =
+        !(Centred(inputs.col(c)).norm() > 1e-9 * inputs.col(c).norm());
   double p_min = 1.0;
   for (Eigen::Index c = 0; c < inputs.cols(); ++c) {
-    if (!(sd[static_cast<std::size_t>(c)] > 1e-12 * sd_max)) continue;
+    if (constant[static_cast<std::size_t>(c)]) continue;
     CorrelationTest t =
         CrossCorrelationTest(e, inputs.col(c), input_names[static_cast<std::size_t>(c)], o);
     if (t.Lags() == 0) continue;

@@ -63,8 +63,8 @@ CorrelationTest AutocorrelationTest(const Eigen::VectorXd& e, const ResidualAnal
 CorrelationTest CrossCorrelationTest(const Eigen::VectorXd& e, const Eigen::VectorXd& u,
                                      const std::string& name, const ResidualAnalysisOptions& o);
 
-// Both tests: e against every column of `inputs` (rows = samples) with a standard deviation
-// above 1e-12 of the largest column's (constant columns, such as an offset's, are skipped).
+// Both tests: e against every column of `inputs` (rows = samples) that is not constant (its
+// spread |u - mean(u)| at most 1e-9 |u|; such a column is skipped).
 // Throws std::invalid_argument for invalid options or mismatched sizes.
 ResidualAnalysis AnalyseResiduals(const Eigen::VectorXd& e, const Eigen::MatrixXd& inputs,
                                   const std::vector<std::string>& input_names,

@@ -104,11 +104,12 @@ LoggedRun Synthesise(int seed, const StudyOptions& o) {
   LoggedRun run;
   for (std::size_t i = 0; i < sim.log.names.size(); ++i)
     run.Add(sim.log.names[i], sim.log.units[i], sim.log.columns[i]);
-  // Force sensor noise 0.5 N and torque noise 0.2 N m, low-passed at about 3 Hz (rho = 0.98 at
-  // 1 kHz): after the decimation to 100 Hz still strongly autocorrelated.
-  for (const auto& [name, sd] : {std::pair<const char*, double>{"F_cmd", 0.5}, {"M_cmd", 0.2}}) {
+  // Force sensor noise 2 N and torque noise 0.5 N m, low-passed at about 0.8 Hz (rho = 0.995
+  // at 1 kHz): slow drifts, like a strain gauge's, that the decimation to 100 Hz leaves
+  // strongly autocorrelated and that the friction regressors sign(r') and r' pick up.
+  for (const auto& [name, sd] : {std::pair<const char*, double>{"F_cmd", 2.0}, {"M_cmd", 0.5}}) {
     auto& v = run.Find(name)->values;
-    const std::vector<double> noise = ColouredNoise(v.size(), 0.98, sd, rng);
+    const std::vector<double> noise = ColouredNoise(v.size(), 0.995, sd, rng);
     for (std::size_t k = 0; k < v.size(); ++k) v[k] += noise[k];
   }
   return run;

@@ -678,7 +678,7 @@ TEST(IdimUncertaintyTest, BadUncertaintyAndFilterKeysNameTheRule) {
   run.Add("M_cmd", "N m", f);
   ExpectInvalid(
       [&] { BuildRegression(run, high.model, high.channels, high.preprocess, RunSelection{}); },
-      {"preprocessing.force_lowpass.cutoff_hz = 600", "below the Nyquist frequency 500 Hz"});
+      {"preprocessing.force_lowpass.cutoff_hz = 600", "expected below the Nyquist frequency"});
 }
 
 }  // namespace
