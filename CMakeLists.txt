@@ -38,6 +38,8 @@ find_package(urdfdom REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# Figures (SVG, PNG) through PLplot's cairo drivers; only data/plot/ (adaptune_plot) links it.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 include(GNUInstallDirs)
 # Headers install under include/adaptune/ with the source layout (models/, data/, identify/,

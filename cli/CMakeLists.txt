@@ -4,7 +4,7 @@ file(GLOB ADAPTUNE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 list(REMOVE_ITEM ADAPTUNE_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(adaptune_cli_lib STATIC ${ADAPTUNE_CLI_SOURCES})
 target_include_directories(adaptune_cli_lib PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(adaptune_cli_lib PUBLIC adaptune_data adaptune_identify adaptune_design
+target_link_libraries(adaptune_cli_lib PUBLIC adaptune_data adaptune_plot adaptune_identify adaptune_design
                       CLI11::CLI11)
 target_compile_definitions(adaptune_cli_lib PRIVATE ADAPTUNE_VERSION="${PROJECT_VERSION}")
 add_executable(adaptune main.cc)

@@ -1,7 +1,5 @@
 #include "cli/design.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -9,8 +7,10 @@
 
 #include "cli/app.h"
 #include "cli/checks.h"
+#include "cli/progress.h"
 #include "data/atomic_write.h"
 #include "data/sha256.h"
+#include "design/design_figures.h"
 #include "design/design_run.h"
 
 #ifndef ADAPTUNE_VERSION
@@ -304,6 +304,9 @@ void SetupDesign(CLI::App& app, DesignOptions& o) {
   app.add_option("--markdown", o.markdown, "write the Markdown report");
   app.add_flag("--json", o.json, "print the JSON report instead of the table");
   app.add_flag("-q,--quiet", o.quiet, "no progress line on stderr");
+  app.add_flag("--progress", o.progress,
+               "show the progress line on stderr even when it is not a terminal");
+  AddFigureOptions(app, o.figures);
   app.footer(
       "Example (thesis §4.4, motor/end-effector weighting):\n"
       "  adaptune design data/examples/design_xy_flex_weighting.yaml -o weighting.yaml\n"
@@ -318,15 +321,16 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
   if (!o.output.empty()) CheckOutputPath("-o", o.output);
   if (!o.report.empty()) CheckOutputPath("--report", o.report);
   if (!o.markdown.empty()) CheckOutputPath("--markdown", o.markdown);
+  CheckFigureOutputs(o.figures);
   DesignRunOptions ro;
-  const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
-  if (tty)
-    ro.progress = [&err](const OptimizerProgress& p) {
-      err << "\r  evaluations " << p.num_evaluations << ", best " << Num(p.best_objective, 6)
-          << ", " << Num(p.elapsed_s, 3) << " s   " << std::flush;
+  ProgressLine line(err);
+  if (ShowProgress(o.progress, o.quiet))
+    ro.progress = [&line, &problem](const OptimizerProgress& p) {
+      line.Update(ProgressText(p.num_evaluations, problem.optimizer.max_evaluations,
+                               p.best_objective, p.elapsed_s, problem.optimizer.max_time_s));
     };
   const DesignRunSummary s = adaptune::RunDesign(problem, ro);
-  if (tty) err << "\n";
+  line.Finish();
   const nlohmann::json report = ReportJson(problem, s);
   // Every output or none: the reports, and the controller config when the design is usable.
   std::vector<OutputFile> files;
@@ -344,10 +348,21 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
     files.push_back({o.output, DesignedConfigYaml(problem, s, prov)});
   }
   WriteAllOrNothing(files);
+  std::ostringstream text;
+  PrintReport(problem, s, false, text);
   if (o.json)
     out << report.dump(2) << "\n";
   else
-    PrintReport(problem, s, false, out);
+    out << text.str();
+  try {
+    std::vector<std::string> written;
+    for (const auto& f : files) written.push_back(f.path);
+    WriteFigureOutputs(o.figures, [&] { return DesignFigures(problem, s); },
+                       {"adaptune design " + o.problem, text.str(), {}, written});
+  } catch (const std::exception& e) {
+    err << "adaptune design: cannot write the figures: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   if (!s.IsSolutionUsable()) {
     err << "design: no usable feasible design (" << s.optimizer.message << ")"
         << (o.output.empty() ? "" : "; " + o.output + " not written") << "\n";

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/figure_output.h"
+
 namespace adaptune::cli {
 
 struct DesignOptions {
@@ -19,6 +21,8 @@ struct DesignOptions {
   std::string markdown;                // --markdown: Markdown report file
   bool json = false;                   // --json: the report on stdout instead of the table
   bool quiet = false;                  // --quiet: no progress line on stderr
+  bool progress = false;        // --progress: the progress line also when stderr is not a terminal
+  FigureOutputOptions figures;  // --plot, --html
 };
 
 void SetupDesign(CLI::App& app, DesignOptions& options);

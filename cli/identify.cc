@@ -3,10 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "cli/app.h"
 #include "cli/checks.h"
+#include "cli/progress.h"
 #include "data/atomic_write.h"
+#include "identify/identify_figures.h"
 #include "identify/identify_spec.h"
 
 namespace adaptune::cli {
@@ -32,6 +35,26 @@ void PrintParameters(const ParameterFit& fit, std::ostream& out) {
                   p.fixed ? " (fixed)" : (p.at_bound ? " (at bound)" : ""));
     out << buf;
   }
+}
+
+plot::ReportTable ParameterTable(const ParameterFit& fit) {
+  plot::ReportTable t;
+  t.caption = "Parameters";
+  t.header = {"parameter", "value", "sigma", "sigma [%]", "unit", "note"};
+  char buf[64];
+  for (const auto& p : fit.parameters) {
+    std::vector<std::string> row = {p.name};
+    for (const double v : {p.value, p.sigma}) {
+      std::snprintf(buf, sizeof(buf), "%.6g", v);
+      row.push_back(buf);
+    }
+    std::snprintf(buf, sizeof(buf), "%.3f", p.SigmaPercent());
+    row.push_back(buf);
+    row.push_back(p.unit);
+    row.push_back(p.fixed ? "fixed" : (p.at_bound ? "at bound" : ""));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
 }
 
 void PrintBriefOe(const IdentifySpec& spec, const IdentificationResult& res, std::ostream& out) {
@@ -141,6 +164,10 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
   app.add_option("-o,--output", o.output, "write the fitted-parameter YAML (usable by simulate)");
   app.add_option("--report", o.report, "write the full report JSON");
   app.add_flag("--json", o.json, "print the report JSON on stdout instead of the brief report");
+  AddFigureOptions(app, o.figures);
+  app.add_flag("--progress", o.progress,
+               "method oe: show the iteration progress line on stderr even when it is not a "
+               "terminal (shown on a terminal anyway)");
   app.add_option("--expect", o.expect,
                  "expected parameters (YAML); exit 3 naming every parameter out of tolerance")
       ->check(CLI::ExistingFile);
@@ -169,13 +196,21 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
   if (!o.expect.empty()) expected = LoadExpectedParameters(o.expect, o.rtol);
   if (!o.output.empty()) CheckOutputPath("-o", o.output);
   if (!o.report.empty()) CheckOutputPath("--report", o.report);
+  CheckFigureOutputs(o.figures);
 
+  ProgressLine line(err);
+  if (spec.method == "oe" && ShowProgress(o.progress, false))
+    spec.oe.options.progress = [&line](const FitProgress& p) {
+      line.Update(ProgressText(p.iterations, p.max_iterations, p.cost, p.elapsed_s, 0.0,
+                               "LM iterations", "cost"));
+    };
   const IdentificationResult res = RunIdentification(spec);
+  line.Finish();
   const bool usable = res.IsSolutionUsable();
   const std::string report = ReportJson(spec, res);
+  // Both or neither: a fitted file is never left without its report.
+  std::vector<OutputFile> files;
   try {
-    // Both or neither: a fitted file is never left without its report.
-    std::vector<OutputFile> files;
     if (usable && !o.output.empty()) files.push_back({o.output, FittedParametersYaml(spec, res)});
     if (!o.report.empty()) files.push_back({o.report, report});
     WriteAllOrNothing(files);
@@ -183,10 +218,22 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
     err << "adaptune identify: cannot write an output: " << e.what() << "\n";
     return kExitBadInput;
   }
+  std::ostringstream brief;
+  PrintBrief(spec, res, brief);
   if (o.json)
     out << report;
   else
-    PrintBrief(spec, res, out);
+    out << brief.str();
+  try {
+    std::vector<std::string> written;
+    for (const auto& f : files) written.push_back(f.path);
+    WriteFigureOutputs(
+        o.figures, [&] { return IdentificationFigures(res); },
+        {"adaptune identify " + o.spec, brief.str(), {ParameterTable(res.Fit())}, written});
+  } catch (const std::exception& e) {
+    err << "adaptune identify: cannot write the figures: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   if (!usable) {
     err << o.spec << ": the fit failed: " << res.SolverMessage() << "\n";
     return kExitFailure;

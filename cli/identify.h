@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/figure_output.h"
+
 namespace adaptune::cli {
 
 struct IdentifyOptions {
@@ -19,6 +21,8 @@ struct IdentifyOptions {
   bool json = false;                   // --json: report JSON on stdout
   std::string expect;                  // --expect: expected-parameter YAML
   double rtol = -1.0;                  // --rtol: default relative tolerance (< 0 = the file's)
+  bool progress = false;  // --progress: the progress line of an oe fit also when not a terminal
+  FigureOutputOptions figures;  // --plot, --html
 };
 
 void SetupIdentify(CLI::App& app, IdentifyOptions& options);

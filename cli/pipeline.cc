@@ -21,6 +21,7 @@
 #include "cli/poles.h"
 #include "cli/simulate.h"
 #include "data/atomic_write.h"
+#include "data/plot/html_report.h"
 #include "data/sha256.h"
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
@@ -52,6 +53,8 @@ constexpr const char* kDesignReport = "design_report.json";
 constexpr const char* kDesignMarkdown = "design_report.md";
 constexpr const char* kPoles = "poles.json";
 constexpr const char* kPipelineReport = "pipeline_report.json";
+constexpr const char* kHtmlReport = "index.html";
+constexpr const char* kPlots = "plots";  // folder of the figures, one subfolder per step call
 
 // emit format -> output file name.
 const std::map<std::string, std::string>& EmitFiles() {
@@ -68,9 +71,9 @@ std::string LogName(const std::string& format) { return "log." + format; }
 // Every name a pipeline may write: removed from OUTDIR before a run, so that the folder never
 // mixes this run's files with an earlier run's.
 std::vector<std::string> AllOutputNames() {
-  std::vector<std::string> names = {LogName("csv"),  LogName("mat"), kFitted,
-                                    kIdentifyReport, kController,    kDesignReport,
-                                    kDesignMarkdown, kPoles,         kPipelineReport};
+  std::vector<std::string> names = {
+      LogName("csv"), LogName("mat"),  kFitted, kIdentifyReport, kController,
+      kDesignReport,  kDesignMarkdown, kPoles,  kPipelineReport, kHtmlReport};
   for (const auto& [format, file] : EmitFiles()) names.push_back(file);
   return names;
 }
@@ -330,6 +333,9 @@ struct StepRecord {
   std::vector<std::string> outputs;                // file names in OUTDIR the step wrote
   nlohmann::json figures = nlohmann::json::object();
   std::string messages;  // the step's stderr text
+  std::string text;      // the step's report text
+  // The figures drawn, paths relative to OUTDIR.
+  std::vector<plot::ReportFigure> drawn;
 };
 
 std::vector<std::string> WithSets(std::vector<std::string> args,
@@ -465,16 +471,38 @@ struct Paths {
   std::string In(const std::string& name) const { return (dir / name).string(); }
 };
 
+// A step call's figure folder, OUTDIR/plots/FOLDER: the call draws into it and reports what it
+// drew (paths relative to OUTDIR) into the record.
+struct StepPlots {
+  std::string folder;
+  std::vector<plot::ReportFigure> drawn;
+  StepPlots(const Paths& p, const std::string& name, FigureOutputOptions* options)
+      : folder(std::string(kPlots) + "/" + name) {
+    options->plot_dir = p.In(folder);
+    options->drawn = &drawn;
+  }
+  void AddTo(StepRecord& r) {
+    for (auto f : drawn) {
+      f.svg = folder + "/" + f.svg;
+      f.png = folder + "/" + f.png;
+      r.drawn.push_back(std::move(f));
+    }
+  }
+};
+
 int SimulateStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostream& text) {
   SimulateOptions so;
   so.configs = {s.simulate.file};
   so.overrides = s.simulate.overrides;
   so.output = p.In(LogName(s.log_format));
   so.json = true;
-  r.commands.push_back(WithSets({"simulate", so.configs[0], "-o", so.output}, so.overrides));
+  StepPlots plots(p, "simulate", &so.figures);
+  r.commands.push_back(WithSets(
+      {"simulate", so.configs[0], "-o", so.output, "--plot", so.figures.plot_dir}, so.overrides));
   r.outputs = {LogName(s.log_format)};
   std::ostringstream json;
   const int code = Call(r, [&](std::ostream& err) { return RunSimulate(so, json, err); });
+  plots.AddTo(r);
   const nlohmann::json j = ParseJson(json.str());
   if (j.is_object()) {
     r.figures["status"] = j.value("status", "");
@@ -504,8 +532,10 @@ int IdentifyStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostr
   io.report = p.In(kIdentifyReport);
   io.expect = s.expect;
   io.rtol = s.rtol;
-  std::vector<std::string> cmd =
-      WithSets({"identify", io.spec, "-o", io.output, "--report", io.report}, io.overrides);
+  StepPlots plots(p, "identify", &io.figures);
+  std::vector<std::string> cmd = WithSets(
+      {"identify", io.spec, "-o", io.output, "--report", io.report, "--plot", io.figures.plot_dir},
+      io.overrides);
   if (!io.expect.empty()) {
     cmd.insert(cmd.end(), {"--expect", io.expect});
     if (io.rtol >= 0.0) cmd.insert(cmd.end(), {"--rtol", NumberText(io.rtol)});
@@ -513,6 +543,7 @@ int IdentifyStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostr
   r.commands.push_back(cmd);
   r.outputs = {kFitted, kIdentifyReport};
   const int code = Call(r, [&](std::ostream& err) { return RunIdentify(io, text, err); });
+  plots.AddTo(r);
   const nlohmann::json j = ReadJsonFile(io.report);
   if (j.is_object()) {
     r.figures["status"] = j.value("status", "");
@@ -541,16 +572,17 @@ int DesignStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostrea
   d.markdown = p.In(kDesignMarkdown);
   d.quiet = true;
   r.outputs = {kController, kDesignReport, kDesignMarkdown};
-  return Call(r, [&](std::ostream& err) -> int {
+  StepPlots plots(p, "design", &d.figures);
+  const int code = Call(r, [&](std::ostream& err) -> int {
     d.overrides = s.design.overrides;
     if (!s.fitted_to.empty()) {
       const auto sets = FittedAssignments(s, d.overrides, ReadFitted(p.In(kFitted)), &r.figures);
       const auto base = BaseOverrides(d.problem, d.overrides, sets);
       d.overrides.insert(d.overrides.end(), base.begin(), base.end());
     }
-    r.commands.push_back(WithSets(
-        {"design", d.problem, "-o", d.output, "--report", d.report, "--markdown", d.markdown, "-q"},
-        d.overrides));
+    r.commands.push_back(WithSets({"design", d.problem, "-o", d.output, "--report", d.report,
+                                   "--markdown", d.markdown, "-q", "--plot", d.figures.plot_dir},
+                                  d.overrides));
     const int code = RunDesign(d, text, err);
     const nlohmann::json j = ReadJsonFile(d.report);
     if (j.is_object()) {
@@ -575,6 +607,8 @@ int DesignStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostrea
     }
     return kExitOk;
   });
+  plots.AddTo(r);
+  return code;
 }
 
 std::string ControllerConfig(const StepSpec& step, const Paths& p) {
@@ -605,7 +639,8 @@ int PolesStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostream
   r.outputs = {kPoles};
   r.figures["mode"] = s.mode;
   r.figures["at"] = nlohmann::json::array();
-  for (double t : s.at_s) {
+  for (std::size_t k = 0; k < s.at_s.size(); ++k) {
+    const double t = s.at_s[k];
     PolesOptions po;
     po.config = ControllerConfig(s.poles, p);
     po.overrides = s.poles.overrides;
@@ -613,17 +648,20 @@ int PolesStep(const PipelineSpec& s, const Paths& p, StepRecord& r, std::ostream
     po.mode = s.mode;
     po.design_model = s.design_model;
     po.sampled = s.sampled;
+    StepPlots plots(p, "poles_" + std::to_string(k), &po.figures);
     std::vector<std::string> cmd = {"poles", po.config, "--at", NumberText(t), "--mode", s.mode};
     if (s.design_model) cmd.push_back("--design-model");
     if (s.sampled) cmd.push_back("--sampled");
-    cmd.push_back("--json");
+    cmd.insert(cmd.end(), {"--plot", po.figures.plot_dir, "--json"});
     r.commands.push_back(WithSets(cmd, po.overrides));
-    po.json = true;
+    PolesOptions as_json = po;
+    as_json.json = true;
+    as_json.figures = {};
     std::ostringstream json;
-    int code = Call(r, [&](std::ostream& err) { return RunPoles(po, json, err); });
+    int code = Call(r, [&](std::ostream& err) { return RunPoles(as_json, json, err); });
     if (code != kExitOk) return code;
-    po.json = false;
     code = Call(r, [&](std::ostream& err) { return RunPoles(po, text, err); });
+    plots.AddTo(r);
     if (code != kExitOk) return code;
     nlohmann::json j = ParseJson(json.str());
     if (!j.is_object()) {
@@ -703,6 +741,49 @@ std::string Brief(const StepRecord& r) {
   return line;
 }
 
+// index.html: the step table, then per step its commands, report text and figures, and links to
+// every file written.
+plot::ReportPage HtmlPage(const PipelineSpec& s, const std::vector<StepRecord>& records,
+                            int exit_code) {
+  plot::ReportPage page;
+  page.title = "adaptune pipeline " + s.source;
+  page.tool = std::string("adaptune ") + ADAPTUNE_VERSION;
+  plot::ReportSection summary;
+  summary.heading = "Summary";
+  summary.text = (s.description.empty() ? "" : s.description + "\n") +
+                 "status: " + (exit_code == kExitOk ? "ok" : StatusOf(exit_code));
+  plot::ReportTable steps;
+  steps.caption = "Steps";
+  steps.header = {"step", "status", "time [s]", "result"};
+  for (const auto& r : records) {
+    char t[32];
+    std::snprintf(t, sizeof(t), "%.3f", r.time_s);
+    steps.rows.push_back({r.name, r.status, t, Brief(r)});
+  }
+  summary.tables.push_back(std::move(steps));
+  page.sections.push_back(std::move(summary));
+  for (const auto& r : records) {
+    if (r.status == "not_run") continue;
+    plot::ReportSection sec;
+    sec.heading = r.name;
+    for (const auto& cmd : r.commands) {
+      sec.text += "$ adaptune";
+      for (const auto& a : cmd) sec.text += " " + ShellWord(a);
+      sec.text += "\n";
+    }
+    sec.text += r.text + r.messages;
+    sec.figures = r.drawn;
+    page.sections.push_back(std::move(sec));
+    for (const auto& f : r.outputs) page.artefacts.push_back({f, r.name + " output"});
+    for (const auto& f : r.drawn) {
+      page.artefacts.push_back({f.svg, f.title});
+      page.artefacts.push_back({f.png, f.title});
+    }
+  }
+  page.artefacts.push_back({kPipelineReport, "the pipeline report (JSON)"});
+  return page;
+}
+
 }  // namespace
 
 void SetupPipeline(CLI::App& app, PipelineOptions& o) {
@@ -759,6 +840,12 @@ int RunPipeline(const PipelineOptions& o, std::ostream& out, std::ostream& err) 
       return kExitBadInput;
     }
   }
+  fs::remove_all(p.dir / kPlots, ec);
+  if (ec) {
+    err << "adaptune pipeline: cannot remove the earlier figures " << (p.dir / kPlots).string()
+        << ": " << ec.message() << "\n";
+    return kExitBadInput;
+  }
 
   using StepFn = int (*)(const PipelineSpec&, const Paths&, StepRecord&, std::ostream&);
   const std::vector<std::pair<std::string, StepFn>> steps = {{"simulate", SimulateStep},
@@ -782,6 +869,7 @@ int RunPipeline(const PipelineOptions& o, std::ostream& out, std::ostream& err) 
     r.exit_code = fn(s, p, r, text);
     r.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     r.status = StatusOf(r.exit_code);
+    r.text = text.str();
     // Only what exists: a failed step may have written its reports but not its result.
     std::vector<std::string> written;
     for (const auto& f : r.outputs)
@@ -833,6 +921,7 @@ int RunPipeline(const PipelineOptions& o, std::ostream& out, std::ostream& err) 
   const std::string report = j.dump(2) + "\n";
   try {
     AtomicWriteText(p.In(kPipelineReport), report);
+    AtomicWriteText(p.In(kHtmlReport), plot::HtmlReport(HtmlPage(s, records, exit_code)));
   } catch (const std::exception& e) {
     err << "adaptune pipeline: cannot write the report: " << e.what() << "\n";
     return exit_code == kExitOk ? kExitBadInput : exit_code;
@@ -848,6 +937,7 @@ int RunPipeline(const PipelineOptions& o, std::ostream& out, std::ostream& err) 
       out << head << Brief(r) << "\n";
     }
     out << "  report " << p.In(kPipelineReport) << "\n";
+    out << "  html report " << p.In(kHtmlReport) << "\n";
   }
   return exit_code;
 }

@@ -1,6 +1,7 @@
 #include "cli/poles.h"
 
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "cli/app.h"
 #include "cli/checks.h"
 #include "data/sim_config.h"
+#include "design/design_figures.h"
 #include "design/gamma_sweep.h"
 #include "design/linearise.h"
 #include "design/poles.h"
@@ -223,6 +225,28 @@ void PrintSweep(const SimulationConfig& c, const GammaSweepSummary& s, bool mark
       << " (" << GammaSweepStatusName(s.status) << ": " << s.message << ")\n";
 }
 
+void PrintTables(const SimulationConfig& c, const std::vector<PoleAnalysis>& results,
+                 const std::vector<SampledPoleAnalysis>& sampled_results, bool markdown,
+                 std::ostream& out) {
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const auto& r = results[k];
+    if (results.size() > 1) out << (markdown ? "### t = " : "t = ") << r.t_s << " s\n";
+    PrintTable(c, r, markdown, out);
+    if (!sampled_results.empty()) PrintSampledTable(c, sampled_results[k], markdown, out);
+  }
+}
+
+int WriteFigures(const PolesOptions& o, const std::function<std::vector<plot::Figure>()>& build,
+                 const std::string& text, std::ostream& err) {
+  try {
+    WriteFigureOutputs(o.figures, build, {"adaptune poles " + o.config, text, {}, {}});
+  } catch (const std::exception& e) {
+    err << "adaptune poles: cannot write the figures: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void SetupPoles(CLI::App& app, PolesOptions& o) {
@@ -278,6 +302,13 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
       ->check(FiniteNumber(0.0, HUGE_VAL, /*lo_open=*/true));
   app.add_flag("--json", o.json, "print JSON (keys in docs/poles.md)");
   app.add_flag("--markdown", o.markdown, "print the table as Markdown");
+  AddFigureOptions(app, o.figures);
+  app.add_option("--omega-max", o.plot_omega_max_rad_s,
+                 "--plot/--html: shade |lambda| <= OMEGA [rad/s] on the pole map")
+      ->check(FiniteNumber(0.0, HUGE_VAL, /*lo_open=*/true));
+  app.add_option("--zeta-min", o.plot_zeta_min,
+                 "--plot/--html: shade zeta >= ZETA [-] on the pole map")
+      ->check(FiniteNumber(0.0, 1.0));
   app.footer(
       "Example (thesis App. F, x axis):\n"
       "  adaptune poles data/examples/poles_app_f_x.yaml --at 0.01 --mode adaptive\n"
@@ -286,9 +317,9 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
 }
 
 int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
-  (void)err;
   if (std::isnan(o.at_s) && o.sweep.empty())
     throw std::invalid_argument("--at T (the frozen time [s]) is required unless --sweep-time");
+  CheckFigureOutputs(o.figures);
   const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
   LinearisationOptions lo;
   lo.t_s = std::isnan(o.at_s) ? 0.0 : o.at_s;
@@ -320,7 +351,10 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     } else {
       PrintSweep(c, s, o.markdown, out);
     }
-    return kExitOk;
+    std::ostringstream text;
+    PrintSweep(c, s, false, text);
+    return WriteFigures(
+        o, [&] { return GammaSweepFigures(s, go.max_adaptation_fraction); }, text.str(), err);
   }
   std::vector<double> times = {lo.t_s};
   if (!o.sweep.empty()) times = SweepTimes(o.sweep);
@@ -361,14 +395,18 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
       out << "]\n";
     }
   } else {
-    for (std::size_t k = 0; k < results.size(); ++k) {
-      const auto& r = results[k];
-      if (results.size() > 1) out << (o.markdown ? "### t = " : "t = ") << r.t_s << " s\n";
-      PrintTable(c, r, o.markdown, out);
-      if (sampled) PrintSampledTable(c, sampled_results[k], o.markdown, out);
-    }
+    PrintTables(c, results, sampled_results, o.markdown, out);
   }
-  return kExitOk;
+  std::ostringstream text;
+  PrintTables(c, results, sampled_results, false, text);
+  return WriteFigures(
+      o,
+      [&] {
+        return std::vector<plot::Figure>{PoleMapFigure(
+            results, {o.plot_omega_max_rad_s, o.plot_zeta_min}, "poles_map",
+            results.size() > 1 ? "Pole loci over the time sweep" : "Closed-loop poles")};
+      },
+      text.str(), err);
 }
 
 }  // namespace adaptune::cli

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/figure_output.h"
+
 namespace adaptune::cli {
 
 struct PolesOptions {
@@ -35,6 +37,11 @@ struct PolesOptions {
   double sample_period_s = 0.0;            // --sample-period [s]; 0 = the config's
   bool json = false;
   bool markdown = false;
+  // The region drawn on the pole map of --plot/--html: |lambda| <= plot_omega_max_rad_s (0 = none)
+  // and zeta >= plot_zeta_min (< 0 = none).
+  double plot_omega_max_rad_s = 0.0;
+  double plot_zeta_min = -1.0;
+  FigureOutputOptions figures;  // --plot, --html
 };
 
 void SetupPoles(CLI::App& app, PolesOptions& options);

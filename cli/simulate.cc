@@ -12,6 +12,7 @@
 #include "cli/checks.h"
 #include "data/logged_run.h"
 #include "data/sim_config.h"
+#include "data/sim_figures.h"
 #include "design/observer.h"
 
 namespace adaptune::cli {
@@ -230,6 +231,7 @@ void SetupSimulate(CLI::App& app, SimulateOptions& o) {
       ->allow_extra_args(false);
   app.add_option("-o,--output", o.output, "write the run's log (.csv or .mat; one config only)");
   app.add_flag("--json", o.json, "print the results as JSON (keys in docs/cli.md)");
+  AddFigureOptions(app, o.figures);
   app.footer(
       "Example:\n"
       "  adaptune simulate data/examples/rt_robot_ch3_case2_adaptive_0pct.yaml \\\n"
@@ -253,6 +255,7 @@ int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) 
     }
     CheckOutputPath("-o", o.output);
   }
+  CheckFigureOutputs(o.figures);
   std::vector<SimulationConfig> configs;
   for (const auto& path : o.configs) configs.push_back(LoadSimulationConfig(path, o.overrides));
   // Observer gains (kalman_one_step: dlqe per axis) before any run.
@@ -294,13 +297,34 @@ int RunSimulate(const SimulateOptions& o, std::ostream& out, std::ostream& err) 
       j["status"] = all_ok ? "ok" : "diverged";
     }
     out << j.dump(2) << "\n";
-  } else {
-    for (std::size_t k = 0; k < configs.size(); ++k) {
-      PrintOne(configs[k], results[k], observer(k), out);
-      out << "\n";
-    }
-    if (configs.size() > 1) PrintComparison(configs, results, out);
+  }
+  std::ostringstream text;
+  for (std::size_t k = 0; k < configs.size(); ++k) {
+    PrintOne(configs[k], results[k], observer(k), text);
+    text << "\n";
+  }
+  if (configs.size() > 1) PrintComparison(configs, results, text);
+  if (!o.json) {
+    out << text.str();
     if (!o.output.empty()) out << "log written to " << o.output << "\n";
+  }
+  try {
+    WriteFigureOutputs(
+        o.figures,
+        [&] {
+          std::vector<plot::LabelledLog> logs;
+          for (std::size_t k = 0; k < configs.size(); ++k)
+            logs.push_back(
+                {std::filesystem::path(configs[k].source).stem().string(), &results[k].log});
+          return plot::SimulationFigures(logs);
+        },
+        {"adaptune simulate",
+         text.str(),
+         {},
+         o.output.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.output}});
+  } catch (const std::exception& e) {
+    err << "adaptune simulate: cannot write the figures: " << e.what() << "\n";
+    return kExitBadInput;
   }
   for (std::size_t k = 0; k < results.size(); ++k)
     if (!results[k].IsUsable()) err << configs[k].source << ": " << results[k].message << "\n";

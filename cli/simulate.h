@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/figure_output.h"
+
 namespace adaptune::cli {
 
 struct SimulateOptions {
@@ -13,6 +15,7 @@ struct SimulateOptions {
   std::vector<std::string> overrides;  // --set key=value
   std::string output;                  // -o: log file (.csv or .mat)
   bool json = false;
+  FigureOutputOptions figures;  // --plot, --html
 };
 
 void SetupSimulate(CLI::App& app, SimulateOptions& options);

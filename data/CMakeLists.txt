@@ -40,3 +40,10 @@ set(ADAPTUNE_HAVE_OPENSSL ${OpenSSL_FOUND} PARENT_SCOPE)
 # The urdfdom headers stay private to it.
 add_library(adaptune_data_urdf STATIC ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
 target_link_libraries(adaptune_data_urdf PUBLIC adaptune_data PRIVATE urdfdom::urdfdom_model)
+
+# Figures drawn with PLplot (data/plot/plot_writer.h) and the HTML report: an output layer that
+# only the command line links, so that PLplot stays out of models/, identify/ and design/ (which
+# assemble figures as plain data, data/figure.h).
+add_library(adaptune_plot STATIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_writer.cc
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/plot/html_report.cc)
+target_link_libraries(adaptune_plot PUBLIC adaptune_data PRIVATE PkgConfig::PLPLOT)

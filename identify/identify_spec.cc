@@ -637,9 +637,12 @@ void FillSimulatedOutcome(const OutputErrorRunResult& rec, const std::string& la
     out->simulation_message = rec.message;
     return;
   }
-  for (std::size_t j = 0; j < rec.outputs.size(); ++j)
+  for (std::size_t j = 0; j < rec.outputs.size(); ++j) {
     out->quality.push_back(SimulatedQuality(label + " " + rec.outputs[j], rec.units[j],
                                             rec.measured[j], rec.simulated[j]));
+    out->traces.push_back(
+        {out->quality.back().signal, rec.units[j], rec.t, rec.measured[j], rec.simulated[j]});
+  }
 }
 
 IdentificationResult RunOutputErrorIdentification(const IdentifySpec& spec) {
@@ -1128,6 +1131,39 @@ IdentifySpec LoadIdentifySpec(const std::string& path, const std::vector<std::st
   return s;
 }
 
+namespace {
+
+// The rows of `reg` on axis `a`.
+void AxisRows(const Regression& reg, int a, Eigen::MatrixXd* X, Eigen::VectorXd* y) {
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index k = 0; k < reg.X.rows(); ++k)
+    if (reg.row_axis[static_cast<std::size_t>(k)] == a) rows.push_back(k);
+  X->resize(static_cast<Eigen::Index>(rows.size()), reg.X.cols());
+  y->resize(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    X->row(static_cast<Eigen::Index>(k)) = reg.X.row(rows[k]);
+    (*y)(static_cast<Eigen::Index>(k)) = reg.y(rows[k]);
+  }
+}
+
+SignalTrace AxisTrace(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
+                      const Eigen::VectorXd& theta, const std::string& signal,
+                      const std::string& unit, const std::vector<double>& sample_period_s) {
+  SignalTrace tr;
+  tr.signal = signal;
+  tr.unit = unit;
+  const double dt = sample_period_s.empty() ? 1.0 : sample_period_s[0];
+  const Eigen::VectorXd yhat = X * theta;
+  for (Eigen::Index k = 0; k < y.size(); ++k) {
+    tr.t_s.push_back(static_cast<double>(k) * dt);
+    tr.measured.push_back(y(k));
+    tr.predicted.push_back(yhat(k));
+  }
+  return tr;
+}
+
+}  // namespace
+
 IdentificationResult RunIdentification(const IdentifySpec& spec) {
   for (std::size_t i = 0; i < spec.runs.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
@@ -1200,28 +1236,22 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
 
   t0 = Clock::now();
   const Eigen::VectorXd theta = ParameterValues(res.idim.fit);
-  for (std::size_t i = 0; i < spec.runs.size(); ++i) {
-    if (!spec.runs[i].validation) {
-      const std::string prefix = spec.runs[i].label + " axis ";
-      for (const auto& q : res.idim.fit.quality)
-        if (q.signal.rfind(prefix, 0) == 0) res.runs[i].quality.push_back(q);
-      continue;
-    }
-    const Regression& reg = val[i];
+  for (std::size_t i = 0, j = 0; i < spec.runs.size(); ++i) {
+    const bool validation = spec.runs[i].validation;
+    const Regression& reg = validation ? val[i] : est[j++];
     for (int a = 0; a < spec.model.axes; ++a) {
-      std::vector<Eigen::Index> rows;
-      for (Eigen::Index k = 0; k < reg.X.rows(); ++k)
-        if (reg.row_axis[static_cast<std::size_t>(k)] == a) rows.push_back(k);
-      Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), reg.X.cols());
-      Eigen::VectorXd y(static_cast<Eigen::Index>(rows.size()));
-      for (std::size_t k = 0; k < rows.size(); ++k) {
-        X.row(static_cast<Eigen::Index>(k)) = reg.X.row(rows[k]);
-        y(static_cast<Eigen::Index>(k)) = reg.y(rows[k]);
-      }
-      res.runs[i].quality.push_back(
-          EvaluateFit(X, y, theta, spec.runs[i].label + " axis " + std::to_string(a),
-                      spec.channels.axes[static_cast<std::size_t>(a)].unit));
+      const std::string signal = spec.runs[i].label + " axis " + std::to_string(a);
+      const std::string& unit = spec.channels.axes[static_cast<std::size_t>(a)].unit;
+      Eigen::MatrixXd X;
+      Eigen::VectorXd y;
+      AxisRows(reg, a, &X, &y);
+      if (validation) res.runs[i].quality.push_back(EvaluateFit(X, y, theta, signal, unit));
+      res.runs[i].traces.push_back(AxisTrace(X, y, theta, signal, unit, reg.sample_period_s));
     }
+    if (validation) continue;
+    const std::string prefix = spec.runs[i].label + " axis ";
+    for (const auto& q : res.idim.fit.quality)
+      if (q.signal.rfind(prefix, 0) == 0) res.runs[i].quality.push_back(q);
   }
   res.validate_s = Seconds(t0);
   return res;

@@ -98,6 +98,16 @@ IdentifySpec LoadIdentifySpec(const std::string& path,
                               const std::vector<std::string>& overrides = {});
 IdentifySpec ParseIdentifySpec(const Field& root);
 
+// Measured and predicted samples of one fitted signal of a run (for figures): idim, the
+// force/torque of one axis and the regression's prediction X theta; oe, a simulated output.
+struct SignalTrace {
+  std::string signal;             // as in FitQuality::signal
+  std::string unit;               // the signal's unit
+  std::vector<double> t_s;        // idim: k x the run's sample period, from its first kept row [s]
+  std::vector<double> measured;   // [unit]
+  std::vector<double> predicted;  // [unit]
+};
+
 // What happened to one run.
 struct RunOutcome {
   std::string label;
@@ -112,7 +122,8 @@ struct RunOutcome {
   // oe: the initial state the simulation started from (fitted where estimated).
   std::vector<std::string> state_names;
   std::vector<double> initial_state;
-  std::string simulation_message;  // oe: why the simulation of this run failed ("" = ok)
+  std::string simulation_message;   // oe: why the simulation of this run failed ("" = ok)
+  std::vector<SignalTrace> traces;  // one per entry of `quality`
 };
 
 struct IdentificationResult {

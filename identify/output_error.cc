@@ -528,6 +528,30 @@ OutputErrorJacobian EvaluateOutputError(const OutputErrorProblem& problem,
   return out;
 }
 
+namespace {
+
+// Forwards Ceres' per-iteration summary to OutputErrorOptions::progress.
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const OutputErrorOptions& o, std::chrono::steady_clock::time_point start)
+      : options_(o), start_(start) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    FitProgress p;
+    p.iterations = s.iteration;
+    p.max_iterations = options_.max_iterations;
+    p.cost = s.cost;
+    p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    options_.progress(p);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const OutputErrorOptions& options_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
 OutputErrorSummary FitOutputError(const OutputErrorProblem& pr, const OutputErrorOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const Prepared P = Prepare(pr, o);
@@ -551,6 +575,8 @@ OutputErrorSummary FitOutputError(const OutputErrorProblem& pr, const OutputErro
   so.num_threads = o.num_threads;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
+  ProgressCallback callback(o, start);
+  if (o.progress) so.callbacks.push_back(&callback);
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
   sum.termination = cs.termination_type;

@@ -11,6 +11,7 @@
 #include <ceres/types.h>
 
 #include <Eigen/Dense>
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
@@ -80,6 +81,14 @@ struct OutputErrorProblem {
 };
 
 // Solver options. Defaults suit the EMPS run at 1 kHz.
+// The state of a running fit, reported after every Levenberg-Marquardt iteration.
+struct FitProgress {
+  int iterations = 0;      // done
+  int max_iterations = 0;  // the budget
+  double cost = 0.0;       // the cost after the last iteration [-]
+  double elapsed_s = 0.0;  // since the solver started [s]
+};
+
 struct OutputErrorOptions {
   int substeps = 1;         // RK4 steps per sample period (>= 1)
   int residual_stride = 1;  // use every residual_stride-th sample of each window (>= 1); the
@@ -96,6 +105,8 @@ struct OutputErrorOptions {
   // Relative singular value of the column-scaled Jacobian below which a direction counts as
   // unidentifiable (in (0, 1)).
   double null_space_tolerance = 1e-8;
+  // Called after every iteration (on the solver's thread); may be empty.
+  std::function<void(const FitProgress&)> progress;
 
   // True if every field is in its domain; otherwise false with e.g.
   // "substeps = 0; expected >= 1" in *why (if non-null).

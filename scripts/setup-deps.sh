@@ -16,6 +16,9 @@ packages=(
   libmatio-dev         # MATLAB 4 and 7.3 .mat files (loaded at run time)
   libboost-dev         # Boost.Odeint adaptive integrators (header-only)
   liburdfdom-dev       # data/: URDF robot descriptions (serial chains, models/serial_chain.h)
+  libplplot-dev        # data/plot/: figures (SVG, PNG)
+  plplot-driver-cairo  # PLplot's svgcairo and pngcairo output drivers
+  chromium             # tests: the HTML report rendered headless (skipped when absent)
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

@@ -17,6 +17,9 @@ adaptune_test_dir(models adaptune_models Ceres::ceres)
 # The .mat tests write files with matio directly to cross-check the own MAT 5 reader and writer.
 adaptune_test_dir(data adaptune_data adaptune_data_urdf PkgConfig::MATIO)
 adaptune_test_dir(cli adaptune_cli_lib)
+# Figures and the HTML report (through the command line); zlib inflates PNG images to tell a
+# rendered page from a blank one.
+adaptune_test_dir(plot adaptune_cli_lib ZLIB::ZLIB)
 if(TARGET adaptune_identify)
   adaptune_test_dir(identify adaptune_identify)
 endif()

@@ -80,6 +80,8 @@ set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.invalid/adaptune")
 # MAT 4 and 7.3 files only, so it is recommended rather than required.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME adaptune)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# PLplot loads its cairo drivers (SVG, PNG figures) as plug-ins, which dpkg-shlibdeps cannot see.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS plplot-driver-cairo)
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
     "command-line toolkit for control engineers\n From logged runs adaptune fits plant parameters (identify), analyses closed-loop poles\n and observers, optimises PD / Slotine-Li gains under pole constraints (design) and emits\n ros2_control, C header, URDF and MuJoCo snippets (emit).")
 find_program(ADAPTUNE_DPKG dpkg)
