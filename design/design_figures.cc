@@ -120,7 +120,7 @@ Figure HistoryFigure(const OptimizerSummary& o) {
   p.y_label = "objective [-]";
   Series all, best;
   all.style = Series::Style::kPoints;
-  all.marker = Marker::kDot;
+  all.marker = Marker::kCross;
   all.label = "evaluation";
   all.color = 0;
   best.label = "best feasible";
@@ -138,7 +138,14 @@ Figure HistoryFigure(const OptimizerSummary& o) {
       positive = positive && h.best_feasible > 0;
     }
   }
-  p.log_y = positive && !all.y.empty();
+  // Logarithmic when the values span more than a decade (PLplot labels decades only).
+  double lo = HUGE_VAL, hi = 0.0;
+  for (const auto* v : {&all.y, &best.y})
+    for (double y : *v) {
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+  p.log_y = positive && !all.y.empty() && hi > 20.0 * lo;
   p.series = {all, best};
   f.panels.push_back(std::move(p));
   return f;

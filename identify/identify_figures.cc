@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "data/sim_figures.h"
@@ -77,9 +78,19 @@ Figure ParameterFigure(const ParameterFit& fit) {
       "(σ as the fit reports it); fixed parameters have no error bar.";
   f.columns =
       static_cast<int>(std::min<std::size_t>(4, std::max<std::size_t>(1, fit.parameters.size())));
+  const int rows = (static_cast<int>(fit.parameters.size()) + f.columns - 1) / f.columns;
+  f.height_px = 380 * std::max(1, rows);
   for (const auto& p : fit.parameters) {
     Panel panel;
-    panel.title = p.name + (p.fixed ? " (fixed)" : p.identifiable ? "" : " (not identifiable)");
+    char value[96];
+    if (!p.fixed && std::isfinite(p.sigma))
+      std::snprintf(value, sizeof(value), " = %.5g ± %.2g %s", p.value, p.sigma, p.unit.c_str());
+    else
+      std::snprintf(value, sizeof(value), " = %.5g %s", p.value, p.unit.c_str());
+    panel.title = p.name + value +
+                  (p.fixed          ? " (fixed)"
+                   : p.identifiable ? ""
+                                    : " (not identifiable)");
     panel.y_label = p.name + " [" + p.unit + "]";
     panel.x_categories = {p.name};
     Series s;
@@ -127,7 +138,7 @@ std::vector<plot::Figure> IdentificationFigures(const IdentificationResult& resu
               "(the regression's rows after filtering and decimation).",
         [](const SignalTrace& t, Panel* p) {
           p->x_label = "time [s]";
-          p->y_label = "[" + t.unit + "]";
+          p->y_label = "measured, predicted [" + t.unit + "]";
           p->series.push_back(Line("measured", t.t_s, t.measured, 0));
           p->series.push_back(Line("predicted", t.t_s, t.predicted, 1));
         }));

@@ -1146,13 +1146,14 @@ void AxisRows(const Regression& reg, int a, Eigen::MatrixXd* X, Eigen::VectorXd*
   }
 }
 
+// The measured and predicted rows of one axis; `row_period_s` is the time between rows [s].
 SignalTrace AxisTrace(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                       const Eigen::VectorXd& theta, const std::string& signal,
-                      const std::string& unit, const std::vector<double>& sample_period_s) {
+                      const std::string& unit, double row_period_s) {
   SignalTrace tr;
   tr.signal = signal;
   tr.unit = unit;
-  const double dt = sample_period_s.empty() ? 1.0 : sample_period_s[0];
+  const double dt = row_period_s;
   const Eigen::VectorXd yhat = X * theta;
   for (Eigen::Index k = 0; k < y.size(); ++k) {
     tr.t_s.push_back(static_cast<double>(k) * dt);
@@ -1246,7 +1247,9 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
       Eigen::VectorXd y;
       AxisRows(reg, a, &X, &y);
       if (validation) res.runs[i].quality.push_back(EvaluateFit(X, y, theta, signal, unit));
-      res.runs[i].traces.push_back(AxisTrace(X, y, theta, signal, unit, reg.sample_period_s));
+      const double row_period_s =
+          (reg.sample_period_s.empty() ? 1.0 : reg.sample_period_s[0]) * spec.preprocess.decimation;
+      res.runs[i].traces.push_back(AxisTrace(X, y, theta, signal, unit, row_period_s));
     }
     if (validation) continue;
     const std::string prefix = spec.runs[i].label + " axis ";

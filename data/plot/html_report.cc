@@ -36,8 +36,8 @@ constexpr const char* kStyle =
     "h1{font-size:1.6em;border-bottom:2px solid #1f77b4}h2{font-size:1.25em;margin-top:2em}"
     "pre{background:#f5f5f5;padding:.8em;overflow-x:auto;font-size:.85em}"
     "table{border-collapse:collapse;margin:1em 0;font-size:.9em}"
-    "th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}"
-    "th:first-child,td:first-child{text-align:left}th{background:#eef3f8}"
+    "th,td{border:1px solid #bbb;padding:.25em .6em;text-align:left;vertical-align:top}"
+    "th{background:#eef3f8}"
     "caption{text-align:left;font-weight:bold;padding-bottom:.3em}"
     "figure{margin:1.5em 0}figure img{width:100%;height:auto;border:1px solid #ddd}"
     "figcaption{font-size:.9em;color:#444}";
