@@ -4,9 +4,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace adaptune::plot {
@@ -295,8 +299,8 @@ void DrawPanel(const Panel& p) {
   plcol0(kFirstSeries + 7);
   plwidth(0.4);
   // ... with the zero lines (x = 0, y = 0) of linear axes.
-  plbox(p.x_categories.empty() ? (p.log_x ? "gl" : "ga") : "", 0.0, 0, p.log_y ? "gl" : "ga",
-        0.0, 0);
+  plbox(p.x_categories.empty() ? (p.log_x ? "gl" : "ga") : "", 0.0, 0, p.log_y ? "gl" : "ga", 0.0,
+        0);
   plwidth(1.0);
   pllsty(1);
   for (std::size_t i = 0; i < p.series.size(); ++i) DrawSeries(p, p.series[i], i);
@@ -310,6 +314,56 @@ void DrawPanel(const Panel& p) {
   }
   pllab(Escaped(p.x_label).c_str(), Escaped(p.y_label).c_str(), Escaped(p.title).c_str());
   DrawLegend(p);
+}
+
+// Cairo numbers surfaces, clip paths, patterns, ... with counters global to the process
+// ("surface196" in one drawing, "surface399" in the next); renumbered in order of appearance, the
+// same figure gives the same bytes.
+std::string NormalisedSvgIds(const std::string& svg) {
+  static const char* const kPrefixes[] = {"surface", "clip", "image", "pattern", "mask", "source"};
+  std::map<std::string, int> numbers;
+  std::string out;
+  out.reserve(svg.size());
+  for (std::size_t i = 0; i < svg.size();) {
+    bool replaced = false;
+    if (i > 0 && (svg[i - 1] == '"' || svg[i - 1] == '#' || svg[i - 1] == '(')) {
+      for (const char* prefix : kPrefixes) {
+        const std::size_t n = std::char_traits<char>::length(prefix);
+        if (svg.compare(i, n, prefix) != 0) continue;
+        std::size_t j = i + n;
+        while (j < svg.size() && std::isdigit(static_cast<unsigned char>(svg[j]))) ++j;
+        if (j == i + n) continue;
+        const std::string id = svg.substr(i, j - i);
+        const std::string kind(prefix);
+        auto it = numbers.find(id);
+        if (it == numbers.end()) {
+          int count = 0;
+          for (const auto& [k, v] : numbers)
+            if (k.compare(0, n, kind) == 0 && k.size() > n &&
+                std::isdigit(static_cast<unsigned char>(k[n])))
+              ++count;
+          it = numbers.emplace(id, count + 1).first;
+        }
+        out += kind + std::to_string(it->second);
+        i = j;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) out += svg[i++];
+  }
+  return out;
+}
+
+void NormaliseSvgFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  in.close();
+  const std::string svg = NormalisedSvgIds(text.str());
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << svg;
+  if (!out) throw std::runtime_error(path + ": cannot rewrite the SVG file");
 }
 
 }  // namespace
@@ -341,6 +395,7 @@ void DrawFigure(const Figure& figure, const std::string& path, ImageFormat forma
   std::error_code ec;
   if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0)
     throw std::runtime_error(path + ": the plotting library wrote no image");
+  if (format == ImageFormat::kSvg) NormaliseSvgFile(path);
 }
 
 std::vector<std::string> WriteFigures(const std::vector<Figure>& figures, const std::string& dir) {

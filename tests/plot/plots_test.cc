@@ -217,8 +217,9 @@ TEST(Plots, SimulateOverlaysConfigsAndDrawsTheSameFiguresTwice) {
   EXPECT_EQ(ImageFiles(dir / "b"), files);
   for (const auto& f : files) {
     EXPECT_TRUE(ValidImage(dir / "a" / f));
-    if (f.ends_with(".svg"))
+    if (f.ends_with(".svg")) {
       EXPECT_EQ(ReadText((dir / "a" / f).string()), ReadText((dir / "b" / f).string())) << f;
+    }
   }
   const std::string html = ReadText((dir / "h" / "index.html").string());
   EXPECT_TRUE(Has(html, "<img src=\"simulate_errors.svg\""));
