@@ -64,6 +64,9 @@ if(ADAPTUNE_BUILD_PYTHON)
   endif()
 endif()
 
+# Figures (SVG, PNG) through PLplot's cairo drivers; only data/plot/ (adaptune_plot) links it.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+
 include(GNUInstallDirs)
 # Headers install under include/adaptune/ with the source layout (models/, data/, identify/,
 # design/), so that `#include "models/plant.h"` works the same against the build and the install.

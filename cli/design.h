@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "data/work_limits.h"
+#include "cli/figure_output.h"
 
 namespace adaptune::cli {
 
@@ -22,6 +23,8 @@ struct DesignOptions {
   bool json = false;                   // --json: the report on stdout instead of the table
   bool quiet = false;                  // --quiet: no progress line on stderr
   WorkLimits limits;                   // --max-steps, --max-log-rows
+  bool progress = false;        // --progress: the progress line also when stderr is not a terminal
+  FigureOutputOptions figures;  // --plot, --html
 };
 
 void SetupDesign(CLI::App& app, DesignOptions& options);

@@ -11,9 +11,11 @@
 #include "cli/app.h"
 #include "cli/checks.h"
 #include "cli/core/identify_runs.h"
+#include "cli/progress.h"
 #include "data/atomic_write.h"
 #include "data/csv.h"
 #include "data/mat.h"
+#include "identify/identify_figures.h"
 #include "identify/identify_spec.h"
 
 namespace adaptune::cli {
@@ -77,6 +79,25 @@ std::string ResidualVerdict(const ResidualAnalysis& a) {
     s += buf;
   }
   return s;
+
+plot::ReportTable ParameterTable(const ParameterFit& fit) {
+  plot::ReportTable t;
+  t.caption = "Parameters";
+  t.header = {"parameter", "value", "sigma", "sigma [%]", "unit", "note"};
+  char buf[64];
+  for (const auto& p : fit.parameters) {
+    std::vector<std::string> row = {p.name};
+    for (const double v : {p.value, p.sigma}) {
+      std::snprintf(buf, sizeof(buf), "%.6g", v);
+      row.push_back(buf);
+    }
+    std::snprintf(buf, sizeof(buf), "%.3f", p.SigmaPercent());
+    row.push_back(buf);
+    row.push_back(p.unit);
+    row.push_back(p.fixed ? "fixed" : (p.at_bound ? "at bound" : ""));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
 }
 
 void PrintBriefOe(const IdentifySpec& spec, const IdentificationResult& res, std::ostream& out) {
@@ -215,6 +236,10 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
                  "axis (.csv or .mat; columns run, validation, axis, t [s], measured, predicted, "
                  "residual)");
   app.add_flag("--json", o.json, "print the report JSON on stdout instead of the brief report");
+  AddFigureOptions(app, o.figures);
+  app.add_flag("--progress", o.progress,
+               "method oe: show the iteration progress line on stderr even when it is not a "
+               "terminal (shown on a terminal anyway)");
   app.add_option("--expect", o.expect,
                  "expected parameters (YAML); exit 3 naming every parameter out of tolerance")
       ->check(CLI::ExistingFile);
@@ -240,13 +265,21 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
     CheckOutputPath("--residuals", o.residuals);
     SeriesFormat(o.residuals);
   }
+  CheckFigureOutputs(o.figures);
 
+  ProgressLine line(err);
+  if (spec.method == "oe" && ShowProgress(o.progress, false))
+    spec.oe.options.progress = [&line](const FitProgress& p) {
+      line.Update(ProgressText(p.iterations, p.max_iterations, p.cost, p.elapsed_s, 0.0,
+                               "LM iterations", "cost"));
+    };
   const IdentificationResult res = RunIdentification(spec);
+  line.Finish();
   const bool usable = res.IsSolutionUsable();
   const std::string report = ReportJson(spec, res);
+  // All or none: a fitted file is never left without its report and series.
+  std::vector<OutputFile> files;
   try {
-    // All or none: a fitted file is never left without its report and series.
-    std::vector<OutputFile> files;
     if (usable && !o.output.empty()) files.push_back({o.output, FittedParametersYaml(spec, res)});
     if (!o.report.empty()) files.push_back({o.report, report});
     if (usable && !o.residuals.empty())
@@ -256,10 +289,22 @@ int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) 
     err << "adaptune identify: cannot write an output: " << e.what() << "\n";
     return kExitBadInput;
   }
+  std::ostringstream brief;
+  PrintBrief(spec, res, brief);
   if (o.json)
     out << report;
   else
-    PrintBrief(spec, res, out);
+    out << brief.str();
+  try {
+    std::vector<std::string> written;
+    for (const auto& f : files) written.push_back(f.path);
+    WriteFigureOutputs(
+        o.figures, [&] { return IdentificationFigures(res); },
+        {"adaptune identify " + o.spec, brief.str(), {ParameterTable(res.Fit())}, written});
+  } catch (const std::exception& e) {
+    err << "adaptune identify: cannot write the figures: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   if (!usable) {
     err << o.spec << ": the fit failed: " << res.SolverMessage() << "\n";
     return kExitFailure;

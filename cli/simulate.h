@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "data/work_limits.h"
+#include "cli/figure_output.h"
 
 namespace adaptune::cli {
 
@@ -16,6 +17,7 @@ struct SimulateOptions {
   std::string output;                  // -o: log file (.csv or .mat)
   bool json = false;
   WorkLimits limits;  // --max-steps, --max-log-rows
+  FigureOutputOptions figures;  // --plot, --html
 };
 
 void SetupSimulate(CLI::App& app, SimulateOptions& options);

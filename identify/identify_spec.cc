@@ -701,9 +701,13 @@ void FillSimulatedOutcome(const OutputErrorRunResult& rec, const std::string& la
     out->simulation_message = rec.message;
     return;
   }
-  for (std::size_t j = 0; j < rec.outputs.size(); ++j)
+  for (std::size_t j = 0; j < rec.outputs.size(); ++j) {
     out->quality.push_back(SimulatedQuality(label + " " + rec.outputs[j], rec.units[j],
                                             rec.measured[j], rec.simulated[j]));
+    out->traces.push_back(
+        {out->quality.back().signal, rec.units[j], rec.t, rec.measured[j], rec.simulated[j],
+         static_cast<int>(j)});
+  }
 }
 
 IdentificationResult RunOutputErrorIdentification(const IdentifySpec& spec) {
@@ -1476,14 +1480,15 @@ IdentificationResult RunIdentification(const IdentifySpec& spec) {
         res.runs[i].quality.push_back(
             EvaluateFit(part.X, part.y, theta, spec.runs[i].label + " axis " + std::to_string(a),
                         unit, &spec.idim.residual_analysis, &spec.model.parameters));
-      RunOutcome::Series s;
+      SignalTrace s;
+      s.signal = spec.runs[i].label + " axis " + std::to_string(a);
       s.axis = a;
       s.unit = unit;
       s.t_s = part.t_s;
       s.measured.assign(part.y.data(), part.y.data() + part.y.size());
       const Eigen::VectorXd yhat = part.X * theta;
       s.predicted.assign(yhat.data(), yhat.data() + yhat.size());
-      res.runs[i].series.push_back(std::move(s));
+      res.runs[i].traces.push_back(std::move(s));
     }
   }
   res.validate_s = Seconds(t0);
@@ -1495,7 +1500,7 @@ LoggedRun PredictionSeries(const IdentificationResult& res) {
   if (res.method == "oe") return out;
   std::vector<double> run, validation, axis, t, measured, predicted, residual;
   for (std::size_t i = 0; i < res.runs.size(); ++i)
-    for (const auto& s : res.runs[i].series)
+    for (const auto& s : res.runs[i].traces)
       for (std::size_t k = 0; k < s.measured.size(); ++k) {
         run.push_back(static_cast<double>(i));
         validation.push_back(res.runs[i].validation ? 1.0 : 0.0);
@@ -1507,7 +1512,7 @@ LoggedRun PredictionSeries(const IdentificationResult& res) {
       }
   std::string units;  // e.g. "N; N m": the force/torque unit of each axis
   if (!res.runs.empty())
-    for (const auto& s : res.runs[0].series)
+    for (const auto& s : res.runs[0].traces)
       units += (units.empty() ? "" : "; ") + (s.unit.empty() ? std::string("-") : s.unit);
   out.Add("run", "-", run);
   out.Add("validation", "-", validation);

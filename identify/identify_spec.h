@@ -105,6 +105,17 @@ IdentifySpec LoadIdentifySpec(const std::string& path,
                               const std::vector<std::string>& overrides = {});
 IdentifySpec ParseIdentifySpec(const Field& root);
 
+// Measured and predicted samples of one fitted signal of a run (for figures): idim, the
+// force/torque of one axis and the regression's prediction X theta; oe, a simulated output.
+struct SignalTrace {
+  std::string signal;             // as in FitQuality::signal
+  std::string unit;               // the signal's unit
+  std::vector<double> t_s;        // the time of each row (idim: of the regression row) [s]
+  std::vector<double> measured;   // [unit]
+  std::vector<double> predicted;  // [unit]
+  int axis = 0;                   // the axis (force/torque channel) of the signal
+};
+
 // What happened to one run.
 struct RunOutcome {
   std::string label;
@@ -119,15 +130,8 @@ struct RunOutcome {
   // oe: the initial state the simulation started from (fitted where estimated).
   std::vector<std::string> state_names;
   std::vector<double> initial_state;
-  std::string simulation_message;  // oe: why the simulation of this run failed ("" = ok)
-  // idim: per axis, the measured force/torque of every regression row, the fitted model's
-  // prediction X theta and the row's time (validation runs: the cross-test).
-  struct Series {
-    int axis = 0;
-    std::string unit;
-    std::vector<double> t_s, measured, predicted;
-  };
-  std::vector<Series> series;
+  std::string simulation_message;   // oe: why the simulation of this run failed ("" = ok)
+  std::vector<SignalTrace> traces;  // one per entry of `quality`
 };
 
 struct IdentificationResult {
