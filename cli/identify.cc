@@ -79,12 +79,14 @@ std::string ResidualVerdict(const ResidualAnalysis& a) {
     s += buf;
   }
   return s;
+}
 
 plot::ReportTable ParameterTable(const ParameterFit& fit) {
   plot::ReportTable t;
   t.caption = "Parameters";
-  t.header = {"parameter", "value", "sigma", "sigma [%]", "unit", "note"};
-  char buf[64];
+  t.header = {"parameter", "value",         "sigma", "sigma [%]",
+              "sigma HAC", "95 % CI (HAC)", "unit",  "note"};
+  char buf[96];
   for (const auto& p : fit.parameters) {
     std::vector<std::string> row = {p.name};
     for (const double v : {p.value, p.sigma}) {
@@ -92,6 +94,10 @@ plot::ReportTable ParameterTable(const ParameterFit& fit) {
       row.push_back(buf);
     }
     std::snprintf(buf, sizeof(buf), "%.3f", p.SigmaPercent());
+    row.push_back(buf);
+    std::snprintf(buf, sizeof(buf), "%.6g", p.sigma_hac);
+    row.push_back(buf);
+    std::snprintf(buf, sizeof(buf), "[%.6g, %.6g]", p.ci95_low, p.ci95_high);
     row.push_back(buf);
     row.push_back(p.unit);
     row.push_back(p.fixed ? "fixed" : (p.at_bound ? "at bound" : ""));

@@ -122,8 +122,8 @@ std::vector<double> SweepTimes(const std::string& spec) {
   while (std::getline(ss, item, ':')) parts.push_back(item);
   // Each point is one frozen-time analysis: the count is bounded like other work.
   constexpr int kMaxSweepPoints = 100000;
-  const std::string rule = "--sweep-time = '" + spec + "'; expected T0:T1:N with 2 <= N <= " +
-                           std::to_string(kMaxSweepPoints);
+  const std::string rule = "--sweep-time = '" + spec +
+                           "'; expected T0:T1:N with 2 <= N <= " + std::to_string(kMaxSweepPoints);
   if (parts.size() != 3) throw std::invalid_argument(rule);
   double t0, t1;
   int n;

@@ -704,9 +704,8 @@ void FillSimulatedOutcome(const OutputErrorRunResult& rec, const std::string& la
   for (std::size_t j = 0; j < rec.outputs.size(); ++j) {
     out->quality.push_back(SimulatedQuality(label + " " + rec.outputs[j], rec.units[j],
                                             rec.measured[j], rec.simulated[j]));
-    out->traces.push_back(
-        {out->quality.back().signal, rec.units[j], rec.t, rec.measured[j], rec.simulated[j],
-         static_cast<int>(j)});
+    out->traces.push_back({out->quality.back().signal, rec.units[j], rec.t, rec.measured[j],
+                           rec.simulated[j], static_cast<int>(j)});
   }
 }
 
