@@ -142,7 +142,7 @@ Lagrangian LagrangianTerms(const SerialChain& chain, const VectorXd& q, const Ve
   J V(0.0);
   const Eigen::Vector3d grav = chain.Description().gravity;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix<J, 3, 1> h(J(pi[10 * i + 1]), J(pi[10 * i + 2]), J(pi[10 * i + 3]));
+    const Eigen::Matrix<J, 3, 1> h{J(pi[10 * i + 1]), J(pi[10 * i + 2]), J(pi[10 * i + 3])};
     const Eigen::Matrix<J, 3, 1> mc = J(pi[10 * i]) * p[i] + R[i] * h;
     V -= grav.cast<J>().dot(mc);
   }
