@@ -303,6 +303,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     } else {
       PrintSweep(c, s, o.markdown, out);
     }
+    if (!o.figures.Any()) return kExitOk;
     std::ostringstream text;
     PrintSweep(c, s, false, text);
     return WriteFigures(
@@ -343,6 +344,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
   } else {
     PrintTables(c, results, o.markdown, out);
   }
+  if (!o.figures.Any()) return kExitOk;  // the text below is only the report's
   std::ostringstream text;
   PrintTables(c, results, false, text);
   std::vector<PoleAnalysis> continuous;
