@@ -34,24 +34,33 @@ void PrintParameters(const ParameterFit& fit, std::ostream& out) {
   }
 }
 
-// The idim parameters: the columns of PrintParameters, then the HAC sigma and the 95 % interval.
-void PrintIdimParameters(const ParameterFit& fit, std::ostream& out) {
+// The columns of PrintParameters, then the other covariance's sigma (the classical one beside a
+// HAC `sigma`, the HAC one beside a classical `sigma`) and the 95 % interval (always from the
+// HAC sigma); `key` is the option that chooses (idim.covariance, oe.options.covariance).
+void PrintParametersWithHac(const ParameterFit& fit, const char* key, std::ostream& out) {
+  if (fit.covariance_hac.size() == 0) return PrintParameters(fit, out);
+  const bool hac = fit.sigma_method == "hac";
   char buf[320];
-  std::snprintf(buf, sizeof(buf), "  %-10s %17s %13s %9s  %-6s %13s  %s\n", "parameter", "value",
-                "sigma", "sigma %", "unit", "sigma HAC", "95 % CI (HAC)");
+  std::snprintf(buf, sizeof(buf), "  %-10s %17s %13s %9s  %-6s %15s  %s\n", "parameter", "value",
+                "sigma", "sigma %", "unit", hac ? "sigma classical" : "sigma HAC", "95 % CI (HAC)");
   out << buf;
   for (const auto& p : fit.parameters) {
-    std::snprintf(buf, sizeof(buf), "  %-10s %17.10g %13.6g %9.4f  %-6s %13.6g  [%.8g, %.8g]%s\n",
-                  p.name.c_str(), p.value, p.sigma, p.SigmaPercent(), p.unit.c_str(), p.sigma_hac,
-                  p.ci95_low, p.ci95_high,
+    std::snprintf(buf, sizeof(buf), "  %-10s %17.10g %13.6g %9.4f  %-6s %15.6g  [%.8g, %.8g]%s\n",
+                  p.name.c_str(), p.value, p.sigma, p.SigmaPercent(), p.unit.c_str(),
+                  hac ? p.sigma_classical : p.sigma_hac, p.ci95_low, p.ci95_high,
                   p.fixed ? " (fixed)" : (p.at_bound ? " (at bound)" : ""));
     out << buf;
   }
-  std::snprintf(buf, sizeof(buf),
-                "  sigma: %s (idim.covariance: %s); sigma HAC: Newey-West, Bartlett bandwidth "
-                "%.3g samples\n",
-                fit.sigma_method == "hac" ? "the HAC one" : "classical, assumes white residuals",
-                fit.sigma_method.c_str(), fit.hac_bandwidth);
+  if (hac)
+    std::snprintf(buf, sizeof(buf),
+                  "  sigma: HAC (%s: hac), Newey-West, Bartlett bandwidth %.3g "
+                  "samples; sigma classical assumes white residuals\n",
+                  key, fit.hac_bandwidth);
+  else
+    std::snprintf(buf, sizeof(buf),
+                  "  sigma: classical, assumes white residuals (%s: classical); "
+                  "sigma HAC: Newey-West, Bartlett bandwidth %.3g samples\n",
+                  key, fit.hac_bandwidth);
   out << buf;
 }
 
@@ -84,8 +93,9 @@ std::string ResidualVerdict(const ResidualAnalysis& a) {
 plot::ReportTable ParameterTable(const ParameterFit& fit) {
   plot::ReportTable t;
   t.caption = "Parameters";
-  t.header = {"parameter", "value",         "sigma", "sigma [%]",
-              "sigma HAC", "95 % CI (HAC)", "unit",  "note"};
+  const bool hac = fit.sigma_method == "hac";
+  t.header = {"parameter",     "value", "sigma", "sigma [%]", hac ? "sigma classical" : "sigma HAC",
+              "95 % CI (HAC)", "unit",  "note"};
   char buf[96];
   for (const auto& p : fit.parameters) {
     std::vector<std::string> row = {p.name};
@@ -95,7 +105,7 @@ plot::ReportTable ParameterTable(const ParameterFit& fit) {
     }
     std::snprintf(buf, sizeof(buf), "%.3f", p.SigmaPercent());
     row.push_back(buf);
-    std::snprintf(buf, sizeof(buf), "%.6g", p.sigma_hac);
+    std::snprintf(buf, sizeof(buf), "%.6g", hac ? p.sigma_classical : p.sigma_hac);
     row.push_back(buf);
     std::snprintf(buf, sizeof(buf), "[%.6g, %.6g]", p.ci95_low, p.ci95_high);
     row.push_back(buf);
@@ -138,7 +148,7 @@ void PrintBriefOe(const IdentifySpec& spec, const IdentificationResult& res, std
                                                          : "failed",
                 s.iterations, s.initial_cost, s.final_cost);
   out << buf;
-  PrintParameters(s.fit, out);
+  PrintParametersWithHac(s.fit, "oe.options.covariance", out);
   for (const auto& r : res.runs) {
     for (const auto& q : r.quality) {
       std::snprintf(buf, sizeof(buf),
@@ -177,7 +187,7 @@ void PrintBrief(const IdentifySpec& spec, const IdentificationResult& res, std::
   out << buf;
   out << "  status: " << (s.status == IdimStatus::kConverged ? "converged" : s.ceres_termination)
       << " (" << s.iterations << " Ceres iterations)\n";
-  PrintIdimParameters(s.fit, out);
+  PrintParametersWithHac(s.fit, "idim.covariance", out);
   out << SerialChainBrief(spec, res);
   for (const auto& r : res.runs) {
     for (const auto& q : r.quality) {

@@ -65,15 +65,25 @@ void PrintOne(const SimulationConfig& c, const SimulationSummary& s, const LoopO
   out << "  " << std::left << std::setw(10) << "output" << std::setw(7) << "unit" << std::right
       << std::setw(13) << "max|e|" << std::setw(13) << "mean|e|" << std::setw(13) << "rms e";
   const bool window = o.window_end_s > o.window_start_s;
+  const bool between = !s.metrics.empty() && s.metrics[0].inter_sample.samples > 0;
   if (window) out << std::setw(22) << "max|e| in window";
+  if (between) out << std::setw(22) << "max|e| incl. between";
+  if (between && window) out << std::setw(22) << "(in window)";
   out << "\n";
   for (const auto& m : s.metrics) {
     out << "  " << std::left << std::setw(10) << m.name << std::setw(7) << m.unit << std::right
         << std::setw(13) << Num(m.whole.max_abs) << std::setw(13) << Num(m.whole.mean_abs)
         << std::setw(13) << Num(m.whole.rms);
     if (window) out << std::setw(22) << Num(m.window.max_abs);
+    if (between) out << std::setw(22) << Num(m.inter_sample.max_abs);
+    if (between && window) out << std::setw(22) << Num(m.inter_sample_window.max_abs);
     out << "\n";
   }
+  if (between)
+    out << "  (max|e|, mean|e|, rms e: at the " << s.metrics[0].whole.samples
+        << " control instants; incl. between: also at the "
+        << s.metrics[0].inter_sample.samples - s.metrics[0].whole.samples
+        << " integration points between them)\n";
   if (d || !o.sensors.empty()) {
     out << "  fed-back error (vs true state): ";
     for (std::size_t i = 0; i < s.feedback_errors.size(); ++i) {

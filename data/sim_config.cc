@@ -1084,7 +1084,11 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   if (!(o.error_bound > 0)) df["error_bound"].Fail("> 0 (output unit)");
   if (!(o.state_bound > 0)) df["state_bound"].Fail("> 0");
   const Field mf = root["metrics"];
-  mf.CheckKeys({"window_s"});
+  mf.CheckKeys({"window_s", "inter_sample"});
+  // Sampled mode: the error between the control instants too (default on).
+  o.inter_sample_metrics = mf.Bool("inter_sample", o.mode == ControlMode::kSampled);
+  if (o.inter_sample_metrics && o.mode != ControlMode::kSampled)
+    mf["inter_sample"].Fail("false in sampling.mode = continuous (every point is a sample)");
   if (mf["window_s"].IsDefined()) {
     const auto w = mf["window_s"].AsDoubles();
     if (w.size() != 2 || !(w[1] > w[0])) mf["window_s"].Fail("[start_s, end_s] with end > start");

@@ -223,6 +223,7 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
         o.window_end_s = ob.window_s[1];
       }
       o.log_every = std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
+      o.inter_sample_metrics = false;  // the objective's terms are the control-instant figures
       const SimulationSummary sum = Simulate(c.Problem(), o);
       sr.status = sum.status;
       sr.message = sum.message;

@@ -19,6 +19,12 @@
 
 namespace adaptune {
 
+// Which covariance a fit reports as `sigma`; both are always computed.
+enum class SigmaCovariance {
+  kClassical,  // s^2 (J^T J)^-1: assumes white residuals (the EMPS benchmark script's figure)
+  kHac,        // the Newey-West HAC sandwich below: honest under coloured ones (default)
+};
+
 struct HacOptions {
   // Bartlett bandwidth S [samples]: lags l < S enter with weight 1 - l / S. NaN (default) =
   // Andrews' AR(1) plug-in AndrewsBandwidth(). 0 or 1 gives the heteroscedasticity-only (White)

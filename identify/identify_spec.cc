@@ -203,6 +203,30 @@ void ReadGain(const Field& f, double* value, std::string* scalar) {
     f.Fail("> 0, or the name of a scalar stored in the run");
 }
 
+// `covariance: hac | classical` (default hac) and `hac_bandwidth_samples: auto | S` of the idim
+// section or the oe options.
+void ReadSigmaCovariance(const Field& f, SigmaCovariance* covariance, HacOptions* hac) {
+  const std::string cov = f.String("covariance", "hac");
+  if (cov == "classical")
+    *covariance = SigmaCovariance::kClassical;
+  else if (cov == "hac")
+    *covariance = SigmaCovariance::kHac;
+  else
+    f["covariance"].Fail("classical or hac");
+  const Field bw = f["hac_bandwidth_samples"];
+  if (bw.IsDefined() && !(bw.IsScalar() && bw.AsString() == "auto")) {
+    hac->bandwidth = bw.AsDouble();
+    if (!(hac->bandwidth >= 0.0) || !std::isfinite(hac->bandwidth))
+      bw.Fail("auto or a number >= 0 [samples]");
+  }
+}
+
+nlohmann::json SigmaCovarianceJson(SigmaCovariance covariance, const HacOptions& hac) {
+  return {{"covariance", covariance == SigmaCovariance::kHac ? "hac" : "classical"},
+          {"hac_bandwidth_samples",
+           std::isnan(hac.bandwidth) ? nlohmann::json("auto") : nlohmann::json(hac.bandwidth)}};
+}
+
 OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   f.CheckKeys({"plant", "initial", "excitation", "cascade", "channels", "sample_period_s",
                "initial_state", "estimate_initial_state", "estimate", "options"});
@@ -446,7 +470,8 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   const Field of = f["options"];
   of.CheckKeys({"substeps", "residual_stride", "command_weight", "max_iterations",
                 "function_tolerance", "gradient_tolerance", "parameter_tolerance", "num_threads",
-                "compute_covariance", "null_space_tolerance"});
+                "compute_covariance", "null_space_tolerance", "covariance",
+                "hac_bandwidth_samples"});
   OutputErrorOptions& o = oe.options;
   o.substeps = of.Int("substeps", o.substeps);
   o.residual_stride = of.Int("residual_stride", o.residual_stride);
@@ -458,6 +483,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   o.num_threads = of.Int("num_threads", o.num_threads);
   o.compute_covariance = of.Bool("compute_covariance", o.compute_covariance);
   o.null_space_tolerance = of.Double("null_space_tolerance", o.null_space_tolerance);
+  ReadSigmaCovariance(of, &o.covariance, &o.hac);
   std::string why;
   if (!o.IsValid(&why)) {
     const std::string key = why.substr(0, why.find(' '));
@@ -850,7 +876,7 @@ nlohmann::json ParametersJson(const ParameterFit& f) {
                  {"fixed", p.fixed},
                  {"at_bound", p.at_bound},
                  {"identifiable", p.identifiable}});
-  if (f.method == "idim")
+  if (f.covariance_hac.size() > 0)
     for (std::size_t i = 0; i < f.parameters.size(); ++i) {
       const FittedParameter& p = f.parameters[i];
       a[i]["sigma_classical"] = Jd(p.sigma_classical);
@@ -871,7 +897,7 @@ void AddFitJson(const ParameterFit& f, nlohmann::json* j) {
   (*j)["correlation"] = MatrixJson(f.correlation);
   (*j)["condition_number_scaled"] = Jd(f.condition_number);
   (*j)["noise_variance"] = Jd(f.noise_variance);
-  if (f.method == "idim") {
+  if (f.covariance_hac.size() > 0) {
     (*j)["sigma_method"] = f.sigma_method;
     (*j)["covariance_classical"] = MatrixJson(f.covariance_classical);
     (*j)["covariance_hac"] = MatrixJson(f.covariance_hac);
@@ -1068,6 +1094,7 @@ std::string OeReportJson(const IdentifySpec& spec, const IdentificationResult& r
              {"compute_covariance", o.compute_covariance},
              {"null_space_tolerance", o.null_space_tolerance},
              {"estimate_initial_state", oe.estimate_initial_state}};
+  j["oe"].update(SigmaCovarianceJson(o.covariance, o.hac));
   j["timings_s"] = {{"load", res.load_s},
                     {"preprocess", res.preprocess_s},
                     {"idim", res.idim_s},
@@ -1324,19 +1351,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   s.idim.dense_block = blocks == "dense";
   s.idim.max_iterations = idf.Int("max_iterations", 50);
   if (s.idim.max_iterations < 1) idf["max_iterations"].Fail(">= 1");
-  const std::string cov = idf.String("covariance", "classical");
-  if (cov == "classical")
-    s.idim.covariance = IdimCovariance::kClassical;
-  else if (cov == "hac")
-    s.idim.covariance = IdimCovariance::kHac;
-  else
-    idf["covariance"].Fail("classical or hac");
-  const Field bw = idf["hac_bandwidth_samples"];
-  if (bw.IsDefined() && !(bw.IsScalar() && bw.AsString() == "auto")) {
-    s.idim.hac.bandwidth = bw.AsDouble();
-    if (!(s.idim.hac.bandwidth >= 0.0) || !std::isfinite(s.idim.hac.bandwidth))
-      bw.Fail("auto or a number >= 0 [samples]");
-  }
+  ReadSigmaCovariance(idf, &s.idim.covariance, &s.idim.hac);
   const Field raf = idf["residual_analysis"];
   raf.CheckKeys({"max_lags", "confidence"});
   s.idim.residual_analysis.max_lags = raf.Int("max_lags", 25);
@@ -1616,13 +1631,10 @@ std::string ReportJson(const IdentifySpec& spec, const IdentificationResult& res
        spec.idim.noise_variance == NoiseVariance::kMatlabStd ? "matlab_std" : "residual_dof"},
       {"rank_tolerance", spec.idim.rank_tolerance},
       {"residual_blocks", spec.idim.dense_block ? "dense" : "per_sample"},
-      {"covariance", spec.idim.covariance == IdimCovariance::kHac ? "hac" : "classical"},
-      {"hac_bandwidth_samples", std::isnan(spec.idim.hac.bandwidth)
-                                    ? nlohmann::json("auto")
-                                    : nlohmann::json(spec.idim.hac.bandwidth)},
       {"residual_analysis",
        {{"max_lags", spec.idim.residual_analysis.max_lags},
         {"confidence", spec.idim.residual_analysis.confidence}}}};
+  j["idim"].update(SigmaCovarianceJson(spec.idim.covariance, spec.idim.hac));
   j["timings_s"] = {{"load", res.load_s},
                     {"preprocess", res.preprocess_s},
                     {"solve", res.solve_s},

@@ -27,10 +27,7 @@ enum class NoiseVariance {
 };
 
 // Which covariance is `sigma` (and ParameterFit::covariance); both are always computed.
-enum class IdimCovariance {
-  kClassical,  // s^2 (A^T A)^-1: assumes white residuals (default; the EMPS benchmark's figure)
-  kHac,        // the Newey-West HAC sandwich (identify/covariance.h): honest under coloured ones
-};
+using IdimCovariance = SigmaCovariance;
 
 // Options of SolveIdim.
 struct IdimOptions {
@@ -43,7 +40,7 @@ struct IdimOptions {
   // One dense residual block for the whole regression (analytic Jacobian X) when true; one block
   // per row otherwise. A robust loss always uses one block per row (the loss acts per residual).
   bool dense_block = true;
-  IdimCovariance covariance = IdimCovariance::kClassical;
+  IdimCovariance covariance = IdimCovariance::kHac;
   HacOptions hac;                             // the HAC covariance's bandwidth
   ResidualAnalysisOptions residual_analysis;  // lags and confidence of the residual tests
   int max_iterations = 50;                    // Ceres iterations (>= 1)

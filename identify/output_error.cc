@@ -407,6 +407,30 @@ Eigen::MatrixXd ToDense(const ceres::CRSMatrix& crs) {
   return J;
 }
 
+// The HAC sandwich of the scaled free parameters: bread = their block of (J^T J)^-1 (`bread`,
+// the initial states already marginalised), scores h_s = sum of Jp_i^T e_i over the residual rows
+// i of residual sample s (outputs and command errors of one instant share it), each run an
+// independent segment. `Jp` holds the parameter columns with the initial-state directions
+// projected out; `residuals` the rows in BuildProblem's order (run by run, sample-major).
+HacCovariance OeHacCovariance(const Prepared& P, const Eigen::MatrixXd& Jp,
+                              const std::vector<double>& residuals, const Eigen::MatrixXd& bread,
+                              const HacOptions& hac) {
+  const Eigen::Index nf = Jp.cols();
+  Eigen::Index samples = 0;
+  for (const auto& run : P.runs) samples += run.num_residual_samples;
+  Eigen::MatrixXd scores = Eigen::MatrixXd::Zero(samples, nf);
+  std::vector<Segment> segments;
+  Eigen::Index row = 0, sample = 0;
+  for (const auto& run : P.runs) {
+    const int per_sample = run.num_residuals / run.num_residual_samples;
+    segments.push_back({sample, sample + run.num_residual_samples});
+    for (int s = 0; s < run.num_residual_samples; ++s, ++sample)
+      for (int i = 0; i < per_sample; ++i, ++row)
+        scores.row(sample) += residuals[static_cast<std::size_t>(row)] * Jp.row(row);
+  }
+  return HacSandwich(bread, scores, segments, hac);
+}
+
 // Builds the Ceres problem over theta (scaled free parameters) and the per-run initial-state
 // offsets. `theta` and `offsets` must outlive the problem.
 void BuildProblem(const Prepared& P, const OutputErrorProblem& pr, const OutputErrorOptions& o,
@@ -643,8 +667,9 @@ OutputErrorSummary FitOutputError(const OutputErrorProblem& pr, const OutputErro
     ceres::Problem::EvaluateOptions eo;
     eo.parameter_blocks = BlockOrder(&theta, &offsets);
     double cost = 0;
+    std::vector<double> residuals;
     ceres::CRSMatrix crs;
-    if (problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) {
+    if (problem.Evaluate(eo, &cost, &residuals, nullptr, &crs)) {
       const Eigen::MatrixXd J = ToDense(crs);
       Eigen::MatrixXd Jp = J.leftCols(nf);
       if (J.cols() > nf) {
@@ -698,10 +723,28 @@ OutputErrorSummary FitOutputError(const OutputErrorProblem& pr, const OutputErro
             if (unident[a] || unident[b]) continue;
             fit.covariance(a, b) = fit.noise_variance * P.scale[a] * P.scale[b] * C(a, b);
           }
+        fit.covariance_classical = fit.covariance;
+        const HacCovariance hac = OeHacCovariance(P, Jp, residuals, C, o.hac);
+        fit.hac_bandwidth = hac.bandwidth;
+        fit.covariance_hac = Eigen::MatrixXd::Constant(nf, nf, std::nan(""));
+        for (int a = 0; a < nf; ++a)
+          for (int b = 0; b < nf; ++b)
+            if (!unident[a] && !unident[b])
+              fit.covariance_hac(a, b) = P.scale[a] * P.scale[b] * hac.covariance(a, b);
+        const bool use_hac = o.covariance == SigmaCovariance::kHac;
+        fit.sigma_method = use_hac ? "hac" : "classical";
+        fit.ci_method = "value -+ 1.959964 sigma_hac (normal, 95 %)";
+        if (use_hac) fit.covariance = fit.covariance_hac;
         for (int a = 0; a < nf; ++a) {
           FittedParameter& fp = fit.parameters[P.free[a]];
           fp.identifiable = !unident[a];
-          fp.sigma = unident[a] ? std::nan("") : std::sqrt(fit.covariance(a, a));
+          fp.sigma_classical =
+              unident[a] ? std::nan("") : std::sqrt(fit.covariance_classical(a, a));
+          fp.sigma_hac = unident[a] ? std::nan("") : std::sqrt(fit.covariance_hac(a, a));
+          fp.sigma = use_hac ? fp.sigma_hac : fp.sigma_classical;
+          const double half = ConfidenceHalfWidth(fp.sigma_hac);
+          fp.ci95_low = fp.value - half;
+          fp.ci95_high = fp.value + half;
         }
         for (int a = 0; a < nf; ++a)
           for (int b = 0; b < nf; ++b)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "identify/covariance.h"
 #include "identify/fit_result.h"
 #include "models/emps_cascade_controller.h"
 #include "models/plant.h"
@@ -102,6 +103,11 @@ struct OutputErrorOptions {
   double parameter_tolerance = 1e-10;  // Ceres: |delta x| / (|x| + tol) (> 0)
   int num_threads = 1;                 // Ceres residual/Jacobian threads (>= 1)
   bool compute_covariance = true;      // ceres::Covariance (DENSE_SVD) of the estimates
+  // Which covariance is `sigma`: the HAC sandwich over each run's residual samples (default;
+  // output-error residuals are coloured by construction) or the classical s^2 (J^T J)^-1.
+  // Both are reported (ParameterFit::covariance_classical, covariance_hac).
+  SigmaCovariance covariance = SigmaCovariance::kHac;
+  HacOptions hac;  // the HAC covariance's bandwidth
   // Relative singular value of the column-scaled Jacobian below which a direction counts as
   // unidentifiable (in (0, 1)).
   double null_space_tolerance = 1e-8;

@@ -40,10 +40,19 @@ class Rk4 {
   std::vector<double> k1_, k2_, k3_, k4_, tmp_;
 };
 
+// A post-step hook that does nothing (the default of the multi-step integrators below).
+struct NoStepHook {
+  void operator()(double, const double*) const {}
+};
+
+// The multi-step integrators call `after(t, x)` after every step but the last of a call (the
+// interior points of [t, t + steps h]); with NoStepHook the loop is the plain one.
+
 // `steps` RK4 steps of size h from t, with the state size N known at compile time (unrolled,
 // register-resident stages); the common plant sizes take this path.
-template <int N, class F>
-void Rk4StepsFixed(F& f, double t, double h, int steps, double* __restrict x) {
+template <int N, class F, class Hook = NoStepHook>
+void Rk4StepsFixed(F& f, double t, double h, int steps, double* __restrict x,
+                   const Hook& after = {}) {
   double k1[N], k2[N], k3[N], k4[N], tmp[N];
   const double h2 = 0.5 * h, h6 = h / 6.0;
   for (int s = 0; s < steps; ++s) {
@@ -56,53 +65,60 @@ void Rk4StepsFixed(F& f, double t, double h, int steps, double* __restrict x) {
     for (int i = 0; i < N; ++i) tmp[i] = x[i] + h * k3[i];
     f(ts + h, tmp, k4);
     for (int i = 0; i < N; ++i) x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    if (s + 1 < steps) after(ts + h, x);
   }
 }
 
-template <class F>
-void Rk4Steps(F& f, double t, double h, int steps, std::vector<double>& x, Rk4& generic) {
+template <class F, class Hook = NoStepHook>
+void Rk4Steps(F& f, double t, double h, int steps, std::vector<double>& x, Rk4& generic,
+              const Hook& after = {}) {
   switch (x.size()) {
     case 2:
-      return Rk4StepsFixed<2>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<2>(f, t, h, steps, x.data(), after);
     case 3:
-      return Rk4StepsFixed<3>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<3>(f, t, h, steps, x.data(), after);
     case 4:
-      return Rk4StepsFixed<4>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<4>(f, t, h, steps, x.data(), after);
     case 5:
-      return Rk4StepsFixed<5>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<5>(f, t, h, steps, x.data(), after);
     case 6:
-      return Rk4StepsFixed<6>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<6>(f, t, h, steps, x.data(), after);
     case 7:
-      return Rk4StepsFixed<7>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<7>(f, t, h, steps, x.data(), after);
     case 8:
-      return Rk4StepsFixed<8>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<8>(f, t, h, steps, x.data(), after);
     case 9:
-      return Rk4StepsFixed<9>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<9>(f, t, h, steps, x.data(), after);
     case 10:
-      return Rk4StepsFixed<10>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<10>(f, t, h, steps, x.data(), after);
     case 12:
-      return Rk4StepsFixed<12>(f, t, h, steps, x.data());
+      return Rk4StepsFixed<12>(f, t, h, steps, x.data(), after);
     default:
-      for (int s = 0; s < steps; ++s) generic.Step(f, t + s * h, h, x);
+      for (int s = 0; s < steps; ++s) {
+        generic.Step(f, t + s * h, h, x);
+        if (s + 1 < steps) after(t + (s + 1) * h, x.data());
+      }
   }
 }
 
 // `steps` forward-Euler steps of size h from t.
-template <class F>
+template <class F, class Hook = NoStepHook>
 void EulerSteps(F& f, double t, double h, int steps, std::vector<double>& x,
-                std::vector<double>& dx) {
+                std::vector<double>& dx, const Hook& after = {}) {
   const std::size_t n = x.size();
   dx.resize(n);
   for (int s = 0; s < steps; ++s) {
     f(t + s * h, x.data(), dx.data());
     for (std::size_t i = 0; i < n; ++i) x[i] += h * dx[i];
+    if (s + 1 < steps) after(t + (s + 1) * h, x.data());
   }
 }
 
-// Integrates x over [t0, t1] with the Dormand-Prince 5(4) controlled stepper.
-template <class F>
+// Integrates x over [t0, t1] with the Dormand-Prince 5(4) controlled stepper; `after(t, x)`
+// after every accepted step that ends before t1.
+template <class F, class Hook = NoStepHook>
 void IntegrateAdaptive(F& f, double t0, double t1, double max_step, double abs_tol, double rel_tol,
-                       std::vector<double>& x) {
+                       std::vector<double>& x, const Hook& after = {}) {
   namespace ode = boost::numeric::odeint;
   using State = std::vector<double>;
   auto sys = [&](const State& xx, State& dx, double t) {
@@ -113,10 +129,12 @@ void IntegrateAdaptive(F& f, double t0, double t1, double max_step, double abs_t
   double t = t0;
   double dt = std::min(max_step, t1 - t0);
   int rejects = 0;
-  while (t < t1 - 1e-15 * std::max(1.0, std::abs(t1))) {
+  const double end = t1 - 1e-15 * std::max(1.0, std::abs(t1));
+  while (t < end) {
     dt = std::min({dt, max_step, t1 - t});
     if (stepper.try_step(sys, x, t, dt) == ode::success) {
       rejects = 0;
+      if (t < end) after(t, x.data());
     } else if (++rejects > 500 || dt < 1e-14) {
       // The step size collapsed (a non-finite state or an extremely stiff point): stop, the
       // caller's divergence check reports it.

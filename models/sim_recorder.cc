@@ -48,7 +48,11 @@ SimulationRecorder::SimulationRecorder(const Plant& plant, const std::vector<dou
       y_(plant.NumOutputs()),
       dist_(plant.NumInputs(), 0.0),
       acc_whole_(plant.NumOutputs()),
-      acc_window_(plant.NumOutputs()) {
+      acc_window_(plant.NumOutputs()),
+      fine_(o.inter_sample_metrics && o.mode == ControlMode::kSampled),
+      fine_whole_(fine_ ? plant.NumOutputs() : 0),
+      fine_window_(fine_ ? plant.NumOutputs() : 0),
+      y_between_(fine_ ? plant.NumOutputs() : 0) {
   for (const auto& d : o.disturbances) dist_on_[d.input] = true;
   AddChannel("t", "s");
   const auto& outs = plant.Outputs();
@@ -109,9 +113,13 @@ bool SimulationRecorder::Record(double t) {
       continue;  // metrics and log hold finite samples only
     }
     if (std::abs(e) > o_.error_bound) ok = false;
+    const bool in_window = InWindow(t);
     acc_whole_[j].Add(e);
-    if (window_ && t >= o_.window_start_s - 1e-12 && t <= o_.window_end_s + 1e-12)
-      acc_window_[j].Add(e);
+    if (in_window) acc_window_[j].Add(e);
+    if (fine_) {
+      fine_whole_[j].Add(e);
+      if (in_window) fine_window_[j].Add(e);
+    }
   }
   for (int i = 0; i < nu_ && finite; ++i) finite = std::isfinite(tau[i]);
   for (const auto* v : {s_.xc, s_.xd, s_.diagnostics})
@@ -164,11 +172,28 @@ void SimulationRecorder::DivergenceMessage(double t) {
   sum_->message = os.str();
 }
 
+bool SimulationRecorder::InWindow(double t) const {
+  return window_ && t >= o_.window_start_s - 1e-12 && t <= o_.window_end_s + 1e-12;
+}
+
+void SimulationRecorder::RecordBetween(double t, const double* x, const double* q_task) {
+  const auto& outs = plant_.Outputs();
+  plant_.EvalOutputs(x, p_.data(), y_between_.data());
+  const bool in_window = InWindow(t);
+  for (int j = 0; j < ny_; ++j) {
+    const double e = y_between_[j] - q_task[outs[j].axis];
+    if (!std::isfinite(e)) continue;
+    fine_whole_[j].Add(e);
+    if (in_window) fine_window_[j].Add(e);
+  }
+}
+
 void SimulationRecorder::Finish() {
   const auto& outs = plant_.Outputs();
   for (int j = 0; j < ny_; ++j)
-    sum_->metrics.push_back(
-        {outs[j].name, outs[j].unit, acc_whole_[j].Get(), acc_window_[j].Get()});
+    sum_->metrics.push_back({outs[j].name, outs[j].unit, acc_whole_[j].Get(), acc_window_[j].Get(),
+                             fine_ ? fine_whole_[j].Get() : ErrorMetrics{},
+                             fine_ ? fine_window_[j].Get() : ErrorMetrics{}});
 }
 
 }  // namespace adaptune

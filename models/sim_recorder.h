@@ -48,6 +48,10 @@ class SimulationRecorder {
   // divergence). Returns false and sets the summary's status and message when the run diverged
   // (an error beyond the bound or non-finite, a state beyond its bound or non-finite).
   bool Record(double t);
+  // Sampled mode, SimulationOptions::inter_sample_metrics: the tracking error at an integration
+  // point t between control instants, plant state x, desired task positions q_task (NumAxes).
+  // Enters the inter-sample metrics only (no log row, no divergence check).
+  void RecordBetween(double t, const double* x, const double* q_task);
   // True when every entry of v is finite and within the state bound.
   bool StateOk(const std::vector<double>& v) const;
   // Writes the per-output metrics into the summary.
@@ -66,7 +70,12 @@ class SimulationRecorder {
   bool has_dist_, has_sensors_, window_;
   std::vector<bool> dist_on_;
   std::vector<double> y_, dist_;
+  bool InWindow(double t) const;
+
   std::vector<Accumulator> acc_whole_, acc_window_;
+  bool fine_ = false;                                  // inter-sample metrics on
+  std::vector<Accumulator> fine_whole_, fine_window_;  // control instants + points between
+  std::vector<double> y_between_;
   int sample_index_ = 0;
 };
 

@@ -86,6 +86,9 @@ class ClosedLoop {
         qd_task_(na_),
         qdd_task_(na_),
         qddd_task_(na_),
+        between_q_(na_),
+        between_qd_(na_),
+        between_qdd_(na_),
         q_des_(na_),
         qd_des_(na_),
         qdd_des_(na_),
@@ -206,8 +209,9 @@ class ClosedLoop {
     for (std::size_t j = 0; j < xc_.size(); ++j)
       if (xc_dot_[j] != 0.0) xc_[j] += Ts * xc_dot_[j];
   }
-  // Integrate: the plant over [t, t1] with tau_ held.
-  void Integrate(double t, double t1, integrate::Rk4& rk4) {
+  // Integrate: the plant over [t, t1] with tau_ held; with inter-sample metrics, the recorder
+  // also measures the tracking error at every integration point inside (t, t1).
+  void Integrate(double t, double t1, integrate::Rk4& rk4, SimulationRecorder& recorder) {
     auto f = [&](double ts, const double* xx, double* dx) {
       ++evals_;
       if (has_dist_) {  // at the stage time; the plant itself is time-invariant
@@ -217,13 +221,25 @@ class ClosedLoop {
         plant_.template DerivativesT<double>(0.0, xx, tau_.data(), p_.data(), dx);
       }
     };
+    if (o_.inter_sample_metrics) {
+      auto between = [&](double ts, const double* xx) {
+        traj_.Evaluate(ts, between_q_.data(), between_qd_.data(), between_qdd_.data());
+        recorder.RecordBetween(ts, xx, between_q_.data());
+      };
+      Step(f, t, t1, rk4, between);
+    } else {
+      Step(f, t, t1, rk4, integrate::NoStepHook{});
+    }
+  }
+  template <class F, class Hook>
+  void Step(F& f, double t, double t1, integrate::Rk4& rk4, const Hook& after) {
     if (o_.integrator == IntegratorKind::kRk4) {
-      integrate::Rk4Steps(f, t, (t1 - t) / o_.substeps, o_.substeps, x_, rk4);
+      integrate::Rk4Steps(f, t, (t1 - t) / o_.substeps, o_.substeps, x_, rk4, after);
     } else if (o_.integrator == IntegratorKind::kEuler) {
-      integrate::EulerSteps(f, t, (t1 - t) / o_.substeps, o_.substeps, x_, euler_dx_);
+      integrate::EulerSteps(f, t, (t1 - t) / o_.substeps, o_.substeps, x_, euler_dx_, after);
     } else {
       integrate::IntegrateAdaptive(f, t, t1, std::min(o_.step_s, t1 - t), o_.abs_tol, o_.rel_tol,
-                                   x_);
+                                   x_, after);
     }
   }
 
@@ -254,7 +270,7 @@ class ClosedLoop {
       if (!recorder.Record(t) || k == N) break;
       Hold(Ts);
       const double t1 = time_at(k + 1);
-      Integrate(t, t1, rk4);
+      Integrate(t, t1, rk4, recorder);
       sum_.simulated_s = t1;
     }
     const auto& coords = plant_.Coordinates();
@@ -329,10 +345,11 @@ class ClosedLoop {
   const SimulationOptions& o_;
   const std::vector<double> p_;
   const int n_, nx_, nu_, na_;
-  std::vector<double> qd_task_, qdd_task_, qddd_task_;    // desired, task units
-  std::vector<double> q_des_, qd_des_, qdd_des_, scale_;  // desired, controller coordinates
-  std::vector<double> x_;                                 // plant state
-  std::vector<double> xc_, xd_, xc_dot_, diagnostics_;    // controller states and signals
+  std::vector<double> qd_task_, qdd_task_, qddd_task_;        // desired, task units
+  std::vector<double> between_q_, between_qd_, between_qdd_;  // desired between samples
+  std::vector<double> q_des_, qd_des_, qdd_des_, scale_;      // desired, controller coordinates
+  std::vector<double> x_;                                     // plant state
+  std::vector<double> xc_, xd_, xc_dot_, diagnostics_;        // controller states and signals
   std::vector<double> tau_, qc_, qcd_;
   std::vector<double> qm_, qdm_, qm_prev_, qf_, qdf_;  // measured; fed back (after observer)
   std::vector<double> dist_;

@@ -91,7 +91,12 @@ struct SimulationOptions {
   ControlMode mode = ControlMode::kSampled;
   double sample_period_s = 1e-3;  // sampled mode: control period T_s [s]
   int substeps = 10;              // RK4 / Euler steps per control period (sampled mode), >= 1
-  double step_s = 1e-4;           // continuous mode: RK4 / Euler step, adaptive max step [s]
+  // Sampled mode: also measure the tracking error at every integration point between the
+  // control instants (OutputMetrics::inter_sample). The control-instant metrics (`whole`,
+  // `window`; benchmark W1's convention) are unchanged either way. Default off here (a
+  // simulate config turns it on by default: metrics.inter_sample).
+  bool inter_sample_metrics = false;
+  double step_s = 1e-4;  // continuous mode: RK4 / Euler step, adaptive max step [s]
   IntegratorKind integrator = IntegratorKind::kRk4;
   double rel_tol = 1e-8;   // adaptive integrator relative tolerance
   double abs_tol = 1e-10;  // adaptive integrator absolute tolerance
@@ -146,6 +151,12 @@ struct OutputMetrics {
   std::string unit;
   ErrorMetrics whole;
   ErrorMetrics window;  // samples == 0 when no window was set
+  // Sampled mode with SimulationOptions::inter_sample_metrics: the same figures over the
+  // control instants and every integration point between them (RK4/Euler substeps, accepted
+  // Dormand-Prince steps), so the motion between samples is measured too; samples == 0 when
+  // not computed.
+  ErrorMetrics inter_sample;
+  ErrorMetrics inter_sample_window;
 };
 
 // Column-oriented log: channel names/units and one vector per channel (first channel "t").

@@ -70,6 +70,11 @@ nlohmann::json SimulationReportJson(const SimulationConfig& c, const SimulationS
     nlohmann::json mj = MetricsJson(m.whole);
     mj["unit"] = m.unit;
     if (m.window.samples > 0) mj["window"] = MetricsJson(m.window);
+    if (m.inter_sample.samples > 0) {
+      mj["inter_sample"] = MetricsJson(m.inter_sample);
+      if (m.inter_sample_window.samples > 0)
+        mj["inter_sample"]["window"] = MetricsJson(m.inter_sample_window);
+    }
     j["metrics"][m.name] = mj;
   }
   const auto& info = c.controller->ContinuousStates();

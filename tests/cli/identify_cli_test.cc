@@ -31,8 +31,8 @@ TEST(IdentifyCliTest, EmpsEndToEndWritesFittedYamlReportAndPassesExpect) {
                                      " --expect " + Q(Example("expected_emps_idim.yaml")),
                                  true);
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(HasRegex(r.out, R"(M\s+95\.10893511\s+0\.10848\s+0\.1141\s+kg)"));
-  EXPECT_TRUE(HasRegex(r.out, R"(Fv\s+203\.5034388\s+1\.14603\s+0\.5631\s+N s/m)"));
+  EXPECT_TRUE(HasRegex(r.out, R"(M\s+95\.10893511\s+0\.244004\s+0\.2566\s+kg\s+0\.10848\s)"));
+  EXPECT_TRUE(HasRegex(r.out, R"(Fv\s+203\.5034388\s+4\.79095\s+2\.3542\s+N s/m\s+1\.14603\s)"));
   EXPECT_TRUE(Has(r.out, "cross-test  DATA_EMPS_PULSES axis 0: relative error 5.9824 %"));
   EXPECT_TRUE(Has(r.out, "all 4 parameters within tolerance"));
   const std::string y = ReadText(fitted);
@@ -79,7 +79,8 @@ TEST(IdentifyCliTest, EmpsAsMat73FilesGiveTheSameEstimates) {
                           Q("runs.0.file=" + emps73) + " --set " + Q("runs.1.file=" + pulses73),
                       true);
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(HasRegex(r.out, R"(M\s+95\.10893511\s+0\.10848\s+0\.1141\s+kg)")) << r.out;
+  EXPECT_TRUE(HasRegex(r.out, R"(M\s+95\.10893511\s+0\.244004\s+0\.2566\s+kg\s+0\.10848\s)"))
+      << r.out;
   EXPECT_TRUE(Has(r.out, "cross-test  DATA_EMPS_PULSES axis 0: relative error 5.9824 %")) << r.out;
 }
 
@@ -137,9 +138,12 @@ TEST(IdentifyCliTest, ResidualAnalysisIsPrintedAndSeriesAreWrittenAsCsvAndMat) {
       test::RunBinary(EmpsArgs() + " --residuals " + Q(csv) + " --report " + Q(report), true);
   ASSERT_EQ(r.code, 0) << r.out;
   // The existing columns keep their numbers; HAC sigma and the interval follow the unit.
-  EXPECT_TRUE(HasRegex(r.out, R"(M\s+95\.10893511\s+0\.10848\s+0\.1141\s+kg\s+[0-9.]+\s+\[9)"))
+  EXPECT_TRUE(HasRegex(
+      r.out,
+      R"(M\s+95\.10893511\s+0\.244004\s+0\.2566\s+kg\s+0\.10848\s+\[94\.630696, 95\.587174\])"))
       << r.out;
-  EXPECT_TRUE(Has(r.out, "sigma: classical, assumes white residuals (idim.covariance: classical)"));
+  EXPECT_TRUE(
+      Has(r.out, "sigma: HAC (idim.covariance: hac), Newey-West, Bartlett bandwidth 34 samples"));
   EXPECT_TRUE(
       HasRegex(r.out, R"(residuals: whiteness (ok|FAILS) \(\d+ of 25 lags outside the 99 % band)"))
       << r.out;
@@ -152,8 +156,8 @@ TEST(IdentifyCliTest, ResidualAnalysisIsPrintedAndSeriesAreWrittenAsCsvAndMat) {
   EXPECT_EQ(series.Get("residual").unit, "N");
   const auto& p0 = j["parameters"][0];
   EXPECT_GT(p0["sigma_hac"].get<double>(), 0.0);
-  EXPECT_EQ(p0["sigma"], p0["sigma_classical"]);
-  EXPECT_EQ(j["sigma_method"], "classical");
+  EXPECT_EQ(p0["sigma"], p0["sigma_hac"]);
+  EXPECT_EQ(j["sigma_method"], "hac");
   EXPECT_EQ(j["runs"][0]["quality"][0]["residual_analysis"]["whiteness"]["lags"], 25);
   EXPECT_TRUE(j["runs"][1]["quality"][0].contains("residual_analysis"));
   // .mat: the same table.

@@ -51,9 +51,15 @@ TEST(IdentifyOeCliTest, EmpsClosedLoopFromIdimEndToEnd) {
   EXPECT_NEAR(Value(j, "Fv"), 206.6, 0.01 * 206.6);
   EXPECT_NEAR(Value(j, "Fc"), 20.17, 0.01 * 20.17);
   EXPECT_NEAR(Value(j, "offset"), -3.17, 0.05);
+  // sigma is the HAC one (the position residuals are strongly coloured): a few per cent, several
+  // times the classical one, which stays below 1 %.
+  EXPECT_EQ(j["sigma_method"], "hac");
   for (const auto& p : j["parameters"]) {
-    EXPECT_GT(p["sigma"].get<double>(), 0.0) << p["name"];
-    EXPECT_LT(p["sigma_pct"].get<double>(), 1.0) << p["name"];
+    EXPECT_EQ(p["sigma"], p["sigma_hac"]) << p["name"];
+    EXPECT_GT(p["sigma"].get<double>(), p["sigma_classical"].get<double>()) << p["name"];
+    EXPECT_LT(p["sigma_pct"].get<double>(), 10.0) << p["name"];
+    EXPECT_LT(p["sigma_classical"].get<double>(), 0.01 * std::abs(p["value"].get<double>()))
+        << p["name"];
   }
   const auto& est = j["runs"][0]["quality"][0];
   EXPECT_EQ(est["signal"], "DATA_EMPS q");

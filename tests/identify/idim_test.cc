@@ -128,7 +128,8 @@ TEST(IdimTest, CeresMatchesClosedFormWeightedLeastSquares) {
     const Eigen::VectorXd e = r.weight.cwiseSqrt().cwiseProduct(r.y - r.X * ref);
     const Eigen::MatrixXd cov = e.squaredNorm() / (3000 - 4) * (A.transpose() * A).inverse();
     for (int i = 0; i < 4; ++i) {
-      EXPECT_NEAR(s.fit.parameters[i].sigma, std::sqrt(cov(i, i)), 1e-7 * std::sqrt(cov(i, i)));
+      EXPECT_NEAR(s.fit.parameters[i].sigma_classical, std::sqrt(cov(i, i)),
+                  1e-7 * std::sqrt(cov(i, i)));
       EXPECT_NEAR(s.fit.correlation(i, i), 1.0, 1e-12);
     }
     EXPECT_EQ(s.rank, 4);
@@ -203,6 +204,7 @@ TEST(IdimTest, RobustLossResistsOutliers) {
     IdimOptions o;
     o.loss = loss;
     o.loss_scale = 0.2;
+    o.covariance = IdimCovariance::kClassical;  // the IRLS form of the classical covariance
     const IdimSummary s = SolveIdim(r, Names(2), {}, o);
     ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
     const double err = (ParameterValues(s.fit) - truth).norm();
@@ -420,8 +422,7 @@ TEST(SynthesisedLogTest, AxisAtConstantVelocityHasNoIdentifiableMass) {
   EXPECT_NEAR(res.idim.fit.parameters[0].value, 46.5, 0.01 * 46.5);
   std::string all;
   for (const auto& w : res.warnings) all += w + "\n";
-  EXPECT_NE(all.find("axis 1 (channel `y_measured`) moves at constant velocity"),
-            std::string::npos)
+  EXPECT_NE(all.find("axis 1 (channel `y_measured`) moves at constant velocity"), std::string::npos)
       << all;
   EXPECT_NE(all.find("sigma = NaN for P2"), std::string::npos) << all;
 }
@@ -445,14 +446,15 @@ TEST(EmpsIdimTest, SymmetricReproducesTheBenchmarkRecipe) {
   EXPECT_EQ(res.idim.rows, 2480);
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(res.idim.fit.parameters[i].value, ref.theta(i), 1e-9 * std::abs(ref.theta(i)));
-    EXPECT_NEAR(res.idim.fit.parameters[i].sigma, ref.theta_std(i), 1e-7 * ref.theta_std(i));
+    EXPECT_NEAR(res.idim.fit.parameters[i].sigma_classical, ref.theta_std(i),
+                1e-7 * ref.theta_std(i));
   }
   // The recipe's figures (the benchmark's IDIM-LS with decimation).
   const double value[] = {95.10893511, 203.5034388, 20.39345274, -3.164807284};
   const double sigma[] = {0.10848, 1.14603, 0.101228, 0.0443722};
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(res.idim.fit.parameters[i].value, value[i], 1e-8 * std::abs(value[i]));
-    EXPECT_NEAR(res.idim.fit.parameters[i].sigma, sigma[i], 1e-5 * sigma[i]);
+    EXPECT_NEAR(res.idim.fit.parameters[i].sigma_classical, sigma[i], 1e-5 * sigma[i]);
   }
   ASSERT_EQ(res.runs.size(), 2u);
   EXPECT_NEAR(res.runs[0].quality[0].relative_error_pct, 4.083, 0.0005);
@@ -473,7 +475,8 @@ TEST(EmpsIdimTest, AsymmetricMatchesTheLeastSquaresRecipe) {
   ASSERT_EQ(res.idim.fit.parameters.size(), 5u);
   for (int i = 0; i < 5; ++i) {
     EXPECT_NEAR(res.idim.fit.parameters[i].value, ref.theta(i), 1e-9 * std::abs(ref.theta(i)));
-    EXPECT_NEAR(res.idim.fit.parameters[i].sigma, ref.theta_std(i), 1e-7 * ref.theta_std(i));
+    EXPECT_NEAR(res.idim.fit.parameters[i].sigma_classical, ref.theta_std(i),
+                1e-7 * ref.theta_std(i));
   }
   // The paper's finding: viscous friction differs by direction, Coulomb friction hardly.
   EXPECT_GT(res.idim.fit.parameters[3].value - res.idim.fit.parameters[1].value, 50.0);
@@ -572,31 +575,33 @@ TEST(IdentifySpecTest, FittedYamlRoundTripsThroughExpectAndDriftIsNamed) {
 
 TEST(IdimUncertaintyTest, WhiteNoiseHacAgreesWithClassicalAndIntervalsUseIt) {
   // White noise: the HAC sigma estimates the same as the classical one (within the HAC's own
-  // sampling error of a few per cent at 4000 rows), the classical one is the default `sigma`,
-  // and the 95 % interval is value -+ 1.96 sigma_hac.
+  // sampling error of a few per cent at 4000 rows), the HAC one is the default `sigma`, and the
+  // 95 % interval is value -+ 1.96 sigma_hac.
   const Eigen::VectorXd theta = (Eigen::VectorXd(3) << 1.0, -2.0, 0.5).finished();
   Regression r = RandomRegression(4000, theta, 0.1, 11);
   r.weight.setOnes();
-  const IdimSummary s = SolveIdim(r, Names(3), {}, IdimOptions{});
-  EXPECT_EQ(s.fit.sigma_method, "classical");
-  for (const auto& p : s.fit.parameters) {
-    EXPECT_EQ(p.sigma, p.sigma_classical) << p.name;
+  const IdimSummary h = SolveIdim(r, Names(3), {}, IdimOptions{});
+  EXPECT_EQ(h.fit.sigma_method, "hac");
+  for (const auto& p : h.fit.parameters) {
+    EXPECT_EQ(p.sigma, p.sigma_hac) << p.name;
     EXPECT_NEAR(p.sigma_hac / p.sigma_classical, 1.0, 0.1) << p.name;
     EXPECT_NEAR(p.ci95_high - p.value, 1.959963984540054 * p.sigma_hac, 1e-12 * p.sigma_hac);
     EXPECT_NEAR(p.value - p.ci95_low, 1.959963984540054 * p.sigma_hac, 1e-12 * p.sigma_hac);
   }
-  ASSERT_EQ(s.fit.quality.size(), 1u);
-  EXPECT_TRUE(s.fit.quality[0].analysed);
-  EXPECT_EQ(s.fit.quality[0].residuals.independence.size(), 3u);
-  // idim.covariance: hac makes the HAC one `sigma` and `covariance`.
+  ASSERT_EQ(h.fit.quality.size(), 1u);
+  EXPECT_TRUE(h.fit.quality[0].analysed);
+  EXPECT_EQ(h.fit.quality[0].residuals.independence.size(), 3u);
+  // idim.covariance: classical makes the classical one `sigma` and `covariance`.
   IdimOptions o;
-  o.covariance = IdimCovariance::kHac;
-  const IdimSummary h = SolveIdim(r, Names(3), {}, o);
-  EXPECT_EQ(h.fit.sigma_method, "hac");
+  o.covariance = IdimCovariance::kClassical;
+  const IdimSummary s = SolveIdim(r, Names(3), {}, o);
+  EXPECT_EQ(s.fit.sigma_method, "classical");
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(h.fit.parameters[i].sigma, h.fit.parameters[i].sigma_hac);
+    EXPECT_EQ(s.fit.parameters[i].sigma, s.fit.parameters[i].sigma_classical);
     EXPECT_EQ(h.fit.parameters[i].sigma_classical, s.fit.parameters[i].sigma_classical);
+    EXPECT_EQ(h.fit.parameters[i].sigma_hac, s.fit.parameters[i].sigma_hac);
   }
+  o.covariance = IdimCovariance::kHac;
   EXPECT_NE(h.covariance_method.find("Newey-West"), std::string::npos) << h.covariance_method;
   // A fixed bandwidth of 0 is White's heteroscedasticity-only estimate: (A^T A)^-1 A^T diag(e^2)
   // A (A^T A)^-1 N / (N - p).

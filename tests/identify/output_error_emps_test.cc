@@ -77,8 +77,10 @@ TEST_F(OutputErrorEmps, ClosedLoopFitFromIdim) {
     EXPECT_GT(p.value, 0.5 * idim[i]) << names[i];
     EXPECT_NEAR(p.value, idim[i], 0.03 * idim[i]) << names[i];
     EXPECT_TRUE(p.identifiable);
-    EXPECT_GT(p.sigma, 0.0);
-    EXPECT_LT(p.sigma, 0.01 * p.value) << names[i];
+    EXPECT_GT(p.sigma_classical, 0.0);
+    EXPECT_LT(p.sigma_classical, 0.01 * p.value) << names[i];
+    EXPECT_EQ(p.sigma, p.sigma_hac) << names[i];
+    EXPECT_GT(p.sigma_hac, p.sigma_classical) << names[i] << ": coloured position residuals";
   }
   EXPECT_NEAR(Param(s, "offset").value, -3.165, 0.2);
   EXPECT_TRUE(s.fit.unidentifiable.empty());

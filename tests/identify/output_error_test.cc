@@ -85,13 +85,64 @@ TEST(OutputError, LinearInOneParameterClosedForm) {
   const double sigma = std::sqrt(see / (n - 1) / saa);
   const FittedParameter& off = Param(s.fit, "offset");
   EXPECT_NEAR(off.value, theta, 1e-9 * std::abs(theta));
-  EXPECT_NEAR(off.sigma, sigma, 1e-6 * sigma);
+  EXPECT_NEAR(off.sigma_classical, sigma, 1e-6 * sigma);
+  EXPECT_EQ(s.fit.sigma_method, "hac");
+  EXPECT_EQ(off.sigma, off.sigma_hac);
+  EXPECT_NEAR(off.sigma_hac / off.sigma_classical, 1.0, 0.15) << "white noise: HAC ~ classical";
   EXPECT_NEAR(off.value, -4.0, 4 * sigma);
   EXPECT_FALSE(Param(s.fit, "M").sigma != 0.0) << "fixed parameters have sigma 0";
   EXPECT_TRUE(Param(s.fit, "M").fixed);
   ASSERT_EQ(s.fit.quality.size(), 1u);
   EXPECT_NEAR(s.fit.quality[0].residual_rms, std::sqrt(see / n), 1e-9);
   EXPECT_NE(s.BriefReport().find("offset"), std::string::npos);
+}
+
+TEST(OutputError, HacSigmaMatchesTheClosedFormSandwichUnderColouredNoise) {
+  // AR(1) noise (rho = 0.95) on the free fall: the estimate is linear least squares in the
+  // offset, so the HAC sigma is the closed-form sandwich with scores h_k = a_k e_k, Bartlett
+  // weights 1 - l / S (S = 20 fixed) and the factor n / (n - 1).
+  const int n = 2000;
+  OutputErrorProblem pr = FreeFallProblem(-4.0, 0.0, n);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1e-5);
+  double ar = 0.0;
+  for (double& q : pr.runs[0].measured[0]) q += (ar = 0.95 * ar + normal(rng));
+  OutputErrorOptions o;
+  o.hac.bandwidth = 20.0;
+  const OutputErrorSummary s = FitOutputError(pr, o);
+  ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
+  std::vector<double> a(n), e(n);
+  double saa = 0, say = 0;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * 1e-3;
+    a[k] = -t * t / 180.0;
+    saa += a[k] * a[k];
+    say += a[k] * (pr.runs[0].measured[0][k] - 0.1);
+  }
+  const double theta = say / saa;
+  for (int k = 0; k < n; ++k) e[k] = pr.runs[0].measured[0][k] - 0.1 - a[k] * theta;
+  double omega = 0;
+  for (int l = 0; l < 20; ++l) {
+    double g = 0;
+    for (int k = l; k < n; ++k) g += a[k] * e[k] * a[k - l] * e[k - l];
+    omega += (l == 0 ? 1.0 : 2.0 * (1.0 - l / 20.0)) * g;
+  }
+  const double sigma_hac = std::sqrt(omega / (saa * saa) * n / (n - 1.0));
+  // The solver stops at its tolerances (a few 1e-9 relative here), so the sandwich built on the
+  // closed-form estimate agrees to about 1e-6.
+  const FittedParameter& off = Param(s.fit, "offset");
+  EXPECT_NEAR(off.value, theta, 1e-8 * std::abs(theta));
+  EXPECT_NEAR(off.sigma_hac, sigma_hac, 1e-5 * sigma_hac);
+  EXPECT_EQ(off.sigma, off.sigma_hac);
+  EXPECT_DOUBLE_EQ(s.fit.hac_bandwidth, 20.0);
+  EXPECT_GT(off.sigma_hac, 3.0 * off.sigma_classical) << "coloured noise: classical too small";
+  EXPECT_NEAR(off.ci95_high - off.value, 1.959963984540054 * off.sigma_hac, 1e-12 * sigma_hac);
+  // covariance: classical keeps the classical one as `sigma`; the HAC one is still reported.
+  o.covariance = SigmaCovariance::kClassical;
+  const OutputErrorSummary c = FitOutputError(pr, o);
+  EXPECT_EQ(c.fit.sigma_method, "classical");
+  EXPECT_EQ(Param(c.fit, "offset").sigma, Param(c.fit, "offset").sigma_classical);
+  EXPECT_NEAR(Param(c.fit, "offset").sigma_hac, sigma_hac, 1e-5 * sigma_hac);
 }
 
 TEST(OutputError, ReportsUnidentifiableDirection) {

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "models/slotine_li.h"
 #include "models/friction.h"
 #include "models/plant.h"
+#include "models/slotine_li.h"
 #include "models/trajectory.h"
 #include "tests/models/test_util.h"
 
@@ -110,6 +110,88 @@ TEST(SimulatorW1Test, PdMatchesReferenceTo1em9Relative) {
   const SimulationSummary adaptive = MakeW1(true).Run();
   EXPECT_LT(adaptive.metrics[0].whole.max_abs, sum.metrics[0].whole.max_abs);
   EXPECT_LT(adaptive.metrics[1].whole.max_abs, sum.metrics[1].whole.max_abs);
+}
+
+TEST(SimulatorInterSampleTest, LeavesTheControlInstantFiguresBitExactAndCountsEverySubstep) {
+  const W1Loop off = MakeW1(true);
+  W1Loop on = MakeW1(true);
+  on.options.inter_sample_metrics = true;
+  const SimulationSummary a = off.Run(), b = on.Run();
+  ASSERT_EQ(a.metrics.size(), b.metrics.size());
+  for (std::size_t j = 0; j < a.metrics.size(); ++j) {
+    EXPECT_EQ(a.metrics[j].whole.max_abs, b.metrics[j].whole.max_abs);
+    EXPECT_EQ(a.metrics[j].whole.rms, b.metrics[j].whole.rms);
+    EXPECT_EQ(a.metrics[j].inter_sample.samples, 0) << "off: not computed";
+    // 1401 control instants and 9 points inside each of the 1400 periods.
+    EXPECT_EQ(b.metrics[j].inter_sample.samples, 1401 + 1400 * 9);
+    EXPECT_GE(b.metrics[j].inter_sample.max_abs, b.metrics[j].whole.max_abs);
+  }
+  EXPECT_EQ(a.final_estimates, b.final_estimates);
+  EXPECT_EQ(a.final_state, b.final_state);
+  // One substep: no point between the instants, the figures are the control-instant ones.
+  on.options.substeps = 1;
+  const SimulationSummary c = on.Run();
+  for (const auto& m : c.metrics) {
+    EXPECT_EQ(m.inter_sample.samples, m.whole.samples);
+    EXPECT_EQ(m.inter_sample.max_abs, m.whole.max_abs);
+  }
+}
+
+TEST(SimulatorInterSampleTest, MatchesAnOpenLoopReplayOfTheHeldCommands) {
+  // A slow PD loop (50 Hz control, 20 substeps) where the motion between samples matters: replay
+  // the logged commands on the plant with a hand-written RK4 over the same substep grid and take
+  // max |e| over every grid point; the simulator's inter-sample figure must be the same number.
+  W1Loop w = MakeW1(false);
+  w.options.sample_period_s = 0.02;
+  w.options.substeps = 20;
+  w.options.inter_sample_metrics = true;
+  const SimulationSummary s = w.Run();
+  ASSERT_TRUE(s.IsUsable()) << s.message;
+  const auto& log = s.log;
+  auto column = [&](const std::string& name) -> const std::vector<double>& {
+    for (std::size_t c = 0; c < log.names.size(); ++c)
+      if (log.names[c] == name) return log.columns[c];
+    throw std::runtime_error("no column " + name);
+  };
+  const Plant& plant = *w.plant;
+  const std::vector<double> p = plant.NominalParameters();
+  const int nx = plant.NumStates(), ny = plant.NumOutputs();
+  std::vector<double> x = w.options.initial_state, y(ny), q(2), qd(2), qdd(2);
+  std::vector<double> max_e(ny, 0.0);
+  auto measure = [&](double t) {
+    w.trajectory->Evaluate(t, q.data(), qd.data(), qdd.data());
+    plant.EvalOutputs(x.data(), p.data(), y.data());
+    for (int j = 0; j < ny; ++j)
+      max_e[j] = std::max(max_e[j], std::abs(y[j] - q[plant.Outputs()[j].axis]));
+  };
+  const std::vector<double>& F = column("F_cmd");
+  const std::vector<double>& M = column("M_cmd");
+  const double h = 0.02 / 20;
+  std::vector<double> k1(nx), k2(nx), k3(nx), k4(nx), tmp(nx);
+  for (std::size_t k = 0; k + 1 < F.size(); ++k) {
+    const double u[2] = {F[k], M[k]};
+    const double tk = static_cast<double>(k) / 50.0;
+    measure(tk);
+    for (int step = 0; step < 20; ++step) {
+      const double ts = tk + step * h;
+      plant.Derivatives(ts, x.data(), u, p.data(), k1.data());
+      for (int i = 0; i < nx; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
+      plant.Derivatives(ts + 0.5 * h, tmp.data(), u, p.data(), k2.data());
+      for (int i = 0; i < nx; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
+      plant.Derivatives(ts + 0.5 * h, tmp.data(), u, p.data(), k3.data());
+      for (int i = 0; i < nx; ++i) tmp[i] = x[i] + h * k3[i];
+      plant.Derivatives(ts + h, tmp.data(), u, p.data(), k4.data());
+      for (int i = 0; i < nx; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+      if (step + 1 < 20) measure(ts + h);
+    }
+  }
+  measure(1.4);
+  for (int j = 0; j < ny; ++j) {
+    EXPECT_NEAR(s.metrics[j].inter_sample.max_abs, max_e[j], 1e-12) << plant.Outputs()[j].name;
+    EXPECT_GE(s.metrics[j].inter_sample.max_abs, s.metrics[j].whole.max_abs);
+    EXPECT_NE(s.metrics[j].inter_sample.rms, s.metrics[j].whole.rms)
+        << "at 50 Hz the motion between the samples changes the figures";
+  }
 }
 
 TEST(SimulatorW1Test, MotorLag10RadPerSecondDivergesWithFiniteLog) {
