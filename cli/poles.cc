@@ -14,6 +14,7 @@
 #include "design/gamma_sweep.h"
 #include "design/linearise.h"
 #include "design/poles.h"
+#include "design/sampled_map.h"
 
 namespace adaptune::cli {
 namespace {
@@ -188,6 +189,130 @@ void PrintTables(const SimulationConfig& c, const std::vector<PoleReport>& resul
   }
 }
 
+// The kind, or the shares of a mode no kind holds two thirds of.
+std::string MapKind(const SampledMapPole& p) {
+  if (p.Clear()) return MapKindName(p.kind);
+  std::string out = "mixed:";
+  for (StateKind k : {StateKind::kControl, StateKind::kAdaptation, StateKind::kUnmodelled}) {
+    const double share = p.kind_shares[static_cast<int>(k)];
+    if (share >= 0.05) out += std::string(" ") + MapKindName(k) + " " + Num(share, 2);
+  }
+  return out;
+}
+
+void PrintMapTable(const SimulationConfig& c, const SampledMapAnalysis& a, bool markdown,
+                   std::ostream& out) {
+  const std::string indent = markdown ? "" : "  ";
+  const std::string gap = markdown ? "\n" : "";
+  if (markdown) {
+    out << "| z | \\|z\\| | angle [rad] | ln(z)/T_s [rad/s] | f [Hz] | zeta | kind |\n"
+        << "|---|---|---|---|---|---|---|\n";
+    for (const auto& p : a.poles)
+      out << "| " << ComplexText(p.z_re, p.z_im) << " | " << Num(p.z_abs, 6) << " | "
+          << Num(p.z_angle_rad) << " | " << ComplexText(p.s_re, p.s_im) << " | "
+          << Num(p.natural_frequency_hz) << " | " << Num(p.damping_ratio, 3) << " | " << MapKind(p)
+          << " (" << p.dominant_coordinate << ") |\n";
+  } else {
+    out << c.source << ": " << a.BriefReport() << "\n";
+    out << "  " << std::left << std::setw(24) << "z" << std::right << std::setw(10) << "|z|"
+        << std::setw(9) << "angle"
+        << "  " << std::left << std::setw(26) << "ln(z)/T_s [rad/s]" << std::right << std::setw(9)
+        << "f [Hz]" << std::setw(8) << "zeta"
+        << "  kind\n";
+    for (const auto& p : a.poles)
+      out << "  " << std::left << std::setw(24) << ComplexText(p.z_re, p.z_im) << std::right
+          << std::setw(10) << Num(p.z_abs, 6) << std::setw(9) << Num(p.z_angle_rad) << "  "
+          << std::left << std::setw(26) << ComplexText(p.s_re, p.s_im) << std::right << std::setw(9)
+          << Num(p.natural_frequency_hz) << std::setw(8) << Num(p.damping_ratio, 3) << "  "
+          << MapKind(p) << " (" << p.dominant_coordinate << ")\n";
+  }
+  for (MapStateRole role :
+       {MapStateRole::kHeld, MapStateRole::kNotFedBack, MapStateRole::kNotDifferentiable}) {
+    std::string list;
+    for (const auto& s : a.states)
+      if (s.role == role)
+        list += (list.empty() ? "" : ", ") + s.name +
+                (role == MapStateRole::kNotFedBack ? " (z = " + Num(s.diagonal) + ")" : "");
+    if (list.empty()) continue;
+    out << gap << indent
+        << (role == MapStateRole::kHeld ? "left out, held over this cycle (z = 1): "
+            : role == MapStateRole::kNotFedBack
+                ? "left out, not fed back: "
+                : "left out, not differentiable here (held at its value): ")
+        << list << "\n";
+  }
+  const ContractionFactor& cf = a.contraction;
+  out << gap << indent << "fixed-point iteration, dr(k+1)/dr(k) at this instant: ";
+  if (!cf.available) {
+    out << "none (" << cf.reason << ")\n";
+  } else {
+    for (std::size_t i = 0; i < cf.inputs.size(); ++i)
+      out << (i ? ", " : "") << "G'(" << cf.inputs[i]
+          << ") = " << Num(cf.G(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+    out << "; spectral radius " << Num(cf.spectral_radius)
+        << (cf.spectral_radius < 1 ? " (contracting)" : " (NOT contracting)");
+    if (!cf.logged.empty()) {
+      out << "; logged";
+      for (std::size_t i = 0; i < cf.logged.size(); ++i)
+        out << (i ? ", " : " ") << cf.logged_names[i] << " = " << Num(cf.logged[i]);
+    }
+    out << "\n";
+  }
+  out << gap << indent << SampledMapCaveat() << "\n";
+}
+
+void PrintMapTables(const SimulationConfig& c, const std::vector<SampledMapAnalysis>& results,
+                    bool markdown, std::ostream& out) {
+  for (const auto& r : results) {
+    if (results.size() > 1) out << (markdown ? "### t = " : "t = ") << r.t_requested_s << " s\n";
+    PrintMapTable(c, r, markdown, out);
+  }
+}
+
+// Options that select a continuous-time analysis have no meaning for a discrete-time law.
+void RequireMapOptions(const SimulationConfig& c, const PolesOptions& o) {
+  std::string bad;
+  if (o.mode != "adaptive") bad = "--mode";
+  if (o.without_coulomb) bad = "--without-coulomb";
+  if (o.no_actuator_states) bad = "--no-actuator-states";
+  if (o.design_model) bad = "--design-model";
+  if (o.pd_friction_compensation >= 0) bad = "--pd-friction-compensation";
+  if (o.sweep_gamma >= 0) bad = "--sweep-gamma";
+  if (o.sampled || o.sample_period_s > 0) bad = o.sampled ? "--sampled" : "--sample-period";
+  if (!bad.empty()) RefuseContinuousOption(c, bad);
+}
+
+// `poles` of a discrete-time law: the sampled-loop map at each time.
+int RunSampledMap(const SimulationConfig& c, const PolesOptions& o, std::ostream& out) {
+  RequireMapOptions(c, o);
+  if (o.figures.Any())
+    throw std::invalid_argument(c.source +
+                                ": --plot/--html: no figure of the sampled-loop map "
+                                "yet; expected the text or --json report");
+  std::vector<double> times = {std::isnan(o.at_s) ? 0.0 : o.at_s};
+  if (!o.sweep.empty()) times = SweepTimes(o.sweep);
+  std::vector<SampledMapAnalysis> results;
+  for (double t : times) {
+    SampledMapOptions mo;
+    mo.t_s = t;
+    results.push_back(AnalyseSampledMap(c, mo));
+  }
+  if (!o.json) {
+    PrintMapTables(c, results, o.markdown, out);
+    return kExitOk;
+  }
+  if (o.sweep.empty()) {
+    nlohmann::json j = SampledMapAnalysisJson(results[0]);
+    j["config"] = c.source;
+    out << j.dump(2) << "\n";
+  } else {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& r : results) j.push_back(SampledMapAnalysisJson(r));
+    out << j.dump(2) << "\n";
+  }
+  return kExitOk;
+}
+
 int WriteFigures(const PolesOptions& o, const std::function<std::vector<plot::Figure>()>& build,
                  const std::string& text, std::ostream& err) {
   try {
@@ -265,7 +390,8 @@ void SetupPoles(CLI::App& app, PolesOptions& o) {
       "Example (thesis App. F, x axis):\n"
       "  adaptune poles data/examples/poles_app_f_x.yaml --at 0.01 --mode adaptive\n"
       "  adaptune poles data/examples/poles_app_f_x.yaml --at 0.01 --sweep-gamma 0\n"
-      "Exit codes: 0 ok, 2 bad input.");
+      "  adaptune poles data/examples/agv_rfpt_adaptive.yaml --at 10   # RFPT: sampled-loop map\n"
+      "Exit codes: 0 ok, 1 the run diverged before --at (discrete-time laws), 2 bad input.");
 }
 
 int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
@@ -273,6 +399,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     throw std::invalid_argument("--at T (the frozen time [s]) is required unless --sweep-time");
   CheckFigureOutputs(o.figures);
   const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
+  if (c.controller && c.controller->IsDiscreteTime()) return RunSampledMap(c, o, out);
   LinearisationOptions lo;
   lo.t_s = std::isnan(o.at_s) ? 0.0 : o.at_s;
   lo.mode = ParseMode(o.mode, "--mode");

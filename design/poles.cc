@@ -51,6 +51,16 @@ Participation Participations(const Eigen::MatrixXd& M) {
   return out;
 }
 
+}  // namespace
+
+Eigen::MatrixXd ParticipationShares(const Eigen::MatrixXd& M, Eigen::VectorXcd* eigenvalues) {
+  Participation p = Participations(M);
+  if (eigenvalues) *eigenvalues = p.lambda;
+  return p.part;
+}
+
+namespace {
+
 // The kind with the largest participation share of pole k.
 StateKind DominantKind(const Participation& p, Eigen::Index k, const std::vector<StateKind>& kinds,
                        double* share_out = nullptr) {

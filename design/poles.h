@@ -77,6 +77,11 @@ struct PoleAnalysis {
 // options or a non-finite A.
 PoleAnalysis AnalysePoles(const Linearisation& lin, const PoleAnalysisOptions& options = {});
 
+// Participation shares of the eigenvalues of a square M: shares(k, i) = |w_k,i v_i,k|
+// normalised per row (right and left eigenvectors; |v|^2 for a nearly defective M), the
+// eigenvalues in the same order. Throws std::runtime_error if the eigensolver fails.
+Eigen::MatrixXd ParticipationShares(const Eigen::MatrixXd& M, Eigen::VectorXcd* eigenvalues);
+
 // One pole of the sampled closed loop: z (eigenvalue of the one-period map) and its equivalent
 // continuous pole s = ln(z) / T (principal logarithm).
 struct SampledPole {

@@ -11,10 +11,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
+#include "models/control_cycle.h"
 #include "models/integrators.h"
 #include "models/loop_observer.h"
 #include "models/plant_registry.h"
@@ -230,13 +233,7 @@ class ClosedLoop {
   void RunSampled(SimulationRecorder& recorder) {
     const double Ts = o_.sample_period_s;
     const long N = std::lround(o_.duration_s / Ts);
-    // t_k = k / f_s when the rate is a whole number (no accumulated rounding), else k T_s.
-    const double rate = 1.0 / Ts;
-    const bool integral_rate = std::abs(rate - std::round(rate)) < 1e-9 * rate;
-    auto time_at = [&](long k) {
-      return integral_rate ? static_cast<double>(k) / std::round(rate)
-                           : static_cast<double>(k) * Ts;
-    };
+    auto time_at = [&](long k) { return ControlInstantTime(k, Ts); };
     integrate::Rk4 rk4(nx_);
     std::vector<Accumulator> fb_pos(n_), fb_vel(n_);
     for (long k = 0;; ++k) {
@@ -263,6 +260,33 @@ class ClosedLoop {
                                       fb_pos[j].Get(), fb_vel[j].Get()});
   }
 
+  // One control cycle from z without recording (ControlCycle): the phases of RunSampled.
+ public:
+  LoopState State(long k) const { return {k, x_, xc_, xd_}; }
+  LoopState Cycle(const LoopState& z, std::vector<double>* tau, std::vector<double>* diagnostics) {
+    if (z.plant.size() != x_.size() || z.continuous.size() != xc_.size() ||
+        z.discrete.size() != xd_.size())
+      throw std::invalid_argument(
+          "control cycle: state sizes " + std::to_string(z.plant.size()) + ", " +
+          std::to_string(z.continuous.size()) + ", " + std::to_string(z.discrete.size()) +
+          "; expected " + std::to_string(x_.size()) + " (plant), " + std::to_string(xc_.size()) +
+          " (continuous), " + std::to_string(xd_.size()) + " (discrete)");
+    x_ = z.plant;
+    xc_ = z.continuous;
+    xd_ = z.discrete;
+    const double Ts = o_.sample_period_s;
+    const double t = ControlInstantTime(z.k, Ts);
+    Measure(z.k, Ts);
+    Control(z.k, t, Ts);
+    if (tau) *tau = tau_;
+    if (diagnostics) *diagnostics = diagnostics_;
+    Hold(Ts);
+    if (!cycle_rk4_) cycle_rk4_ = std::make_unique<integrate::Rk4>(nx_);
+    Integrate(t, ControlInstantTime(z.k + 1, Ts), *cycle_rk4_);
+    return State(z.k + 1);
+  }
+
+ private:
   // --- continuous mode ---------------------------------------------------------------------
   void RunContinuous(SimulationRecorder& recorder) {
     // z = [x, x_c]; the controller runs inside every stage on exact measurements.
@@ -343,10 +367,58 @@ class ClosedLoop {
   std::normal_distribution<double> normal_;
   long evals_ = 0;
   std::vector<double> euler_dx_;
+  std::unique_ptr<integrate::Rk4> cycle_rk4_;  // Cycle's work arrays
   SimulationSummary sum_;
 };
 
 }  // namespace
+
+double ControlInstantTime(long k, double sample_period_s) {
+  const double rate = 1.0 / sample_period_s;
+  const bool integral_rate = std::abs(rate - std::round(rate)) < 1e-9 * rate;
+  return integral_rate ? static_cast<double>(k) / std::round(rate)
+                       : static_cast<double>(k) * sample_period_s;
+}
+
+struct ControlCycle::Impl {
+  SimulationOptions options;  // the loop refers to these
+  std::function<LoopState(const LoopState&, std::vector<double>*, std::vector<double>*)> step;
+  LoopState initial;
+};
+
+ControlCycle::ControlCycle(const SimulationProblem& problem, const SimulationOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  if (!problem.plant || !problem.controller || !problem.trajectory)
+    throw std::invalid_argument("ControlCycle: plant, controller and trajectory are required");
+  if (options.mode != ControlMode::kSampled)
+    throw std::invalid_argument(
+        "sampling.mode = continuous; a control cycle exists in sampled mode only");
+  impl_->options = options;
+  impl_->options.sensors.clear();
+  impl_->options.velocity_from_difference = false;
+  impl_->options.observer = ObserverSpec{};
+  impl_->options.Validate();
+  const SimulationOptions& o = impl_->options;
+  VisitPlant(*problem.plant, [&](const auto& plant) {
+    using Loop = ClosedLoop<std::decay_t<decltype(plant)>>;
+    auto loop = std::make_shared<Loop>(plant, problem, o);
+    impl_->initial = loop->State(0);
+    impl_->step = [loop](const LoopState& z, std::vector<double>* tau,
+                         std::vector<double>* diagnostics) {
+      return loop->Cycle(z, tau, diagnostics);
+    };
+    return 0;
+  });
+}
+
+ControlCycle::~ControlCycle() = default;
+
+LoopState ControlCycle::Initial() const { return impl_->initial; }
+
+LoopState ControlCycle::Step(const LoopState& z, std::vector<double>* tau,
+                             std::vector<double>* diagnostics) const {
+  return impl_->step(z, tau, diagnostics);
+}
 
 SimulationSummary Simulate(const SimulationProblem& problem, const SimulationOptions& options) {
   if (!problem.plant || !problem.controller || !problem.trajectory)

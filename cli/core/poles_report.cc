@@ -1,6 +1,7 @@
 #include "cli/core/poles_report.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace adaptune {
 namespace {
@@ -97,6 +98,75 @@ nlohmann::json SampledPoleAnalysisJson(const SampledPoleAnalysis& a) {
   j["stable"] = a.stable;
   j["max_abs"] = a.max_abs;
   return j;
+}
+
+nlohmann::json SampledMapAnalysisJson(const SampledMapAnalysis& a) {
+  nlohmann::json j;
+  j["analysis"] = "sampled_loop_map";
+  j["controller_type"] = a.family;
+  j["t_requested_s"] = a.t_requested_s;
+  j["t_s"] = a.t_s;
+  j["k"] = a.k;
+  j["sample_period_s"] = a.sample_period_s;
+  j["poles"] = nlohmann::json::array();
+  for (const auto& p : a.poles)
+    j["poles"].push_back(
+        {{"z_re", p.z_re},
+         {"z_im", p.z_im},
+         {"z_abs", p.z_abs},
+         {"z_angle_rad", p.z_angle_rad},
+         {"s_re", Finite(p.s_re)},
+         {"s_im", Finite(p.s_im)},
+         {"natural_frequency_rad_s", Finite(p.natural_frequency_rad_s)},
+         {"natural_frequency_hz", Finite(p.natural_frequency_hz)},
+         {"damping_ratio", p.damping_ratio},
+         {"kind", MapKindName(p.kind)},
+         {"share", p.share},
+         {"kind_clear", p.Clear()},
+         {"shares",
+          {{"plant", p.kind_shares[static_cast<int>(StateKind::kControl)]},
+           {"controller", p.kind_shares[static_cast<int>(StateKind::kAdaptation)]},
+           {"unmodelled", p.kind_shares[static_cast<int>(StateKind::kUnmodelled)]}}},
+         {"dominant_coordinate", p.dominant_coordinate}});
+  j["spectral_radius"] = a.spectral_radius;
+  j["stable"] = a.stable;
+  j["states"] = nlohmann::json::array();
+  for (const auto& s : a.states)
+    j["states"].push_back({{"name", s.name},
+                           {"unit", s.unit},
+                           {"kind", MapKindName(s.kind)},
+                           {"role", MapStateRoleName(s.role)},
+                           {"value", s.value},
+                           {"map_diagonal", s.diagonal}});
+  const ContractionFactor& c = a.contraction;
+  nlohmann::json cj = {{"available", c.available}};
+  if (c.available) {
+    nlohmann::json g = nlohmann::json::array();
+    for (Eigen::Index r = 0; r < c.G.rows(); ++r) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index q = 0; q < c.G.cols(); ++q) row.push_back(c.G(r, q));
+      g.push_back(row);
+    }
+    cj["inputs"] = c.inputs;
+    cj["G"] = g;
+    cj["spectral_radius"] = c.spectral_radius;
+    cj["logged"] = nlohmann::json::object();
+    for (std::size_t i = 0; i < c.logged.size(); ++i)
+      cj["logged"][c.logged_names[i]] = Finite(c.logged[i]);
+  } else {
+    cj["reason"] = c.reason;
+  }
+  j["contraction"] = cj;
+  j["cannot_say"] = SampledMapCaveat();
+  return j;
+}
+
+void RefuseContinuousOption(const SimulationConfig& c, const std::string& option) {
+  throw std::invalid_argument(c.source + ": " + option +
+                              " is given; controller.type = " + c.controller_type +
+                              " is a discrete-time law, analysed by its sampled-loop map on the "
+                              "config's own plant and period, which takes the time and the output "
+                              "format only; expected none of the continuous analysis's options");
 }
 
 nlohmann::json GammaSweepJson(const GammaSweepSummary& s) {

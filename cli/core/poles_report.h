@@ -10,6 +10,7 @@
 #include "design/gamma_sweep.h"
 #include "design/linearise.h"
 #include "design/poles.h"
+#include "design/sampled_map.h"
 
 namespace adaptune {
 
@@ -28,6 +29,13 @@ PoleReport AnalysePolesAt(const SimulationConfig& config, const LinearisationOpt
 nlohmann::json PoleReportJson(const PoleReport& report);
 nlohmann::json PoleAnalysisJson(const PoleAnalysis& analysis);
 nlohmann::json SampledPoleAnalysisJson(const SampledPoleAnalysis& analysis);
+// One sampled-loop map analysis of a discrete-time loop as printed by `poles --json` (keys in
+// docs/poles.md "Discrete-time loops"; without the "config" key).
+nlohmann::json SampledMapAnalysisJson(const SampledMapAnalysis& analysis);
+// Throws std::invalid_argument "CONFIG: OPTION is given; controller.type = TYPE is a
+// discrete-time law, ..." for an option of the continuous analysis (named as the caller spells
+// it) given for a discrete-time law, which `poles` analyses by its sampled-loop map.
+[[noreturn]] void RefuseContinuousOption(const SimulationConfig& config, const std::string& option);
 // The "gamma_sweep" object of `poles --sweep-gamma --json`.
 nlohmann::json GammaSweepJson(const GammaSweepSummary& summary);
 

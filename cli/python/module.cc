@@ -172,6 +172,39 @@ py::array_t<std::complex<double>> ComplexArray(const std::vector<std::complex<do
   return a;
 }
 
+// A discrete-time law: its sampled-loop map, as `poles --json` prints it.
+py::dict SampledMap(const SimulationConfig& c, double at, const std::string& mode,
+                    bool without_coulomb, bool actuator_states, bool design_model,
+                    std::optional<double> pd_friction_compensation, bool sampled,
+                    std::optional<double> sample_period) {
+  std::string bad;
+  if (mode != "adaptive") bad = "mode";
+  if (without_coulomb) bad = "without_coulomb";
+  if (!actuator_states) bad = "actuator_states";
+  if (design_model) bad = "design_model";
+  if (pd_friction_compensation) bad = "pd_friction_compensation";
+  if (sampled || sample_period) bad = sampled ? "sampled" : "sample_period";
+  if (!bad.empty()) RefuseContinuousOption(c, bad);
+  SampledMapOptions mo;
+  mo.t_s = at;
+  SampledMapAnalysis r;
+  {
+    py::gil_scoped_release release;
+    r = AnalyseSampledMap(c, mo);
+  }
+  py::dict d = ToPython(SampledMapAnalysisJson(r)).cast<py::dict>();
+  d["config"] = c.source;
+  std::vector<std::complex<double>> z;
+  Strings kinds;
+  for (const auto& p : r.poles) {
+    z.emplace_back(p.z_re, p.z_im);
+    kinds.push_back(MapKindName(p.kind));
+  }
+  d["eigenvalues"] = ComplexArray(z);
+  d["kinds"] = kinds;
+  return d;
+}
+
 py::dict Poles(const py::object& config, double at, const std::string& mode, bool without_coulomb,
                bool actuator_states, bool design_model,
                std::optional<double> pd_friction_compensation, bool sampled,
@@ -180,6 +213,9 @@ py::dict Poles(const py::object& config, double at, const std::string& mode, boo
   if (!std::isfinite(at) || at < 0)
     throw std::invalid_argument("at = " + std::to_string(at) + "; expected a time >= 0 [s]");
   const SimulationConfig c = LoadConfig(ReadInput(config, text, "config"), set);
+  if (c.controller && c.controller->IsDiscreteTime())
+    return SampledMap(c, at, mode, without_coulomb, actuator_states, design_model,
+                      pd_friction_compensation, sampled, sample_period);
   const LinearisationOptions lo = LinearisationFrom(at, mode, without_coulomb, actuator_states,
                                                     design_model, pd_friction_compensation);
   std::optional<double> period;
@@ -389,9 +425,14 @@ Returns:
     ratio, kind, ...; "stable"; sampling recommendations), plus "eigenvalues": numpy complex
     array [rad/s] and "kinds" ("control", "adaptation", "unmodelled") in the same order; with
     sampling, "sampled" holds the z-plane poles and its own "eigenvalues" (z) and "kinds".
+    A discrete-time law (rfpt, rfpt_mimo, rfpt_underactuated, rfpt_mrac, mrac_lyapunov): the
+    sampled-loop map of its run at the control instant nearest `at` (docs/poles.md
+    "Discrete-time loops"; only config, at, set, text apply), "eigenvalues" its z and "kinds"
+    ("plant", "controller", "unmodelled").
 
 Raises:
-    ValueError: bad config or argument.)doc");
+    ValueError: bad config or argument.
+    RuntimeError: a discrete-time law's run diverged before `at`.)doc");
 
   m.def(
       "gamma_sweep", &GammaSweep, arg("config") = py::none(), py::kw_only(), arg("entry"),

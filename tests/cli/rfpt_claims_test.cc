@@ -1,5 +1,6 @@
-// The RFPT sources' figure claims (rfpt.md §6) as reproduced by the example configs, and the
-// commands that refuse a discrete-time RFPT loop (exit 2, saying why).
+// The RFPT sources' figure claims (rfpt.md §6) as reproduced by the example configs, and what
+// the other commands do with a discrete-time RFPT loop (poles: its sampled-loop map; emit and
+// continuous mode: exit 2, saying why).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -93,11 +94,17 @@ TEST(RfptAgv, ContinuousModeIsRefusedWithTheReason) {
   EXPECT_TRUE(Has(r.err, "discrete-time law; expected sampling.mode = sampled")) << r.err;
 }
 
-TEST(RfptAgv, PolesAndEmitRefuseTheDiscreteTimeLaw) {
+// poles analyses the sampled-loop map (not a continuous Jacobian) and refuses the options of
+// the continuous analysis; emit refuses the law.
+TEST(RfptAgv, PolesTakesTheSampledMapAndEmitRefusesTheDiscreteTimeLaw) {
   const CliResult p = RunCli({"poles", Example("agv_rfpt_adaptive.yaml"), "--at", "1"});
-  EXPECT_EQ(p.code, kExitBadInput);
-  EXPECT_TRUE(Has(p.err, "controller.type = rfpt")) << p.err;
-  EXPECT_TRUE(Has(p.err, "discrete-time law")) << p.err;
+  EXPECT_EQ(p.code, kExitOk) << p.err;
+  EXPECT_TRUE(Has(p.out, "sampled-loop map (rfpt)")) << p.out;
+  EXPECT_TRUE(Has(p.out, "cannot say: a frozen-time local map")) << p.out;
+  const CliResult m =
+      RunCli({"poles", Example("agv_rfpt_adaptive.yaml"), "--at", "1", "--mode", "pd"});
+  EXPECT_EQ(m.code, kExitBadInput);
+  EXPECT_TRUE(Has(m.err, "controller.type = rfpt is a discrete-time law")) << m.err;
   const CliResult e = RunCli({"emit", Example("agv_rfpt_adaptive.yaml")});
   EXPECT_EQ(e.code, kExitBadInput);
   EXPECT_TRUE(Has(e.err, "controller.type = rfpt; emit takes slotine_li or pd only")) << e.err;

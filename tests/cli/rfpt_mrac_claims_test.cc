@@ -58,12 +58,15 @@ TEST(MracLyapunovPendulum, ImprovesOnTheBaseline) {
   EXPECT_EQ(lyapunov["controller"]["type"], "mrac_lyapunov");
 }
 
-TEST(MracLyapunovPendulum, PolesEmitAndContinuousModeRefuseTheDiscreteTimeLaw) {
+TEST(MracLyapunovPendulum, PolesTakesTheSampledMapEmitAndContinuousModeRefuseTheLaw) {
   const std::string cfg = Example("pendulum_sliding_mass_mrac_lyapunov.yaml");
   const CliResult p = RunCli({"poles", cfg, "--at", "1"});
-  EXPECT_EQ(p.code, kExitBadInput);
-  EXPECT_TRUE(Has(p.err, "controller.type = mrac_lyapunov")) << p.err;
-  EXPECT_TRUE(Has(p.err, "discrete-time law")) << p.err;
+  EXPECT_EQ(p.code, kExitOk) << p.err;
+  EXPECT_TRUE(Has(p.out, "sampled-loop map (mrac_lyapunov)")) << p.out;
+  EXPECT_TRUE(Has(p.out, "none (the law has no fixed-point iteration")) << p.out;
+  const CliResult s = RunCli({"poles", cfg, "--at", "1", "--sampled"});
+  EXPECT_EQ(s.code, kExitBadInput);
+  EXPECT_TRUE(Has(s.err, "controller.type = mrac_lyapunov is a discrete-time law")) << s.err;
   const CliResult e = RunCli({"emit", cfg});
   EXPECT_EQ(e.code, kExitBadInput);
   EXPECT_TRUE(Has(e.err, "controller.type = mrac_lyapunov; emit takes slotine_li or pd only"))

@@ -82,4 +82,31 @@ TEST(PolesCli, AtIsRequiredUnlessSweepTime) {
   EXPECT_NE(r.out.find("t = 0.5 s"), std::string::npos) << r.out;
 }
 
+// A discrete-time law: the sampled-loop map's JSON keys, the sweep, and the exit codes of a
+// time outside the run (2) and of a run that diverges before it (1), with the reason.
+TEST(PolesCli, DiscreteTimeLawSampledMap) {
+  auto r = RunBinary("poles " + Example("pendulum_sliding_mass_mrac_rfpt.yaml") + " --at 2 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key :
+       {"\"analysis\": \"sampled_loop_map\"", "\"controller_type\": \"rfpt_mrac\"", "\"z_abs\"",
+        "\"z_angle_rad\"", "\"s_re\"", "\"natural_frequency_rad_s\"", "\"damping_ratio\"",
+        "\"shares\"", "\"spectral_radius\"", "\"stable\": true", "\"role\": \"not_fed_back\"",
+        "\"contraction\"", "\"G\"", "\"inputs\"", "\"cannot_say\"", "\"k\": 2000"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
+  r = RunBinary("poles " + Example("agv_rfpt_adaptive.yaml") + " --sweep-time 1:3:2 --markdown");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("### t = 3 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| z | \\|z\\| | angle [rad] |"), std::string::npos) << r.out;
+  r = RunBinary("poles " + Example("agv_rfpt_adaptive.yaml") + " --at 30", true);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--at = 30 s; expected a time in [0, 19.998] s"), std::string::npos)
+      << r.out;
+  r = RunBinary("poles " + Example("agv_rfpt_adaptive.yaml") + " --at 19 --set controller.A=5e-3",
+                true);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("the simulated run diverged at t = "), std::string::npos) << r.out;
+  r = RunBinary("poles " + Example("agv_rfpt_adaptive.yaml") + " --at 1 --plot /tmp/x.png", true);
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
 }  // namespace

@@ -43,6 +43,16 @@ class PolesMatchCli(unittest.TestCase):
                    at=0.3, mode="adaptation-off", without_coulomb=True, actuator_states=False,
                    sample_period=0.002)
 
+    def test_rfpt_sampled_map(self):
+        config = example("agv_rfpt_adaptive.yaml")
+        expected = cli_json("poles", config, "--at", "1")
+        got = adaptune.poles(config, at=1.0)
+        self.assertEqual(without(got, *ADDED), expected)
+        z = got["eigenvalues"]
+        np.testing.assert_array_equal(z.real, [p["z_re"] for p in expected["poles"]])
+        self.assertEqual(got["kinds"], [p["kind"] for p in expected["poles"]])
+        self.assertLess(got["contraction"]["spectral_radius"], 1.0)
+
     def test_gamma_sweep(self):
         config = example("poles_app_f_x.yaml")
         expected = cli_json("poles", config, "--at", "0.01", "--sweep-gamma", "0")
@@ -67,12 +77,12 @@ class PolesBadInput(TempDirTestCase):
         with self.assertRaisesRegex(ValueError, "at = -1"):
             adaptune.poles(example("poles_app_f_x.yaml"), at=-1.0)
 
-    def test_rfpt_config_refused_as_by_cli(self):
+    def test_rfpt_options_of_the_continuous_analysis_refused_as_by_cli(self):
         config = example("agv_rfpt_adaptive.yaml")
-        message = cli_error("poles", config, "--at", "0.1")
+        message = cli_error("poles", config, "--at", "0.1", "--mode", "pd")
         with self.assertRaises(ValueError) as ctx:
-            adaptune.poles(config, at=0.1)
-        self.assertEqual(str(ctx.exception), message)
+            adaptune.poles(config, at=0.1, mode="pd")
+        self.assertEqual(str(ctx.exception), message.replace("--mode", "mode"))
 
 
 if __name__ == "__main__":
