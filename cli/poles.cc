@@ -282,13 +282,21 @@ void RequireMapOptions(const SimulationConfig& c, const PolesOptions& o) {
   if (!bad.empty()) RefuseContinuousOption(c, bad);
 }
 
+int WriteFigures(const PolesOptions& o, const std::function<std::vector<plot::Figure>()>& build,
+                 const std::string& text, std::ostream& err) {
+  try {
+    WriteFigureOutputs(o.figures, build, {"adaptune poles " + o.config, text, {}, {}});
+  } catch (const std::exception& e) {
+    err << "adaptune poles: cannot write the figures: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 // `poles` of a discrete-time law: the sampled-loop map at each time.
-int RunSampledMap(const SimulationConfig& c, const PolesOptions& o, std::ostream& out) {
+int RunSampledMap(const SimulationConfig& c, const PolesOptions& o, std::ostream& out,
+                  std::ostream& err) {
   RequireMapOptions(c, o);
-  if (o.figures.Any())
-    throw std::invalid_argument(c.source +
-                                ": --plot/--html: no figure of the sampled-loop map "
-                                "yet; expected the text or --json report");
   std::vector<double> times = {std::isnan(o.at_s) ? 0.0 : o.at_s};
   if (!o.sweep.empty()) times = SweepTimes(o.sweep);
   std::vector<SampledMapAnalysis> results;
@@ -299,9 +307,7 @@ int RunSampledMap(const SimulationConfig& c, const PolesOptions& o, std::ostream
   }
   if (!o.json) {
     PrintMapTables(c, results, o.markdown, out);
-    return kExitOk;
-  }
-  if (o.sweep.empty()) {
+  } else if (o.sweep.empty()) {
     nlohmann::json j = SampledMapAnalysisJson(results[0]);
     j["config"] = c.source;
     out << j.dump(2) << "\n";
@@ -310,18 +316,18 @@ int RunSampledMap(const SimulationConfig& c, const PolesOptions& o, std::ostream
     for (const auto& r : results) j.push_back(SampledMapAnalysisJson(r));
     out << j.dump(2) << "\n";
   }
-  return kExitOk;
-}
-
-int WriteFigures(const PolesOptions& o, const std::function<std::vector<plot::Figure>()>& build,
-                 const std::string& text, std::ostream& err) {
-  try {
-    WriteFigureOutputs(o.figures, build, {"adaptune poles " + o.config, text, {}, {}});
-  } catch (const std::exception& e) {
-    err << "adaptune poles: cannot write the figures: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  return kExitOk;
+  if (!o.figures.Any()) return kExitOk;
+  std::ostringstream text;
+  PrintMapTables(c, results, false, text);
+  return WriteFigures(
+      o,
+      [&] {
+        return std::vector<plot::Figure>{
+            SampledMapFigure(results, "poles_z_plane",
+                             results.size() > 1 ? "Sampled-loop map eigenvalues over the time sweep"
+                                                : "Sampled-loop map eigenvalues")};
+      },
+      text.str(), err);
 }
 
 }  // namespace
@@ -399,7 +405,7 @@ int RunPoles(const PolesOptions& o, std::ostream& out, std::ostream& err) {
     throw std::invalid_argument("--at T (the frozen time [s]) is required unless --sweep-time");
   CheckFigureOutputs(o.figures);
   const SimulationConfig c = LoadSimulationConfig(o.config, o.overrides);
-  if (c.controller && c.controller->IsDiscreteTime()) return RunSampledMap(c, o, out);
+  if (c.controller && c.controller->IsDiscreteTime()) return RunSampledMap(c, o, out, err);
   LinearisationOptions lo;
   lo.t_s = std::isnan(o.at_s) ? 0.0 : o.at_s;
   lo.mode = ParseMode(o.mode, "--mode");

@@ -234,6 +234,75 @@ plot::Figure PoleMapFigure(const std::vector<PoleAnalysis>& analyses, const Pole
   return f;
 }
 
+namespace {
+
+// One z-plane panel: the unit circle's arc over the angles [-a, a] and the eigenvalues within
+// `radius` of z = 1 (every one for radius = inf), markers by kind.
+Panel ZPlanePanel(const std::vector<SampledMapAnalysis>& analyses, double a, double radius,
+                  const std::string& title) {
+  Panel p;
+  p.title = title;
+  p.x_label = "Re z [-]";
+  p.y_label = "Im z [-]";
+  p.equal_axes = true;
+  Series circle;
+  circle.label = "|z| = 1";
+  circle.dashed = true;
+  circle.color = 7;
+  for (int k = 0; k <= kArcPoints; ++k) {
+    const double angle = -a + 2.0 * a * k / kArcPoints;
+    circle.x.push_back(std::cos(angle));
+    circle.y.push_back(std::sin(angle));
+  }
+  p.series.push_back(std::move(circle));
+  for (const auto& ks : kKinds) {
+    Series s;
+    s.style = Series::Style::kPoints;
+    s.marker = ks.marker;
+    s.color = ks.colour;
+    s.label = MapKindName(ks.kind);
+    for (const auto& m : analyses)
+      for (const auto& z : m.poles)
+        if (z.kind == ks.kind && std::hypot(z.z_re - 1.0, z.z_im) <= radius) {
+          s.x.push_back(z.z_re);
+          s.y.push_back(z.z_im);
+        }
+    if (!s.x.empty()) p.series.push_back(std::move(s));
+  }
+  return p;
+}
+
+}  // namespace
+
+Figure SampledMapFigure(const std::vector<SampledMapAnalysis>& analyses, const std::string& name,
+                        const std::string& title) {
+  Figure f;
+  f.name = name;
+  f.title = title;
+  const std::string when = analyses.size() > 1
+                               ? std::to_string(analyses.size()) +
+                                     " instants from t = " + Num(analyses.front().t_s) + " to " +
+                                     Num(analyses.back().t_s) + " s"
+                               : "t = " + Num(analyses.empty() ? 0.0 : analyses.front().t_s) + " s";
+  f.description =
+      "Eigenvalues z of the sampled loop's one-cycle map (a frozen-time local map, "
+      "not a stability proof) at " +
+      when + ", markers by kind; right: zoomed on z = 1.";
+  // The zoom: every eigenvalue within 0.2 of z = 1, framed with a margin.
+  double reach = 0.0;
+  for (const auto& m : analyses)
+    for (const auto& z : m.poles) {
+      const double d = std::hypot(z.z_re - 1.0, z.z_im);
+      if (d <= 0.2) reach = std::max(reach, d);
+    }
+  reach = std::max(1.5 * reach, 1e-4);
+  f.columns = 2;
+  f.panels.push_back(ZPlanePanel(analyses, std::numbers::pi, HUGE_VAL, "z-plane"));
+  f.panels.push_back(ZPlanePanel(analyses, 2.0 * std::asin(std::min(1.0, reach / 2.0)), reach,
+                                 "near z = 1 (|z - 1| <= " + Num(reach) + ")"));
+  return f;
+}
+
 std::vector<plot::Figure> GammaSweepFigures(const GammaSweepSummary& sweep,
                                             double max_adaptation_fraction) {
   std::vector<PoleAnalysis> analyses;

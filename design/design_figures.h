@@ -11,6 +11,7 @@
 #include "design/design_run.h"
 #include "design/gamma_sweep.h"
 #include "design/poles.h"
+#include "design/sampled_map.h"
 
 namespace adaptune {
 
@@ -26,6 +27,12 @@ struct PoleRegion {
 // the loci), markers by pole kind, with `region` shaded.
 plot::Figure PoleMapFigure(const std::vector<PoleAnalysis>& analyses, const PoleRegion& region,
                            const std::string& name, const std::string& title);
+
+// A z-plane map of the sampled-loop map of a discrete-time law (design/sampled_map.h) at each
+// analysed instant: the unit circle and the eigenvalues by kind (plant, controller, unmodelled),
+// and a second panel zoomed on z = 1, where the eigenvalues of a fast control period cluster.
+plot::Figure SampledMapFigure(const std::vector<SampledMapAnalysis>& analyses,
+                              const std::string& name, const std::string& title);
 
 // The Gamma sweep: the pole loci over the steps and the adaptation pole against Gamma^-1 with
 // its limit (max_adaptation_fraction x control bandwidth).

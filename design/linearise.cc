@@ -166,10 +166,11 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
   if (!o.IsValid(&why)) Fail("linearisation options: " + why);
   if (!c.plant || !c.trajectory) Fail("linearisation: config without plant or trajectory");
   RequireSlotineLiFamily(
-      c, "the frozen-time linearisation (poles, design pole constraints)",
+      c, "the frozen-time linearisation (continuous poles, design pole constraints)",
       "RFPT (and either MRAC) is a discrete-time law whose command depends on the previous "
       "cycle's response or on states updated at control instants; a continuous-time Jacobian of "
-      "it does not exist (docs/rfpt.md, 'Poles')");
+      "it does not exist (`poles` analyses its sampled-loop map instead: docs/poles.md, "
+      "'Discrete-time loops')");
   const std::string& model = c.controller_options.model;
 
   return VisitRegressor(model, "controller.model", [&](auto regressor) -> Linearisation {

@@ -4,10 +4,12 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "tests/run_binary.h"
+#include "tests/temp_cleanup.h"
 
 namespace {
 
@@ -105,8 +107,12 @@ TEST(PolesCli, DiscreteTimeLawSampledMap) {
                 true);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("the simulated run diverged at t = "), std::string::npos) << r.out;
-  r = RunBinary("poles " + Example("agv_rfpt_adaptive.yaml") + " --at 1 --plot /tmp/x.png", true);
-  EXPECT_EQ(r.code, 2) << r.out;
+  const auto dir = std::filesystem::temp_directory_path() / "adaptune_poles_cli_z_plane";
+  adaptune::test_cleanup::RemoveWhenTestEnds(dir);
+  r = RunBinary("poles " + Example("agv_rfpt_adaptive.yaml") + " --at 1 --plot " + dir.string(),
+                true);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "poles_z_plane.svg")) << r.out;
 }
 
 }  // namespace

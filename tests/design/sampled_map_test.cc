@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "data/sim_config.h"
+#include "design/design_figures.h"
 #include "design/linearise.h"
 #include "design/poles.h"
 #include "models/control_cycle.h"
@@ -289,6 +290,32 @@ TEST(SampledMap, BaselineHasNoContractionFactor) {
     }
   EXPECT_EQ(inputs, 6);  // r_ and r_prev_ of x, y, q3
   EXPECT_FALSE(m.poles.empty());
+}
+
+// The z-plane figure: the unit circle, every eigenvalue once in the full panel, and the zoom
+// holds those near z = 1.
+TEST(SampledMap, ZPlaneFigureHoldsTheEigenvalues) {
+  const SimulationConfig c = LoadSimulationConfig(Example("pendulum_sliding_mass_mrac_rfpt.yaml"));
+  SampledMapOptions mo;
+  mo.t_s = 2.0;
+  const SampledMapAnalysis m = AnalyseSampledMap(c, mo);
+  const plot::Figure f = SampledMapFigure({m}, "z", "z");
+  ASSERT_EQ(f.panels.size(), 2u);
+  std::size_t points = 0, near_one = 0;
+  for (const auto& s : f.panels[0].series) {
+    if (s.style == plot::Series::Style::kPoints) points += s.x.size();
+    if (s.style == plot::Series::Style::kLine) {
+      for (std::size_t i = 0; i < s.x.size(); ++i)
+        EXPECT_NEAR(std::hypot(s.x[i], s.y[i]), 1.0, 1e-12);
+    }
+  }
+  for (const auto& s : f.panels[1].series)
+    if (s.style == plot::Series::Style::kPoints) near_one += s.x.size();
+  EXPECT_EQ(points, m.poles.size());
+  std::size_t expected_near = 0;
+  for (const auto& p : m.poles) expected_near += std::hypot(p.z_re - 1.0, p.z_im) <= 0.2;
+  EXPECT_EQ(near_one, expected_near);
+  EXPECT_GT(near_one, 0u);
 }
 
 // (d) Bad input: a time outside the run (invalid_argument: exit 2), a run that diverges
