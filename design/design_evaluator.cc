@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "design/rfpt_design.h"
+
 namespace adaptune {
 namespace {
 
@@ -133,6 +135,12 @@ DesignEvaluator::DesignEvaluator(const DesignProblem& problem) : problem_(proble
       constraint_names_.push_back("peak |" + problem_.input_names[i] + "| <= " +
                                   Short(c.peak_command[i]) + " " + problem_.input_units[i]);
     }
+  if (c.contraction.Enabled())
+    constraint_names_.push_back("contraction |G'_est| <= " + Short(c.contraction.max_abs) +
+                                (c.contraction.window_s.empty()
+                                     ? std::string(" over the run")
+                                     : " over [" + Short(c.contraction.window_s[0]) + ", " +
+                                           Short(c.contraction.window_s[1]) + "] s"));
 }
 
 std::vector<double> DesignEvaluator::ToCoordinates(const std::vector<double>& values) const {
@@ -222,8 +230,13 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
         o.window_start_s = ob.window_s[0];
         o.window_end_s = ob.window_s[1];
       }
-      o.log_every = std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
+      // The contraction estimate reads every control cycle's deformed input from the log.
+      const ContractionConstraint& cc = problem_.constraints.contraction;
+      o.log_every =
+          cc.Enabled() ? 1 : std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
       const SimulationSummary sum = Simulate(c.Problem(), o);
+      if (cc.Enabled() && sum.IsUsable())
+        sr.contraction = EstimateContraction(sum.log, cc.channels, cc.window_s);
       sr.status = sum.status;
       sr.message = sum.message;
       sr.diverged_at_s = sum.diverged_at_s;
@@ -343,6 +356,16 @@ void DesignEvaluator::Finish(DesignPointResult* r) const {
     for (const auto& s : r->scenarios)
       if (in < static_cast<int>(s.peak_command.size())) peak = std::max(peak, s.peak_command[in]);
     r->constraints.push_back(peak / pb.constraints.peak_command[in] - 1.0);
+  }
+  if (pb.constraints.contraction.Enabled()) {
+    // The worst scenario; a failed run or an estimate without excitation counts as violated.
+    double worst = 0.0;
+    for (const auto& s : r->scenarios)
+      worst = std::max(worst, s.Ok() && std::isfinite(s.contraction)
+                                  ? s.contraction
+                                  : std::numeric_limits<double>::infinity());
+    r->constraints.push_back(std::isfinite(worst) ? worst / pb.constraints.contraction.max_abs - 1.0
+                                                  : 1.0);
   }
   r->feasible = true;
   for (double c : r->constraints) r->feasible &= c <= pb.optimizer.constraint_tol;

@@ -1,9 +1,11 @@
 // Evaluation of a design point: the variables applied to the base, every scenario simulated
 // (in parallel threads, results consumed in scenario order, so the outcome is deterministic), the
 // objective aggregated over the scenarios and the constraints (scenario stability, frozen-time
-// poles, peak command) as c_i <= 0 values for the optimiser (design/optimizer.h).
+// poles, peak command, contraction factor) as c_i <= 0 values for the optimiser
+// (design/optimizer.h).
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -33,6 +35,9 @@ struct ScenarioResult {
   std::vector<double> term_values;      // weight * figure / scale per objective term [-]
   double effort_value = 0.0;            // the effort term [-]
   double value = 0.0;  // sum of the terms and the effort, or objective.diverged_value [-]
+  // max |G'_est| over the contraction window (design/rfpt_design.h); NaN when not constrained,
+  // not simulated or not estimable.
+  double contraction = std::numeric_limits<double>::quiet_NaN();
   // The simulation ran and stayed bounded.
   bool Ok() const { return observer_error.empty() && status == SimulationStatus::kOk; }
 };

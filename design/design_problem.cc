@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "design/design_scenarios.h"
+#include "design/rfpt_design.h"
 
 namespace adaptune {
 namespace {
@@ -390,6 +391,44 @@ std::string Join(const std::vector<std::string>& v) {
   return s;
 }
 
+// constraints.contraction {max_abs, window_s} (design/rfpt_design.h).
+void ParseContraction(const Field& f, const SimulationConfig& base, const YAML::Node& base_node,
+                      ContractionConstraint* out) {
+  if (!f.IsDefined()) return;
+  if (!f.IsMap()) f.Fail("a map {max_abs, window_s}");
+  f.CheckKeys({"max_abs", "window_s"});
+  try {
+    out->channels = ContractionChannels(base, base_node);
+  } catch (const std::invalid_argument& e) {
+    f.FailMessage(std::string("constrains the RFPT contraction factor, but ") + e.what());
+  }
+  out->max_abs = f["max_abs"].AsDouble();
+  if (!(out->max_abs > 0 && out->max_abs <= 1))
+    f["max_abs"].Fail("in (0, 1]: |G'_est| <= max_abs, below 1 by the margin wanted [-]");
+  if (f["window_s"].IsDefined()) {
+    out->window_s = f["window_s"].AsDoubles();
+    if (out->window_s.size() != 2 || !(out->window_s[0] >= 0) ||
+        !(out->window_s[1] > out->window_s[0]))
+      f["window_s"].Fail("[start_s, end_s] with 0 <= start < end");
+    if (!(out->window_s[0] < base.options.duration_s))
+      f["window_s"].Fail("a window that starts inside the base's run (duration_s = " +
+                         NumberText(base.options.duration_s) + " s)");
+  }
+}
+
+// Pole constraints on a discrete-time base: refused with the linearisation's own reason.
+[[noreturn]] void RefusePoles(const Field& pf, const SimulationConfig& base) {
+  std::string why = "design's pole constraints take slotine_li or pd bases only";
+  try {
+    Linearise(base, LinearisationOptions{});
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  pf.FailMessage("pole constraints need the frozen-time linearisation: " + why +
+                 "; constrain the estimated contraction factor instead (constraints.contraction: "
+                 "{max_abs, window_s}, docs/design.md)");
+}
+
 }  // namespace
 
 const char* MetricName(ObjectiveTerm::Metric metric) {
@@ -504,11 +543,12 @@ DesignProblem ParseDesignProblem(const Field& root) {
     if (p.base_source == p.source) throw;
     bf.FailMessage(std::string("the base config is invalid: ") + e.what());
   }
-  if (base_config.controller_type != "slotine_li" && base_config.controller_type != "pd")
-    bf.FailMessage(
-        "controller.type = " + base_config.controller_type +
-        ": design takes slotine_li or pd base configs only (tuning the discrete-time RFPT and "
-        "MRAC laws' K, A, Gamma and kinematic gains is not implemented yet)");
+  base_config.source = p.base_source;
+  const std::string& type = base_config.controller_type;
+  if (!IsDesignableController(type))
+    bf.FailMessage("controller.type = " + type +
+                   ": design takes slotine_li, pd, rfpt, rfpt_underactuated, rfpt_mimo, "
+                   "rfpt_mrac or mrac_lyapunov base configs");
   for (const auto& o : base_config.plant->Outputs()) {
     p.output_names.push_back(o.name);
     p.output_units.push_back(o.unit);
@@ -583,6 +623,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
           .FailMessage(std::string("does not fit the base config: ") + e.what());
     }
   }
+  if (IsRfptFamily(type)) CheckRfptVariables(p, type, vf);
   for (std::size_t k = 0; k < p.scenarios.size(); ++k) {
     try {
       const SimulationConfig c = BuildConfig(p, p.BaselineValues(), &p.scenarios[k]);
@@ -657,7 +698,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
 
   // --- constraints -------------------------------------------------------------------------
   const Field cf = root["constraints"];
-  cf.CheckKeys({"all_stable", "poles", "peak_command"});
+  cf.CheckKeys({"all_stable", "poles", "peak_command", "contraction"});
   p.constraints.all_stable = cf.Bool("all_stable", true);
   if (cf["peak_command"].IsDefined()) {
     std::vector<double> lim = cf["peak_command"].AsDoubles();
@@ -668,7 +709,9 @@ DesignProblem ParseDesignProblem(const Field& root) {
       if (!(l >= 0)) cf["peak_command"].Fail("entries >= 0 (0 = no limit) [input unit]");
     p.constraints.peak_command = lim;
   }
+  ParseContraction(cf["contraction"], base_config, p.base, &p.constraints.contraction);
   const Field pf = cf["poles"];
+  if (pf.IsDefined() && IsRfptFamily(type)) RefusePoles(pf, base_config);
   if (pf.IsDefined()) {
     if (!pf.IsSequence()) pf.Fail("a list of pole constraints");
     for (std::size_t i = 0; i < pf.Size(); ++i) {

@@ -2,8 +2,8 @@
 // config, scenarios (named overrides of the base, given or generated: ±x % corners and samples
 // from an identification's covariance, design/design_scenarios.h), decision variables mapped
 // onto config paths, an objective over the scenarios' tracking errors, constraints (stability,
-// closed-loop poles, peak command) and the optimiser's options. Parsed once; the evaluator builds
-// every simulation config from the parsed YAML structure.
+// closed-loop poles, peak command, the RFPT contraction factor) and the optimiser's options. Parsed
+// once; the evaluator builds every simulation config from the parsed YAML structure.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -80,10 +80,23 @@ struct PoleConstraint {
   bool stable = false;  // every non-structural pole has Re < 0
 };
 
+// The RFPT families' estimated contraction factor (design/rfpt_design.h): in every scenario
+// max |G'_est| <= max_abs over window_s, G'_est the least-squares ratio of successive increments
+// of the deformed input (one estimate per fixed-point iteration: per deformed axis of the SISO
+// law, one for the MIMO vector law).
+struct ContractionConstraint {
+  double max_abs = 0.0;          // (0, 1] [-]; 0 = not constrained
+  std::vector<double> window_s;  // [start, end] [s]; empty = the whole run
+  // Log channels of the deformed input, one group per fixed-point iteration (from the base).
+  std::vector<std::vector<std::string>> channels;
+  bool Enabled() const { return max_abs > 0; }
+};
+
 struct DesignConstraints {
   bool all_stable = true;  // every scenario's simulation stays bounded
   std::vector<PoleConstraint> poles;
   std::vector<double> peak_command;  // per plant input [input unit]; empty = none; 0 = none
+  ContractionConstraint contraction;
 };
 
 // Most scenarios a problem may have (lists, generators and products together): a larger

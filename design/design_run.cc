@@ -72,9 +72,11 @@ std::string DesignedConfigYaml(const DesignProblem& problem, const DesignRunSumm
   d["variables"] = vars;
   // What the controller computes from the fields above (for reading; not read back).
   YAML::Node g(YAML::NodeType::Map);
-  g["Kp"] = Numbers(c.controller_options.gains.Kp);
-  g["Kd"] = Numbers(c.controller_options.gains.Kd);
-  g["Lambda"] = Numbers(c.controller_options.gains.Lambda);
+  if (c.controller_type == "slotine_li" || c.controller_type == "pd") {
+    g["Kp"] = Numbers(c.controller_options.gains.Kp);
+    g["Kd"] = Numbers(c.controller_options.gains.Kd);
+    g["Lambda"] = Numbers(c.controller_options.gains.Lambda);
+  }
   if (c.controller_type == "slotine_li") g["gamma_inv"] = Numbers(c.controller_options.gamma_inv);
   g["motor_weight"] = c.options.feedback.motor_weight;
   g["end_effector_weight"] = c.options.feedback.end_effector_weight;

@@ -67,6 +67,7 @@ nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
            {"unit", i < p.input_units.size() ? p.input_units[i] : ""},
            {"value", s.peak_command[i]}});
     sj["final_estimates"] = s.final_estimates;
+    if (p.constraints.contraction.Enabled()) sj["contraction"] = Finite(s.contraction);
     j["scenarios"].push_back(sj);
   }
   j["poles"] = nlohmann::json::array();
