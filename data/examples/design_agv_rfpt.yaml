@@ -1,6 +1,6 @@
 # Omni-wheel AGV, component-wise SISO RFPT (rfpt.md §5.1, A.6.2; agv_rfpt_adaptive.yaml): choose
 # Kctrl and Actrl to minimise the sum of the max x, y and q3 tracking errors after the start-up
-# transient (5-20 s), with the estimated contraction factor |G'_est| <= 0.9 over the first
+# transient (5-20 s), with the estimated contraction factor |G'_est| <= 0.8 over the first
 # second (the start-up, where the residual is large compared with the fixed point's drift; see
 # docs/design.md, "RFPT and MRAC bases"). x0 is the source's design: K = -4000, B = 1, A = 1e-4.
 # B stays +1 (the sign rule sign(B K) = -1 then needs K < 0 over the whole range). Only the
@@ -19,7 +19,7 @@ objective:
     - {output: q3, metric: max_abs, over: window, scale: 1.0e-3}   # [rad]: in mrad
 constraints:
   all_stable: true
-  contraction: {max_abs: 0.9, window_s: [0, 1]}
+  contraction: {max_abs: 0.8, window_s: [0, 1]}
 optimizer:
   algorithm: cobyla
   max_evaluations: 60
