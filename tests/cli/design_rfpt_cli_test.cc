@@ -56,7 +56,7 @@ TEST(DesignRfptCli, AgvDesignIsAtLeastAsGoodAsTheSourcesGains) {
   EXPECT_TRUE(found);
   const double g = rep.at("optimum").at("scenarios").at(0).at("contraction").get<double>();
   EXPECT_GT(g, 0.0);
-  EXPECT_LE(g, 0.9 + 1e-6);
+  EXPECT_LE(g, 0.5 + 1e-6);
   // Cross-check by `simulate`: the source's config and the designed one give the report's
   // baseline and optimum (the problem's window is the configs' metrics window, 5-20 s).
   const std::vector<std::string> outputs{"x", "y", "q3"};
