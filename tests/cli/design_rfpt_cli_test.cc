@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/cli/cli_test_util.h"
 
@@ -102,6 +104,42 @@ TEST(DesignRfptCli, MimoDesignImprovesOnItsStart) {
   const nlohmann::json best = SimulateJson({designed, "--set", "metrics.window_s=[1, 3]"}, &sim);
   ASSERT_EQ(sim.code, 0) << sim.err;
   EXPECT_NEAR(WindowSum(best, {"q1", "q2", "q3"}), optimum, 1e-9 * optimum);
+}
+
+// The AGV with a model of half the plant's mass and inertia, no burden spring, no mass-centre
+// offset: f' = 1/2, so G' = 1 + A K / 2 = 1 - 2000 A at K = -4000. The max x error of the run
+// falls (slightly) as A grows, so the optimum is the constraint's boundary |G'| = max_abs on the
+// oscillating side, A = (1 + max_abs) / 2000: with the constrained algorithm (cobyla) and through
+// the penalty (bobyqa), from an infeasible start (A = 1e-3, G' = -1).
+TEST(DesignRfptCli, ContractionConstraintSetsTheClosedFormBoundary) {
+  const auto dir = TestDir();
+  const auto problem = dir / "half.yaml";
+  WriteText(problem,
+            "base:\n  config: " + Example("agv_rfpt_adaptive.yaml") +
+                "\n  set:\n"
+                "    plant.parameters: {m: 150, Theta_S: 120, cx: 0, cy: 0, mb: 13.5, kb: 0}\n"
+                "    controller.model_parameters: {m_hat: 75, Theta_hat: 60}\n"
+                "    duration_s: 1.0\n"
+                "variables:\n"
+                "  - {name: A, path: controller.A, lower: 1.0e-5, upper: 1.0e-3, x0: 1.0e-3, "
+                "scale: log}\n"
+                "objective: {terms: [{output: x, metric: max_abs, scale: 1.0e-3}]}\n"
+                "constraints: {contraction: {max_abs: 0.5, window_s: [0, 0.5]}}\n"
+                "optimizer: {algorithm: cobyla, max_evaluations: 40}\n");
+  for (const auto& [algorithm, max_abs] : std::vector<std::pair<std::string, double>>{
+           {"cobyla", 0.5}, {"cobyla", 0.3}, {"bobyqa", 0.5}}) {
+    const auto report = dir / ("r_" + algorithm + std::to_string(max_abs) + ".json");
+    const CliResult r =
+        RunCli({"design", problem.string(), "--set", "optimizer.algorithm=" + algorithm, "--set",
+                "constraints.contraction.max_abs=" + std::to_string(max_abs), "--report",
+                report.string(), "-q"});
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    const nlohmann::json rep = ReadJson(report);
+    EXPECT_TRUE(rep.at("objective").at("feasible").get<bool>());
+    const double a = Variable(rep, "A").at("optimum").get<double>();
+    EXPECT_NEAR(a, (1.0 + max_abs) / 2000.0, 0.01 * (1.0 + max_abs) / 2000.0)
+        << algorithm << ", max_abs " << max_abs;
+  }
 }
 
 TEST(DesignRfptCli, SignRuleViolationExitsTwoWithoutOutput) {
