@@ -142,10 +142,12 @@ void CheckDesignWork(const DesignProblem& p, const WorkLimits& limits) {
   const SimulationConfig base = BuildConfig(p, p.BaselineValues(), nullptr);
   // The optimiser's budget, plus the baseline and the optimum evaluated for the report.
   const double evaluations = p.optimizer.max_evaluations + 2.0;
-  CheckSimulationWork(
-      p.source, base.options, limits, evaluations * static_cast<double>(p.scenarios.size()),
-      std::to_string(p.scenarios.size()) + " scenario(s) x (optimizer.max_evaluations " +
-          std::to_string(p.optimizer.max_evaluations) + " + 2)");
+  SimulationOptions o = base.options;
+  if (p.constraints.contraction.Enabled()) o.log_every = 1;  // it reads every cycle's log row
+  CheckSimulationWork(p.source, o, limits, evaluations * static_cast<double>(p.scenarios.size()),
+                      std::to_string(p.scenarios.size()) +
+                          " scenario(s) x (optimizer.max_evaluations " +
+                          std::to_string(p.optimizer.max_evaluations) + " + 2)");
 }
 
 }  // namespace
