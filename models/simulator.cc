@@ -212,9 +212,9 @@ class ClosedLoop {
     for (std::size_t j = 0; j < xc_.size(); ++j)
       if (xc_dot_[j] != 0.0) xc_[j] += Ts * xc_dot_[j];
   }
-  // Integrate: the plant over [t, t1] with tau_ held; with inter-sample metrics, the recorder
-  // also measures the tracking error at every integration point inside (t, t1).
-  void Integrate(double t, double t1, integrate::Rk4& rk4, SimulationRecorder& recorder) {
+  // Integrate: the plant over [t, t1] with tau_ held; with inter-sample metrics and a recorder,
+  // the recorder also measures the tracking error at every integration point inside (t, t1).
+  void Integrate(double t, double t1, integrate::Rk4& rk4, SimulationRecorder* recorder) {
     auto f = [&](double ts, const double* xx, double* dx) {
       ++evals_;
       if (has_dist_) {  // at the stage time; the plant itself is time-invariant
@@ -224,10 +224,10 @@ class ClosedLoop {
         plant_.template DerivativesT<double>(0.0, xx, tau_.data(), p_.data(), dx);
       }
     };
-    if (o_.inter_sample_metrics) {
+    if (o_.inter_sample_metrics && recorder) {
       auto between = [&](double ts, const double* xx) {
         traj_.Evaluate(ts, between_q_.data(), between_qd_.data(), between_qdd_.data());
-        recorder.RecordBetween(ts, xx, between_q_.data());
+        recorder->RecordBetween(ts, xx, between_q_.data());
       };
       Step(f, t, t1, rk4, between);
     } else {
@@ -267,7 +267,7 @@ class ClosedLoop {
       if (!recorder.Record(t) || k == N) break;
       Hold(Ts);
       const double t1 = time_at(k + 1);
-      Integrate(t, t1, rk4, recorder);
+      Integrate(t, t1, rk4, &recorder);
       sum_.simulated_s = t1;
     }
     const auto& coords = plant_.Coordinates();
@@ -298,7 +298,7 @@ class ClosedLoop {
     if (diagnostics) *diagnostics = diagnostics_;
     Hold(Ts);
     if (!cycle_rk4_) cycle_rk4_ = std::make_unique<integrate::Rk4>(nx_);
-    Integrate(t, ControlInstantTime(z.k + 1, Ts), *cycle_rk4_);
+    Integrate(t, ControlInstantTime(z.k + 1, Ts), *cycle_rk4_, nullptr);
     return State(z.k + 1);
   }
 
