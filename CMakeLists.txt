@@ -67,6 +67,16 @@ endif()
 # Figures (SVG, PNG) through PLplot's cairo drivers; only data/plot/ (adaptune_plot) links it.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
+# MPI (mpi/, docs/design.md "Running across ranks"): `mpirun -n N adaptune design` spreads each
+# evaluation's simulations over the ranks. On by default when an MPI (Debian: libopenmpi-dev) is
+# found; without it `adaptune design` runs in one process as before. The C API only.
+set(MPI_CXX_SKIP_MPICXX ON CACHE BOOL "The C API of MPI only (no C++ bindings)")
+find_package(MPI COMPONENTS CXX QUIET)
+option(ADAPTUNE_MPI "Build `adaptune design` with MPI (needs libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(ADAPTUNE_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "ADAPTUNE_MPI needs an MPI (libopenmpi-dev, scripts/setup-deps.sh)")
+endif()
+
 include(GNUInstallDirs)
 # Headers install under include/adaptune/ with the source layout (models/, data/, identify/,
 # design/), so that `#include "models/plant.h"` works the same against the build and the install.
@@ -84,6 +94,9 @@ add_subdirectory(models)
 add_subdirectory(data)
 add_subdirectory(identify)
 add_subdirectory(design)
+if(ADAPTUNE_MPI)
+  add_subdirectory(mpi)
+endif()
 add_subdirectory(cli)
 if(ADAPTUNE_BUILD_PYTHON)
   # The module is a shared object: the static libraries linked into it are position-independent

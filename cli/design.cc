@@ -2,12 +2,16 @@
 
 #include <cmath>
 #include <csignal>
+#include <exception>
 #include <iomanip>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "cli/app.h"
 #include "cli/checks.h"
 #include "cli/core/design_report.h"
+#include "cli/design_ranks.h"
 #include "cli/progress.h"
 #include "data/atomic_write.h"
 #include "data/interrupt.h"
@@ -63,7 +67,7 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
         << " constraint(s). Optimiser " << p.optimizer.algorithm << " (seed " << p.optimizer.seed
         << ", " << o.num_starts << " start(s)): " << DesignStatusName(o.status) << " ("
         << o.raw_status << "), " << o.num_evaluations << " evaluations, " << Num(o.time_s, 3)
-        << " s.\n\n";
+        << " s on " << s.execution << ".\n\n";
     out << "## Variables\n\n";
   } else {
     out << p.source << ": " << p.variables.size() << " variable(s), " << p.scenarios.size()
@@ -136,6 +140,40 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
       << (s.optimum.feasible ? ", feasible" : ", NOT feasible") << "\n";
 }
 
+// The reports, the designed config (every output or none), the report on stdout and the figures;
+// kExitBadInput when the figures cannot be written.
+int WriteDesignOutputs(const DesignOptions& o, const DesignProblem& problem,
+                       const DesignRunSummary& s, std::ostream& out, std::ostream& err) {
+  const nlohmann::json report = DesignReportJson(problem, s);
+  std::vector<OutputFile> files;
+  if (!o.report.empty()) files.push_back({o.report, report.dump(2) + "\n"});
+  if (!o.markdown.empty()) {
+    std::ostringstream md;
+    PrintReport(problem, s, true, md);
+    files.push_back({o.markdown, md.str()});
+  }
+  if (s.IsSolutionUsable() && !o.output.empty()) {
+    files.push_back({o.output, DesignedConfigYaml(problem, s, FileProvenance(o.problem))});
+  }
+  WriteAllOrNothing(files);
+  std::ostringstream text;
+  PrintReport(problem, s, false, text);
+  if (o.json)
+    out << report.dump(2) << "\n";
+  else
+    out << text.str();
+  try {
+    std::vector<std::string> written;
+    for (const auto& f : files) written.push_back(f.path);
+    WriteFigureOutputs(o.figures, [&] { return DesignFigures(problem, s); },
+                       {"adaptune design " + o.problem, text.str(), {}, written});
+  } catch (const std::exception& e) {
+    err << "adaptune design: cannot write the figures: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 // Refuses a design whose simulations (scenarios x evaluations, each estimated from the base
 // config) would take more than the limits allow.
 void CheckDesignWork(const DesignProblem& p, const WorkLimits& limits) {
@@ -177,53 +215,49 @@ void SetupDesign(CLI::App& app, DesignOptions& o) {
       "stopped by SIGINT/SIGTERM (the best point so far written, labelled interrupted).");
 }
 
-int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
-  const DesignProblem problem = LoadDesignProblem(o.problem, o.overrides);
-  // Before the (long) run: a path that cannot be written is a usage error (exit 2).
-  if (!o.output.empty()) CheckOutputPath("-o", o.output);
-  if (!o.report.empty()) CheckOutputPath("--report", o.report);
-  if (!o.markdown.empty()) CheckOutputPath("--markdown", o.markdown);
-  CheckDesignWork(problem, o.limits);
-  CheckFigureOutputs(o.figures);
+namespace {
+
+// Every process of the run: reads the problem, then runs the optimiser in step with the others
+// (one process without MPI). Rank 0 alone checks and writes the outputs and prints; `out` and `err`
+// are silent streams on the other ranks.
+int RunDesignOnRanks(const DesignOptions& o, const DesignRanks& ranks, std::ostream& out,
+                     std::ostream& err) {
+  const bool writer = ranks.rank() == 0;
+  // The problem file is read on every rank (on another node it may be missing): a failure on any
+  // rank ends every rank, with that rank's message.
+  std::optional<DesignProblem> loaded;
+  std::exception_ptr setup_error;
+  try {
+    loaded.emplace(LoadDesignProblem(o.problem, o.overrides));
+    // Before the (long) run: a path that cannot be written is a usage error (exit 2).
+    if (writer) {
+      if (!o.output.empty()) CheckOutputPath("-o", o.output);
+      if (!o.report.empty()) CheckOutputPath("--report", o.report);
+      if (!o.markdown.empty()) CheckOutputPath("--markdown", o.markdown);
+      CheckDesignWork(*loaded, o.limits);
+      CheckFigureOutputs(o.figures);
+    }
+  } catch (...) {
+    setup_error = std::current_exception();
+  }
+  ranks.RethrowFirstError(setup_error);
+  const DesignProblem& problem = *loaded;
   DesignRunOptions ro;
+  ro.executor = ranks.Executor(problem.threads);
   ProgressLine line(err);
-  if (ShowProgress(o.progress, o.quiet))
+  if (writer && ShowProgress(o.progress, o.quiet))
     ro.progress = [&line, &problem](const OptimizerProgress& p) {
       line.Update(ProgressText(p.num_evaluations, problem.optimizer.max_evaluations,
                                p.best_objective, p.elapsed_s, problem.optimizer.max_time_s));
     };
-  // SIGINT / SIGTERM stop the optimiser at its next evaluation; the best point so far is then
-  // written like a finished design, labelled interrupted.
+  // SIGINT / SIGTERM stop the optimiser at its next evaluation (on every rank at the same one);
+  // the best point so far is then written like a finished design, labelled interrupted.
   const InterruptScope interrupt_scope;
   const DesignRunSummary s = adaptune::RunDesign(problem, ro);
   line.Finish();
-  const nlohmann::json report = DesignReportJson(problem, s);
-  // Every output or none: the reports, and the controller config when the design is usable.
-  std::vector<OutputFile> files;
-  if (!o.report.empty()) files.push_back({o.report, report.dump(2) + "\n"});
-  if (!o.markdown.empty()) {
-    std::ostringstream md;
-    PrintReport(problem, s, true, md);
-    files.push_back({o.markdown, md.str()});
-  }
-  if (s.IsSolutionUsable() && !o.output.empty()) {
-    files.push_back({o.output, DesignedConfigYaml(problem, s, FileProvenance(o.problem))});
-  }
-  WriteAllOrNothing(files);
-  std::ostringstream text;
-  PrintReport(problem, s, false, text);
-  if (o.json)
-    out << report.dump(2) << "\n";
-  else
-    out << text.str();
-  try {
-    std::vector<std::string> written;
-    for (const auto& f : files) written.push_back(f.path);
-    WriteFigureOutputs(o.figures, [&] { return DesignFigures(problem, s); },
-                       {"adaptune design " + o.problem, text.str(), {}, written});
-  } catch (const std::exception& e) {
-    err << "adaptune design: cannot write the figures: " << e.what() << "\n";
-    return kExitBadInput;
+  if (writer) {
+    const int code = WriteDesignOutputs(o, problem, s, out, err);
+    if (code != kExitOk) return code;
   }
   if (s.optimizer.interrupted) {
     err << "design: " << s.optimizer.message << "; outputs labelled interrupted\n";
@@ -235,6 +269,25 @@ int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
     return kExitFailure;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int RunDesign(const DesignOptions& o, std::ostream& out, std::ostream& err) {
+  const DesignRanks ranks;
+  if (ranks.rank() == 0) return RunDesignOnRanks(o, ranks, out, err);
+  // The other ranks end as rank 0 does (the exit codes of cli/app.cc), without a word: rank 0
+  // prints the message.
+  std::ostream silent(nullptr);
+  try {
+    return RunDesignOnRanks(o, ranks, silent, silent);
+  } catch (const std::invalid_argument&) {
+    return kExitBadInput;
+  } catch (const SolverModuleError&) {
+    return kExitSetup;
+  } catch (const std::exception&) {
+    return kExitFailure;
+  }
 }
 
 }  // namespace adaptune::cli

@@ -1,15 +1,15 @@
 #include "design/design_evaluator.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+#include <utility>
+
+#include "design/design_result_codec.h"
 
 namespace adaptune {
 namespace {
@@ -33,34 +33,6 @@ double Figure(const ErrorMetrics& m, ObjectiveTerm::Metric metric, double span_s
       return m.mean_abs * span_s;  // rectangle rule over the samples
   }
   return 0.0;
-}
-
-// Runs task(i) for i in [0, n) on `threads` workers; each task writes only its own slot. An
-// exception thrown by a task is rethrown on the calling thread after all workers have joined
-// (the one of the lowest index, so the outcome does not depend on the thread count).
-template <class Task>
-void ParallelFor(int n, int threads, const Task& task) {
-  threads = std::max(1, std::min(threads, n));
-  if (threads == 1) {
-    for (int i = 0; i < n; ++i) task(i);
-    return;
-  }
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  std::atomic<int> next{0};
-  std::vector<std::thread> pool;
-  for (int w = 0; w < threads; ++w)
-    pool.emplace_back([&] {
-      for (int i; (i = next.fetch_add(1)) < n;) {
-        try {
-          task(i);
-        } catch (...) {
-          errors[static_cast<std::size_t>(i)] = std::current_exception();
-        }
-      }
-    });
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
 }
 
 // Exact text of a double (hex float), for cache keys.
@@ -110,7 +82,11 @@ int DesignEvaluator::NumObserverDesigns() const {
   return static_cast<int>(observers_.size());
 }
 
-DesignEvaluator::DesignEvaluator(const DesignProblem& problem) : problem_(problem) {
+DesignEvaluator::DesignEvaluator(const DesignProblem& problem,
+                                 std::shared_ptr<BatchExecutor> executor)
+    : problem_(problem),
+      executor_(executor ? std::move(executor)
+                         : std::make_shared<ThreadBatchExecutor>(problem.threads)) {
   problem_.base = YAML::Clone(problem.base);
   const DesignConstraints& c = problem_.constraints;
   if (c.all_stable) constraint_names_.push_back("all scenarios stable");
@@ -206,7 +182,9 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
   const int npole = results.empty() ? 0 : static_cast<int>(results[0].poles.size());
   const int per_point = ns + npole;
   const DesignObjective& ob = problem_.objective;
-  ParallelFor(np * per_point, problem_.threads, [&](int task) {
+  BatchTasks tasks;
+  tasks.count = np * per_point;
+  tasks.run = [&](int task) {
     const int p = task / per_point, k = task % per_point;
     DesignPointResult& r = results[p];
     if (!r.error.empty()) return;
@@ -290,7 +268,25 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
                                    ? max_adapt / min_control
                                    : std::numeric_limits<double>::infinity();
     }
-  });
+  };
+  // Slots of points that could not be built stay as they are on every process.
+  tasks.save = [&](int task, BatchWriter* w) {
+    const int p = task / per_point, k = task % per_point;
+    if (!results[p].error.empty()) return;
+    if (k < ns)
+      SaveResult(results[p].scenarios[k], w);
+    else
+      SaveResult(results[p].poles[k - ns], w);
+  };
+  tasks.load = [&](int task, BatchReader* in) {
+    const int p = task / per_point, k = task % per_point;
+    if (!results[p].error.empty()) return;
+    if (k < ns)
+      LoadResult(in, &results[p].scenarios[k]);
+    else
+      LoadResult(in, &results[p].poles[k - ns]);
+  };
+  executor_->Run(tasks);
   for (auto& r : results) Finish(&r);
   return results;
 }

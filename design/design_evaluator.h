@@ -1,5 +1,6 @@
 // Evaluation of a design point: the variables applied to the base, every scenario simulated
-// (in parallel threads, results consumed in scenario order, so the outcome is deterministic), the
+// (by a BatchExecutor: in parallel threads, or spread over processes; results consumed in
+// scenario order, so the outcome is deterministic), the
 // objective aggregated over the scenarios and the constraints (scenario stability, frozen-time
 // poles, peak command) as c_i <= 0 values for the optimiser (design/optimizer.h).
 #pragma once
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "design/batch_executor.h"
 #include "design/design_problem.h"
 #include "design/observer.h"
 #include "design/optimizer.h"
@@ -63,7 +65,11 @@ struct DesignPointResult {
 
 class DesignEvaluator {
  public:
-  explicit DesignEvaluator(const DesignProblem& problem);
+  // `executor` runs the simulations and pole checks; empty: problem.threads threads of this
+  // process (ThreadBatchExecutor).
+  explicit DesignEvaluator(const DesignProblem& problem,
+                           std::shared_ptr<BatchExecutor> executor = nullptr);
+  BatchExecutor& Executor() const { return *executor_; }
 
   const DesignProblem& Problem() const { return problem_; }
   int NumConstraints() const { return static_cast<int>(constraint_names_.size()); }
@@ -94,6 +100,7 @@ class DesignEvaluator {
   // DesignLoopObserver(config.observer, Ts) as `simulate` runs it, cached by its inputs.
   std::shared_ptr<const LoopObserverDesign> ObserverFor(const SimulationConfig& config) const;
   DesignProblem problem_;
+  std::shared_ptr<BatchExecutor> executor_;
   std::vector<std::string> constraint_names_;
   std::vector<int> peak_inputs_;         // inputs with a peak-command limit
   mutable double epigraph_scale_ = 1.0;  // J(x0), set by MakeOptimizationProblem

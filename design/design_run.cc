@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace adaptune {
 namespace {
@@ -26,14 +28,25 @@ std::string DesignRunSummary::BriefReport() const {
 }
 
 DesignRunSummary RunDesign(const DesignProblem& problem, const DesignRunOptions& options) {
-  DesignEvaluator evaluator(problem);
+  DesignEvaluator evaluator(problem, options.executor);
+  const int processes = evaluator.Executor().NumProcesses();
+  // Ipopt checks its own time limit (max_cpu_time) on each process's clock: the processes could
+  // stop at different iterations.
+  if (processes > 1 && problem.optimizer.algorithm == "ipopt" && problem.optimizer.max_time_s > 0)
+    throw std::invalid_argument(problem.source + ": optimizer.max_time_s = " +
+                                std::to_string(problem.optimizer.max_time_s) +
+                                " s with algorithm ipopt on " + std::to_string(processes) +
+                                " processes; expected 0 (no time budget) or one process");
   DesignRunSummary s;
+  s.execution = evaluator.Executor().Describe();
   for (const auto& v : problem.variables) s.variable_names.push_back(v.name);
   s.constraint_names = evaluator.ConstraintNames();
   s.baseline_values = problem.BaselineValues();
   s.baseline = evaluator.EvaluateValues(s.baseline_values);
   OptimizerOptions oo = problem.optimizer;
   oo.progress = options.progress;
+  if (processes > 1)
+    oo.agree_stop = [&evaluator](int flags) { return evaluator.Executor().AgreeStop(flags); };
   s.optimizer = Minimize(evaluator.MakeOptimizationProblem(), oo);
   s.optimum_values = s.optimizer.x_best.size() >= problem.variables.size()
                          ? evaluator.FromCoordinates(s.optimizer.x_best)

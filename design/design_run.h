@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ namespace adaptune {
 struct DesignRunOptions {
   // Called after every optimiser batch (on the calling thread); may be empty.
   std::function<void(const OptimizerProgress&)> progress;
+  // Runs the simulations and pole checks of every evaluation; empty: problem.threads threads of
+  // this process. With several processes (mpi/), each runs the same optimiser in step and gets
+  // the same summary.
+  std::shared_ptr<BatchExecutor> executor;
 };
 
 struct DesignRunSummary {
@@ -28,6 +33,7 @@ struct DesignRunSummary {
   DesignPointResult baseline;
   DesignPointResult optimum;
   std::vector<std::string> constraint_names;
+  std::string execution;  // where the evaluations ran (BatchExecutor::Describe)
   // optimum.objective / baseline.objective [-] (NaN when the baseline objective is 0).
   double ratio = 0.0;
   bool IsSolutionUsable() const { return optimizer.IsSolutionUsable() && optimum.feasible; }

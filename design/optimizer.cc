@@ -117,8 +117,14 @@ class Evaluator final : public SolverEvaluator {
   // True when no further evaluation can be made (share, budget, time or SIGINT/SIGTERM within
   // an InterruptScope).
   bool MustStop() override {
-    if (options_.max_time_s > 0 && ElapsedS() >= options_.max_time_s) time_exhausted_ = true;
-    if (InterruptRequested()) interrupted_ = true;
+    int flags = (time_exhausted_ ? OptimizerOptions::kStopTime : 0) |
+                (interrupted_ ? OptimizerOptions::kStopInterrupt : 0);
+    if (options_.max_time_s > 0 && ElapsedS() >= options_.max_time_s)
+      flags |= OptimizerOptions::kStopTime;
+    if (InterruptRequested()) flags |= OptimizerOptions::kStopInterrupt;
+    if (options_.agree_stop) flags = options_.agree_stop(flags);
+    time_exhausted_ = (flags & OptimizerOptions::kStopTime) != 0;
+    interrupted_ = (flags & OptimizerOptions::kStopInterrupt) != 0;
     return limit_reached() || time_exhausted_ || interrupted_;
   }
   bool interrupted() const { return interrupted_; }

@@ -82,6 +82,12 @@ struct OptimizerOptions {
   bool fd_central = false;
   // Called after every batch (on the calling thread); may be empty.
   std::function<void(const OptimizerProgress&)> progress;
+  // For one optimisation run in step on several processes (docs/design.md "Running across
+  // ranks"): given this process's reasons to stop (kStopTime | kStopInterrupt), returns those all
+  // processes act on (their union), so that every process stops at the same evaluation; empty =
+  // this process's own.
+  std::function<int(int flags)> agree_stop;
+  static constexpr int kStopTime = 1, kStopInterrupt = 2;
   bool IsValid(std::string* why) const;
 };
 

@@ -18,6 +18,7 @@ packages=(
   libboost-dev         # Boost.Odeint adaptive integrators (header-only)
   liburdfdom-dev       # data/: URDF robot descriptions (serial chains, models/serial_chain.h)
   libplplot-dev        # data/plot/: figures (SVG, PNG)
+  libopenmpi-dev openmpi-bin  # mpi/: `mpirun -n N adaptune design` (optional: ADAPTUNE_MPI)
   plplot-driver-cairo  # PLplot's svgcairo and pngcairo output drivers
   chromium             # tests: the HTML report rendered headless (skipped when absent)
   libgtest-dev libgmock-dev

@@ -26,6 +26,15 @@ endif()
 if(TARGET adaptune_design)
   adaptune_test_dir(design adaptune_design)
 endif()
+# `mpirun -n N adaptune design` on localhost (tests/mpi); skipped when mpirun is not found or the
+# program is built without MPI.
+set(_adaptune_mpirun "")
+if(ADAPTUNE_MPI AND MPIEXEC_EXECUTABLE)
+  set(_adaptune_mpirun "${MPIEXEC_EXECUTABLE}")
+endif()
+adaptune_test_dir(mpi nlohmann_json::nlohmann_json)
+target_compile_definitions(test_mpi PRIVATE ADAPTUNE_MPIRUN="${_adaptune_mpirun}")
+target_include_directories(test_mpi PRIVATE ${CMAKE_SOURCE_DIR})
 
 # The install: `cmake --install` into a prefix inside the build tree (fixture), the installed
 # program copied elsewhere runs every subcommand, and a consumer project builds against the

@@ -128,6 +128,8 @@ nlohmann::json DesignReportJson(const DesignProblem& p, const DesignRunSummary& 
                     {"num_starts", o.num_starts},         {"status", DesignStatusName(o.status)},
                     {"raw_status", o.raw_status},         {"message", o.message},
                     {"evaluations", o.num_evaluations},   {"time_s", o.time_s}};
+  // Where the evaluations ran: threads, or MPI ranks (docs/design.md "Running across ranks").
+  j["optimizer"]["execution"] = s.execution;
   if (o.interrupted) j["optimizer"]["interrupted"] = true;
   j["variables"] = nlohmann::json::array();
   for (std::size_t i = 0; i < p.variables.size(); ++i) {
