@@ -32,3 +32,10 @@ target_compile_definitions(bench_identify PRIVATE
 # (docs/benchmarks.md, "Serial chain").
 add_executable(bench_serial_chain serial_chain_bench.cc)
 target_link_libraries(bench_serial_chain PRIVATE adaptune_models benchmark::benchmark)
+
+# The communication cost of a design evaluation across MPI ranks (docs/benchmarks.md, "Scaling
+# across ranks"); run with mpirun.
+if(TARGET adaptune_mpi)
+  add_executable(bench_mpi_exchange mpi_exchange_bench.cc)
+  target_link_libraries(bench_mpi_exchange PRIVATE adaptune_mpi MPI::MPI_CXX)
+endif()

@@ -1,7 +1,7 @@
 // Where the tasks of one design evaluation run (DesignEvaluator::EvaluateValues: one task per
 // scenario simulation and per frozen-time pole check of every point in the batch). The default
 // runs them in threads of this process; a distributed executor (mpi/, docs/design.md "Running
-// across ranks") runs a contiguous block of the tasks on each process and exchanges the results,
+// across ranks") runs a share of the tasks on each process and exchanges the results,
 // so that every process ends up with every slot filled, bit for bit as one process fills them.
 #pragma once
 

@@ -89,9 +89,9 @@ std::exception_ptr LoadOutcome(const BatchTasks& tasks, int i, BatchReader* in) 
   return MakeError(outcome, what);
 }
 
-int BlockBegin(int n, int rank, int size) {
-  return static_cast<int>(static_cast<std::int64_t>(n) * rank / size);
-}
+// The tasks of `rank` out of `size` ranks: rank, rank + size, rank + 2 size, ... below n.
+int NumTasksOf(int n, int rank, int size) { return n > rank ? (n - rank + size - 1) / size : 0; }
+int TaskOf(int j, int rank, int size) { return rank + j * size; }
 
 }  // namespace
 
@@ -157,15 +157,15 @@ MpiBatchExecutor::MpiBatchExecutor(const MpiSession& session, int threads)
 void MpiBatchExecutor::Run(const BatchTasks& tasks) {
   MaybeDieForTest(rank_, runs_++);
   const int n = tasks.count;
-  const int begin = BlockBegin(n, rank_, size_), end = BlockBegin(n, rank_ + 1, size_);
-  // This rank's block, in threads.
+  const int mine_n = NumTasksOf(n, rank_, size_);
+  // This rank's tasks, in threads.
   std::vector<std::exception_ptr> local_errors;
   ParallelFor(
-      end - begin, threads_, [&](int j) { tasks.run(begin + j); }, &local_errors);
+      mine_n, threads_, [&](int j) { tasks.run(TaskOf(j, rank_, size_)); }, &local_errors);
   BatchWriter mine;
-  for (int i = begin; i < end; ++i)
-    SaveOutcome(tasks, i, local_errors[static_cast<std::size_t>(i - begin)], &mine);
-  // Every block to every rank.
+  for (int j = 0; j < mine_n; ++j)
+    SaveOutcome(tasks, TaskOf(j, rank_, size_), local_errors[static_cast<std::size_t>(j)], &mine);
+  // Every rank's results to every rank.
   const double t0 = MPI_Wtime();
   const int my_bytes = static_cast<int>(mine.bytes().size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(counts.size());
@@ -185,19 +185,20 @@ void MpiBatchExecutor::Run(const BatchTasks& tasks) {
         "MPI_Allgatherv");
   exchange_s_ += MPI_Wtime() - t0;
   ++exchanges_;
-  // The other ranks' slots, in task order; the exception of the lowest task index wins.
+  // The other ranks' slots; the exception of the lowest task index wins.
   std::exception_ptr first;
+  int first_index = n;
   for (int r = 0; r < size_; ++r) {
-    const int b = BlockBegin(n, r, size_), e = BlockBegin(n, r + 1, size_);
-    if (r == rank_) {
-      for (int i = b; i < e && !first; ++i) first = local_errors[static_cast<std::size_t>(i - b)];
-      continue;
-    }
     BatchReader in(all.data() + offsets[static_cast<std::size_t>(r)],
                    static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]));
-    for (int i = b; i < e; ++i) {
-      std::exception_ptr error = LoadOutcome(tasks, i, &in);
-      if (error && !first) first = error;
+    for (int j = 0; j < NumTasksOf(n, r, size_); ++j) {
+      const int i = TaskOf(j, r, size_);
+      std::exception_ptr error =
+          r == rank_ ? local_errors[static_cast<std::size_t>(j)] : LoadOutcome(tasks, i, &in);
+      if (error && i < first_index) {
+        first = error;
+        first_index = i;
+      }
     }
   }
   if (first) std::rethrow_exception(first);
@@ -212,7 +213,7 @@ int MpiBatchExecutor::AgreeStop(int flags) {
 std::string MpiBatchExecutor::Describe() const {
   return std::to_string(size_) + (size_ == 1 ? " MPI rank x " : " MPI ranks x ") +
          std::to_string(threads_) + (threads_ == 1 ? " thread" : " threads") +
-         " (each evaluation's simulations in contiguous blocks per rank, all-gathered)";
+         " (each evaluation's tasks dealt out to the ranks in turn, results all-gathered)";
 }
 
 }  // namespace adaptune

@@ -1,7 +1,7 @@
 // `adaptune design` across the processes of an MPI job (OpenMPI; docs/design.md "Running across
 // ranks"). Every rank runs the same deterministic optimiser; each evaluation's tasks (the
 // scenario simulations and pole checks of its batch of points, DesignEvaluator::EvaluateValues)
-// are split into contiguous blocks, one per rank, and the results are all-gathered, so that every
+// are dealt out to the ranks in turn, and the results are all-gathered, so that every
 // rank holds every result bit for bit as a single process computes it and the optimiser takes the
 // same path on every rank. The only file of the project that includes <mpi.h> is mpi_executor.cc.
 #pragma once
@@ -44,9 +44,10 @@ class MpiSession {
   int size_ = 1;
 };
 
-// The tasks of a batch in contiguous blocks over the ranks of MPI_COMM_WORLD (the block of rank r
-// is [n r / P, n (r + 1) / P)), each block in `threads` threads of its rank, then one
-// MPI_Allgatherv of the results. Needs an active MpiSession.
+// The tasks of a batch dealt out over the ranks of MPI_COMM_WORLD (rank r of P runs tasks r,
+// r + P, r + 2P, ...: the scenario simulations of a point are spread over the ranks, and so are
+// its cheaper pole checks, which come after them), each rank's tasks in `threads` threads, then
+// one MPI_Allgatherv of the results. Needs an active MpiSession.
 class MpiBatchExecutor final : public BatchExecutor {
  public:
   MpiBatchExecutor(const MpiSession& session, int threads);
