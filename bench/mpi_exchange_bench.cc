@@ -4,9 +4,10 @@
 //
 //   mpirun -n 2 bench_mpi_exchange [REPETITIONS]
 //
-// Prints, on rank 0, the mean time per exchange for a few batch shapes.
+// Prints, on rank 0, the median and the fastest time of an exchange for a few batch shapes.
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -16,24 +17,32 @@
 
 namespace {
 
-// Mean seconds per Run of `tasks` tasks of `bytes` result bytes each.
-double TimeExchange(adaptune::MpiBatchExecutor* executor, int tasks, int bytes, int repetitions) {
-  std::vector<std::vector<char>> slots(static_cast<std::size_t>(tasks),
-                                       std::vector<char>(static_cast<std::size_t>(bytes), 'x'));
+struct Timing {
+  double median_s, min_s;
+};
+
+// Per Run of `tasks` tasks of `bytes` result bytes each: the median and the fastest of
+// `repetitions` (each Run timed on its own; rank 0's clock).
+Timing TimeExchange(adaptune::MpiBatchExecutor* executor, int tasks, int bytes, int repetitions) {
+  // Each result as one string of `bytes` bytes (a real result is a few dozen fields).
+  std::vector<std::string> slots(static_cast<std::size_t>(tasks),
+                                 std::string(static_cast<std::size_t>(bytes), 'x'));
   adaptune::BatchTasks batch;
   batch.count = tasks;
   batch.run = [](int) {};
-  batch.save = [&](int i, adaptune::BatchWriter* w) {
-    for (char c : slots[static_cast<std::size_t>(i)]) w->Put(c);
-  };
+  batch.save = [&](int i, adaptune::BatchWriter* w) { w->Put(slots[static_cast<std::size_t>(i)]); };
   batch.load = [&](int i, adaptune::BatchReader* in) {
-    for (char& c : slots[static_cast<std::size_t>(i)]) in->Get(&c);
+    in->Get(&slots[static_cast<std::size_t>(i)]);
   };
   for (int k = 0; k < 10; ++k) executor->Run(batch);  // warm-up
-  MPI_Barrier(MPI_COMM_WORLD);
-  const double t0 = MPI_Wtime();
-  for (int k = 0; k < repetitions; ++k) executor->Run(batch);
-  return (MPI_Wtime() - t0) / repetitions;
+  std::vector<double> times;
+  for (int k = 0; k < repetitions; ++k) {
+    const double t0 = MPI_Wtime();
+    executor->Run(batch);
+    times.push_back(MPI_Wtime() - t0);
+  }
+  std::sort(times.begin(), times.end());
+  return {times[times.size() / 2], times.front()};
 }
 
 }  // namespace
@@ -57,10 +66,10 @@ int main(int argc, char** argv) {
                           {"Monte-Carlo point: 1000 tasks x 512 B", 1000, 512}};
   for (const Shape& s : shapes) {
     const int reps = s.tasks >= 1000 ? repetitions / 20 : repetitions;
-    const double t = TimeExchange(&executor, s.tasks, s.bytes, reps);
+    const Timing t = TimeExchange(&executor, s.tasks, s.bytes, reps);
     if (session.rank() == 0)
-      std::printf("%d ranks, %-40s %10.2f us per exchange (%d repetitions)\n", session.size(),
-                  s.what, t * 1e6, reps);
+      std::printf("%d ranks, %-40s median %9.2f us, fastest %9.2f us (%d exchanges)\n",
+                  session.size(), s.what, t.median_s * 1e6, t.min_s * 1e6, reps);
   }
   return 0;
 }

@@ -100,12 +100,15 @@ class MpiDesignTest : public ::testing::Test {
 
 TEST_F(MpiDesignTest, ScenariosAndPoleChecksOverRanksMatchOneProcess) {
   // Two scenarios and one pole check per point (sbplx: one point per batch).
-  ExpectSameAsOneProcess("design_pipeline_xy_table.yaml", "--set optimizer.max_evaluations=25");
+  // (One thread per rank: two ranks share this machine's two cores.)
+  ExpectSameAsOneProcess("design_pipeline_xy_table.yaml",
+                         "--set optimizer.max_evaluations=25 --set optimizer.threads=1");
 }
 
 TEST_F(MpiDesignTest, MultistartBatchesOverRanksMatchOneProcess) {
   // Eight starts evaluated as one batch of 8 points x (6 scenarios + pole checks).
-  ExpectSameAsOneProcess("design_rt_robot_w1.yaml", "--set optimizer.max_evaluations=24");
+  ExpectSameAsOneProcess("design_rt_robot_w1.yaml",
+                         "--set optimizer.max_evaluations=24 --set optimizer.threads=1");
 }
 
 TEST_F(MpiDesignTest, ARankThatDiesEndsTheRunWithoutOutput) {
