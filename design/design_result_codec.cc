@@ -17,12 +17,14 @@ requires Is<M, ErrorMetrics>
 void Fields(A& a, M& m) { a(m.max_abs, m.mean_abs, m.rms, m.samples); }
 template <class A, class M>
 requires Is<M, OutputMetrics>
-void Fields(A& a, M& m) { a(m.name, m.unit, m.whole, m.window); }
+void Fields(A& a, M& m) {
+  a(m.name, m.unit, m.whole, m.window, m.inter_sample, m.inter_sample_window);
+}
 template <class A, class M>
 requires Is<M, ScenarioResult>
 void Fields(A& a, M& m) {
   a(m.name, m.status, m.message, m.observer, m.observer_error, m.diverged_at_s, m.metrics,
-    m.peak_command, m.final_estimates, m.term_values, m.effort_value, m.value);
+    m.peak_command, m.final_estimates, m.term_values, m.effort_value, m.value, m.contraction);
 }
 template <class A, class M>
 requires Is<M, Pole>
@@ -50,8 +52,8 @@ void Fields(A& a, M& m) {
 #if defined(__GLIBCXX__) && defined(__LP64__)
 #define ADAPTUNE_CODEC_CHANGED "a result struct changed: update its field list below"
 static_assert(sizeof(ErrorMetrics) == 32, ADAPTUNE_CODEC_CHANGED);
-static_assert(sizeof(OutputMetrics) == 128, ADAPTUNE_CODEC_CHANGED);
-static_assert(sizeof(ScenarioResult) == 232, ADAPTUNE_CODEC_CHANGED);
+static_assert(sizeof(OutputMetrics) == 192, ADAPTUNE_CODEC_CHANGED);
+static_assert(sizeof(ScenarioResult) == 240, ADAPTUNE_CODEC_CHANGED);
 static_assert(sizeof(Pole) == 136, ADAPTUNE_CODEC_CHANGED);
 static_assert(sizeof(PoleAnalysis) == 128, ADAPTUNE_CODEC_CHANGED);
 static_assert(sizeof(PoleCheck) == 216, ADAPTUNE_CODEC_CHANGED);
