@@ -157,6 +157,7 @@ void PrintBriefOe(const IdentifySpec& spec, const IdentificationResult& res, std
                     r.validation ? "validation" : "estimation", q.signal.c_str(),
                     q.relative_error_pct, q.fit_pct, q.residual_rms, q.unit.c_str());
       out << buf;
+      if (q.analysed) out << "              residuals: " << ResidualVerdict(q.residuals) << "\n";
     }
   }
   for (const auto& w : res.warnings) out << "  warning: " << w << "\n";

@@ -221,6 +221,15 @@ void ReadSigmaCovariance(const Field& f, SigmaCovariance* covariance, HacOptions
   }
 }
 
+// `residual_analysis: {max_lags, confidence}` of the idim section or the oe options.
+void ReadResidualAnalysis(const Field& raf, ResidualAnalysisOptions* o) {
+  raf.CheckKeys({"max_lags", "confidence"});
+  o->max_lags = raf.Int("max_lags", 25);
+  if (o->max_lags < 1) raf["max_lags"].Fail(">= 1");
+  o->confidence = raf.Double("confidence", 0.99);
+  if (!(o->confidence > 0.0 && o->confidence < 1.0)) raf["confidence"].Fail("in (0, 1)");
+}
+
 nlohmann::json SigmaCovarianceJson(SigmaCovariance covariance, const HacOptions& hac) {
   return {{"covariance", covariance == SigmaCovariance::kHac ? "hac" : "classical"},
           {"hac_bandwidth_samples",
@@ -470,8 +479,8 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   const Field of = f["options"];
   of.CheckKeys({"substeps", "residual_stride", "command_weight", "max_iterations",
                 "function_tolerance", "gradient_tolerance", "parameter_tolerance", "num_threads",
-                "compute_covariance", "null_space_tolerance", "covariance",
-                "hac_bandwidth_samples"});
+                "compute_covariance", "null_space_tolerance", "covariance", "hac_bandwidth_samples",
+                "residual_analysis"});
   OutputErrorOptions& o = oe.options;
   o.substeps = of.Int("substeps", o.substeps);
   o.residual_stride = of.Int("residual_stride", o.residual_stride);
@@ -484,6 +493,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   o.compute_covariance = of.Bool("compute_covariance", o.compute_covariance);
   o.null_space_tolerance = of.Double("null_space_tolerance", o.null_space_tolerance);
   ReadSigmaCovariance(of, &o.covariance, &o.hac);
+  ReadResidualAnalysis(of["residual_analysis"], &o.residual_analysis);
   std::string why;
   if (!o.IsValid(&why)) {
     const std::string key = why.substr(0, why.find(' '));
@@ -718,8 +728,12 @@ FitQuality SimulatedQuality(const std::string& signal, const std::string& unit,
   return q;
 }
 
-void FillSimulatedOutcome(const OutputErrorRunResult& rec, const std::string& label,
-                          const Plant& plant, RunOutcome* out) {
+// The simulated run's figures and traces; with `analysis`, each output's residual tests against
+// the run's excitation (the open-loop inputs, or the closed loop's position reference: the
+// command is fed back and so correlates with the residual by construction).
+void FillSimulatedOutcome(const OutputErrorRunResult& rec, const OutputErrorRun& run,
+                          const std::string& label, const Plant& plant,
+                          const ResidualAnalysisOptions* analysis, RunOutcome* out) {
   out->state_names = plant.StateNames();
   out->initial_state = rec.initial_state;
   out->rows = static_cast<int>(rec.t.size());
@@ -730,6 +744,24 @@ void FillSimulatedOutcome(const OutputErrorRunResult& rec, const std::string& la
   for (std::size_t j = 0; j < rec.outputs.size(); ++j) {
     out->quality.push_back(SimulatedQuality(label + " " + rec.outputs[j], rec.units[j],
                                             rec.measured[j], rec.simulated[j]));
+    if (analysis) {
+      const std::size_t n = rec.measured[j].size();
+      const bool closed = !run.reference.empty();
+      const auto& excitation = closed ? run.reference : run.inputs;
+      Eigen::VectorXd e(static_cast<Eigen::Index>(n));
+      Eigen::MatrixXd u(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(excitation.size()));
+      std::vector<std::string> names;
+      for (std::size_t k = 0; k < n; ++k)
+        e[static_cast<Eigen::Index>(k)] = rec.measured[j][k] - rec.simulated[j][k];
+      for (std::size_t c = 0; c < excitation.size(); ++c) {
+        names.push_back(closed ? "reference" : plant.Inputs()[c].name);
+        for (std::size_t k = 0; k < n; ++k)
+          u(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c)) =
+              k < excitation[c].size() ? excitation[c][k] : 0.0;
+      }
+      out->quality.back().residuals = AnalyseResiduals(e, u, names, *analysis);
+      out->quality.back().analysed = true;
+    }
     out->traces.push_back({out->quality.back().signal, rec.units[j], rec.t, rec.measured[j],
                            rec.simulated[j], static_cast<int>(j)});
   }
@@ -834,7 +866,8 @@ IdentificationResult RunOutputErrorIdentification(const IdentifySpec& spec) {
   for (std::size_t r = 0; r < est_index.size() && r < res.oe.runs.size(); ++r) {
     RunOutcome& out = res.runs[est_index[r]];
     out.sample_period_s = pr.runs[r].sample_period_s;
-    FillSimulatedOutcome(res.oe.runs[r], out.label, *plant, &out);
+    FillSimulatedOutcome(res.oe.runs[r], pr.runs[r], out.label, *plant,
+                         &oe.options.residual_analysis, &out);
   }
   if (!res.oe.IsSolutionUsable()) return res;
 
@@ -854,7 +887,8 @@ IdentificationResult RunOutputErrorIdentification(const IdentifySpec& spec) {
     vp.runs.push_back(MakeOeRun(spec, spec.runs[i], loaded[i].run, *plant, &vp.cascade));
     const std::vector<OutputErrorRunResult> sim = SimulateOutputErrorRuns(vp, oe.options, fitted);
     res.runs[i].sample_period_s = vp.runs[0].sample_period_s;
-    FillSimulatedOutcome(sim[0], spec.runs[i].label, *plant, &res.runs[i]);
+    FillSimulatedOutcome(sim[0], vp.runs[0], spec.runs[i].label, *plant,
+                         &oe.options.residual_analysis, &res.runs[i]);
     if (!sim[0].ok)
       res.warnings.push_back("validation run " + spec.runs[i].label +
                              ": the simulation failed: " + sim[0].message);
@@ -1095,6 +1129,8 @@ std::string OeReportJson(const IdentifySpec& spec, const IdentificationResult& r
              {"null_space_tolerance", o.null_space_tolerance},
              {"estimate_initial_state", oe.estimate_initial_state}};
   j["oe"].update(SigmaCovarianceJson(o.covariance, o.hac));
+  j["oe"]["residual_analysis"] = {{"max_lags", o.residual_analysis.max_lags},
+                                  {"confidence", o.residual_analysis.confidence}};
   j["timings_s"] = {{"load", res.load_s},
                     {"preprocess", res.preprocess_s},
                     {"idim", res.idim_s},
@@ -1352,13 +1388,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   s.idim.max_iterations = idf.Int("max_iterations", 50);
   if (s.idim.max_iterations < 1) idf["max_iterations"].Fail(">= 1");
   ReadSigmaCovariance(idf, &s.idim.covariance, &s.idim.hac);
-  const Field raf = idf["residual_analysis"];
-  raf.CheckKeys({"max_lags", "confidence"});
-  s.idim.residual_analysis.max_lags = raf.Int("max_lags", 25);
-  if (s.idim.residual_analysis.max_lags < 1) raf["max_lags"].Fail(">= 1");
-  s.idim.residual_analysis.confidence = raf.Double("confidence", 0.99);
-  if (!(s.idim.residual_analysis.confidence > 0.0 && s.idim.residual_analysis.confidence < 1.0))
-    raf["confidence"].Fail("in (0, 1)");
+  ReadResidualAnalysis(idf["residual_analysis"], &s.idim.residual_analysis);
 
   // --- parameters ----------------------------------------------------------------------------
   s.parameters.assign(s.model.parameters.size(), ParameterSetup{});

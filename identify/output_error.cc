@@ -501,6 +501,10 @@ bool OutputErrorOptions::IsValid(std::string* why) const {
   if (num_threads < 1) return fail("num_threads", num_threads, ">= 1");
   if (!(null_space_tolerance > 0 && null_space_tolerance < 1))
     return fail("null_space_tolerance", null_space_tolerance, "in (0, 1)");
+  if (!residual_analysis.IsValid(why)) {
+    *why = "residual_analysis." + *why;
+    return false;
+  }
   return true;
 }
 

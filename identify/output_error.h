@@ -108,6 +108,9 @@ struct OutputErrorOptions {
   // Both are reported (ParameterFit::covariance_classical, covariance_hac).
   SigmaCovariance covariance = SigmaCovariance::kHac;
   HacOptions hac;  // the HAC covariance's bandwidth
+  // Lags and confidence of the residual tests of each simulated output (MATLAB resid: whiteness,
+  // and independence from the excitation: the open-loop inputs or the closed loop's reference).
+  ResidualAnalysisOptions residual_analysis;
   // Relative singular value of the column-scaled Jacobian below which a direction counts as
   // unidentifiable (in (0, 1)).
   double null_space_tolerance = 1e-8;

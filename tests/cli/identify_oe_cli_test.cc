@@ -63,6 +63,14 @@ TEST(IdentifyOeCliTest, EmpsClosedLoopFromIdimEndToEnd) {
   }
   const auto& est = j["runs"][0]["quality"][0];
   EXPECT_EQ(est["signal"], "DATA_EMPS q");
+  // The residual tests (MATLAB resid) against the closed loop's excitation, the reference: the
+  // position residual of the estimation run is neither white nor independent of it.
+  EXPECT_EQ(est["residual_analysis"]["whiteness"]["lags"], 25);
+  EXPECT_FALSE(est["residual_analysis"]["whiteness"]["passes"].get<bool>());
+  ASSERT_EQ(est["residual_analysis"]["independence"]["inputs"].size(), 1u);
+  EXPECT_EQ(est["residual_analysis"]["independence"]["inputs"][0]["input"], "reference");
+  EXPECT_TRUE(j["runs"][1]["quality"][0].contains("residual_analysis"));
+  EXPECT_TRUE(HasRegex(r.out, R"(residuals: whiteness FAILS \(25 of 25 lags)")) << r.out;
   EXPECT_GT(est["residual_rms"].get<double>(), 1.70e-6);
   EXPECT_LT(est["residual_rms"].get<double>(), 1.77e-6);
   EXPECT_GT(est["fit_pct"].get<double>(), 99.99);
@@ -204,7 +212,12 @@ TEST(IdentifyOeCliTest, XyTableSpringStiffnessRecoveredFromTheSynthesisedLog) {
   ASSERT_EQ(j["runs"].size(), 3u);
   for (const auto& run : j["runs"]) {
     EXPECT_EQ(run["samples"].get<int>(), 500);
-    for (const auto& q : run["quality"]) EXPECT_LT(q["residual_rms"].get<double>(), 2e-5);  // m
+    for (const auto& q : run["quality"]) {
+      EXPECT_LT(q["residual_rms"].get<double>(), 2e-5);  // m
+      // Open loop: the residual tests run against the plant's inputs.
+      ASSERT_TRUE(q.contains("residual_analysis")) << q;
+      EXPECT_GE(q["residual_analysis"]["independence"]["inputs"].size(), 1u);
+    }
   }
   // A wrong spring stiffness is caught by --expect.
   WriteText(dir / "wrong.yaml", "parameters:\n  k: {value: 0.25, rtol: 0.02}\n");
