@@ -1,5 +1,7 @@
 #include "cli/figure_output.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -30,6 +32,19 @@ void CheckFigureOutputs(const FigureOutputOptions& o) {
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
       throw std::invalid_argument(flag + " " + dir + ": exists and is not a folder; expected a " +
                                   "folder (created when missing)");
+    // The folder or, when it is missing, its nearest existing ancestor must be a writable
+    // folder: found here, before any output is written, so that no other output of the command
+    // is left behind when the figures could not be.
+    fs::path p = fs::absolute(fs::path(dir), ec).lexically_normal();
+    while (!p.empty() && !fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path())
+      p = p.parent_path();
+    if (!fs::is_directory(p, ec))
+      throw std::invalid_argument(flag + " " + dir + ": " + p.string() +
+                                  " is not a folder; expected a folder path (created when "
+                                  "missing) under an existing folder");
+    if (::access(p.c_str(), W_OK) != 0)
+      throw std::invalid_argument(flag + " " + dir + ": " + p.string() +
+                                  " is not writable; expected a folder this user can write");
   }
 }
 

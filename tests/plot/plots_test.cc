@@ -253,6 +253,19 @@ TEST(Plots, PlotFolderThatIsAFileIsRefusedBeforeTheRun) {
   EXPECT_TRUE(Has(r.err, "--plot " + (dir / "file").string() + ": exists and is not a folder"));
 }
 
+TEST(Plots, PlotFolderUnderAFileIsRefusedBeforeAnyOtherOutputIsWritten) {
+  // The folder is missing and cannot be created (its parent is a file): refused before the run,
+  // so the log of -o is not written either (all or nothing).
+  const fs::path dir = TestDir();
+  WriteText(dir / "file", "x\n");
+  const std::string log = (dir / "log.csv").string();
+  const CliResult r = RunCli({"simulate", Example("rt_robot_ch3_case1_pd.yaml"), "-o", log,
+                              "--plot", (dir / "file" / "plots").string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_TRUE(Has(r.err, (dir / "file").string() + " is not a folder")) << r.err;
+  EXPECT_FALSE(fs::exists(log));
+}
+
 // The pipeline's index.html: every <img> names an existing valid SVG with a PNG beside it, no
 // script and no network reference; headless Chromium (skipped when absent) renders a non-blank
 // page with every image loaded.
