@@ -10,7 +10,6 @@
 #include <utility>
 
 #include "design/design_result_codec.h"
-
 #include "design/rfpt_design.h"
 
 namespace adaptune {
@@ -212,7 +211,9 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
       const ContractionConstraint& cc = problem_.constraints.contraction;
       o.log_every =
           cc.Enabled() ? 1 : std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
-      o.inter_sample_metrics = false;  // the objective's terms are the control-instant figures
+      // The points between the control instants only when a term asks for them (`at: all`).
+      o.inter_sample_metrics = false;
+      for (const ObjectiveTerm& term : ob.terms) o.inter_sample_metrics |= term.inter_sample;
       const SimulationSummary sum = Simulate(c.Problem(), o);
       if (cc.Enabled() && sum.IsUsable())
         sr.contraction = EstimateContraction(sum.log, cc.channels, cc.window_s);
@@ -233,12 +234,19 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
                   ", " + std::to_string(ob.window_s[1]) + "] s holds no sample of scenario " +
                   problem_.scenarios[static_cast<std::size_t>(k)].name + " (" +
                   std::to_string(o.duration_s) + " s); expected a window inside the run");
+            if (term.inter_sample && m.inter_sample.samples == 0 && sum.IsUsable())
+              throw std::invalid_argument(problem_.source + ": objective term on " + term.output +
+                                          ": at = all needs sampling.mode = sampled (scenario " +
+                                          problem_.scenarios[static_cast<std::size_t>(k)].name +
+                                          " runs in continuous mode, where every point is a "
+                                          "sample); expected at: instants");
+            const ErrorMetrics& fig =
+                term.inter_sample ? (term.over_window ? m.inter_sample_window : m.inter_sample)
+                                  : (term.over_window ? m.window : m.whole);
             const double span = term.over_window
                                     ? std::min(ob.window_s[1], sum.simulated_s) - ob.window_s[0]
                                     : sum.simulated_s;
-            v = term.weight *
-                Figure(term.over_window ? m.window : m.whole, term.metric, std::max(0.0, span)) /
-                term.scale;
+            v = term.weight * Figure(fig, term.metric, std::max(0.0, span)) / term.scale;
           }
         sr.term_values.push_back(v);
         sr.value += v;

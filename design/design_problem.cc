@@ -658,11 +658,11 @@ DesignProblem ParseDesignProblem(const Field& root) {
     of["diverged_value"].Fail("> 0, finite");
   const Field tf = of["terms"];
   if (!tf.IsSequence() || tf.Size() == 0)
-    tf.Fail("a non-empty list of {output, metric, over, scale, weight}");
+    tf.Fail("a non-empty list of {output, metric, over, at, scale, weight}");
   for (std::size_t i = 0; i < tf.Size(); ++i) {
     const Field t = tf.At(i);
-    if (!t.IsMap()) t.Fail("a map {output, metric, over, scale, weight}");
-    t.CheckKeys({"output", "metric", "over", "scale", "weight"});
+    if (!t.IsMap()) t.Fail("a map {output, metric, over, at, scale, weight}");
+    t.CheckKeys({"output", "metric", "over", "at", "scale", "weight"});
     ObjectiveTerm term;
     term.output = t["output"].AsString();
     bool known = false;
@@ -676,6 +676,13 @@ DesignProblem ParseDesignProblem(const Field& root) {
       t["over"].Fail("run or window");
     if (term.over_window && ob.window_s.empty())
       t["over"].FailMessage("over: window needs objective.window_s");
+    const std::string at = t.String("at", "instants");
+    if (at == "all")
+      term.inter_sample = true;
+    else if (at != "instants")
+      t["at"].Fail(
+          "instants (the control instants) or all (and every integration point between "
+          "them)");
     term.scale = t.Double("scale", 1.0);
     if (!(term.scale > 0) || !std::isfinite(term.scale)) t["scale"].Fail("> 0, finite");
     term.weight = t.Double("weight", 1.0);

@@ -47,8 +47,11 @@ struct ObjectiveTerm {
   std::string output;  // plant output name (e.g. "r", "x_ee")
   Metric metric = kMaxAbs;
   bool over_window = false;  // false: the whole run; true: objective.window_s
-  double scale = 1.0;        // [output unit] (IAE: [output unit s]), > 0
-  double weight = 1.0;       // [-], >= 0
+  // false: the figure over the control instants; true (`at: all`): over the control instants
+  // and every integration point between them (sampled mode; OutputMetrics::inter_sample).
+  bool inter_sample = false;
+  double scale = 1.0;   // [output unit] (IAE: [output unit s]), > 0
+  double weight = 1.0;  // [-], >= 0
 };
 const char* MetricName(ObjectiveTerm::Metric metric);
 

@@ -53,6 +53,7 @@ nlohmann::json PointJson(const DesignProblem& p, const DesignPointResult& r) {
       sj["terms"].push_back({{"output", p.objective.terms[t].output},
                              {"metric", MetricName(p.objective.terms[t].metric)},
                              {"over", p.objective.terms[t].over_window ? "window" : "run"},
+                             {"at", p.objective.terms[t].inter_sample ? "all" : "instants"},
                              {"value", Finite(s.term_values[t])}});
     sj["metrics"] = nlohmann::json::array();
     for (const auto& m : s.metrics) {

@@ -16,6 +16,7 @@
 #include "design/design_evaluator.h"
 #include "design/design_run.h"
 #include "design/gains.h"
+#include "models/simulator.h"
 #include "tests/temp_cleanup.h"
 
 namespace adaptune {
@@ -61,6 +62,41 @@ void ExpectThrowsWith(const std::string& text, const std::string& needle) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
+}
+
+// `at: all` scores the error between the control instants too: the evaluator's term values are
+// the figures of a direct simulation (inter-sample metrics on), and `at: instants` those of the
+// control instants alone.
+TEST(DesignProblem, TermAtAllScoresTheMotionBetweenTheControlInstants) {
+  const std::string text =
+      "base:\n  config: " + Examples() +
+      "w1_rt_sim.yaml\n"
+      "  set: {sampling.period_s: 0.02}\n"
+      "variables:\n"
+      "  - {name: g_f, path: [controller.gamma_inv.3, controller.gamma_inv.4], lower: 1, "
+      "upper: 1.0e5, x0: 500, scale: log}\n"
+      "objective:\n"
+      "  terms: [{output: r, metric: max_abs, at: all}, {output: phi, metric: rms}]\n"
+      "optimizer: {algorithm: cobyla, max_evaluations: 10, threads: 1}\n";
+  const DesignProblem p = FromText(text);
+  ASSERT_EQ(p.objective.terms.size(), 2u);
+  EXPECT_TRUE(p.objective.terms[0].inter_sample);
+  EXPECT_FALSE(p.objective.terms[1].inter_sample);
+  const DesignPointResult r = DesignEvaluator(p).EvaluateValues(p.BaselineValues());
+  ASSERT_EQ(r.scenarios.size(), 1u);
+  SimulationConfig c = BuildConfig(p, p.BaselineValues(), &p.scenarios[0]);
+  c.options.inter_sample_metrics = true;
+  const SimulationSummary sum = Simulate(c.Problem(), c.options);
+  ASSERT_TRUE(sum.IsUsable()) << sum.message;
+  EXPECT_EQ(r.scenarios[0].term_values[0], sum.metrics[0].inter_sample.max_abs);
+  EXPECT_EQ(r.scenarios[0].term_values[1], sum.metrics[1].whole.rms);
+  EXPECT_GT(sum.metrics[0].inter_sample.samples, sum.metrics[0].whole.samples);
+  ExpectThrowsWith(
+      "base:\n  config: " + Examples() +
+          "w1_rt_sim.yaml\n"
+          "variables: [{name: g, path: controller.gamma_inv.3, lower: 1, upper: 10, x0: 5}]\n"
+          "objective: {terms: [{output: r, at: between}]}\n",
+      "expected instants (the control instants) or all");
 }
 
 TEST(DesignProblem, ProductScenariosNamesAndScaledValues) {
