@@ -14,7 +14,7 @@ std::vector<std::string> RegressorNames() {
           MassCoulombRegressor<1>::Name(),   MassCoulombRegressor<2>::Name(),
           MassCoulombRegressor<3>::Name(),   EmpsRegressor::Name(),
           CartTwoPendulumsRegressor::Name(), AgvOmniRegressor::Name(),
-          PendulumRigidRegressor::Name()};
+          PendulumRigidRegressor::Name(),    CartBeamHamperRegressor::Name()};
 }
 
 ParameterList RegressorParameters(const std::string& model, const std::string& field) {

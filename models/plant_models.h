@@ -25,6 +25,27 @@ inline FrictionSpec Coulomb(double fc, std::vector<std::string> names) {
   f.names = std::move(names);
   return f;
 }
+// Three axes with the per-axis LuGre friction of the rfpt.md §5.5 table (sigma0 [N/m], sigma1
+// [N s/m], F_v [N s/m], F_C [N], F_S [N], v_s [m/s]; the same numbers in N m for rotary axes) and
+// no actuator dynamics.
+inline PlantOptions LuGreThreeAxes() {
+  PlantOptions o;
+  const double table[3][6] = {
+      {10, 156, 1, 100, 200, 0.1}, {20, 300, 2, 200, 400, 0.2}, {30, 450, 3, 300, 300, 0.3}};
+  for (const auto& row : table) {
+    FrictionSpec f;
+    f.kind = FrictionKind::kLuGre;
+    f.sigma0 = row[0];
+    f.sigma1 = row[1];
+    f.Fv = row[2];
+    f.Fc = row[3];
+    f.Fs = row[4];
+    f.vs = row[5];
+    o.friction.push_back(f);
+  }
+  o.actuators = {ActuatorSpec{}, ActuatorSpec{}, ActuatorSpec{}};
+  return o;
+}
 }  // namespace model_detail
 
 // RT-robot (thesis (3.1)): radial translation r of a bar on a rotating disk (angle phi).
@@ -407,24 +428,7 @@ struct CartTwoPendulumsModel {
             Param("Mc", "kg", 20.0, "cart mass"),       Param("L1", "m", 2.0, "pendulum 1 length"),
             Param("L2", "m", 2.0, "pendulum 2 length"), Param("g", "m/s^2", 9.81, "gravity")};
   }
-  static PlantOptions DefaultOptions() {
-    PlantOptions o;
-    const double table[3][6] = {
-        {10, 156, 1, 100, 200, 0.1}, {20, 300, 2, 200, 400, 0.2}, {30, 450, 3, 300, 300, 0.3}};
-    for (const auto& row : table) {
-      FrictionSpec f;
-      f.kind = FrictionKind::kLuGre;
-      f.sigma0 = row[0];
-      f.sigma1 = row[1];
-      f.Fv = row[2];
-      f.Fc = row[3];
-      f.Fs = row[4];
-      f.vs = row[5];
-      o.friction.push_back(f);
-    }
-    o.actuators = {ActuatorSpec{}, ActuatorSpec{}, ActuatorSpec{}};
-    return o;
-  }
+  static PlantOptions DefaultOptions() { return model_detail::LuGreThreeAxes(); }
   template <typename T>
   static void Dynamics(const T* q, const T* qd, const T* p, Eigen::Matrix<T, 3, 3>* M,
                        Eigen::Matrix<T, 3, 1>* h) {
@@ -478,6 +482,74 @@ struct CartTwoPendulumsUnderactuatedModel : CartTwoPendulumsModel {
     B->setZero();
     (*B)(0, 0) = T(1);
     (*B)(1, 1) = T(1);
+  }
+};
+
+// Cart-beam-hamper (rfpt.md §5.2, A.6.3, A.7.1; the spec's placeholder model [A]): a cart at q3
+// [m] carries a uniform beam (m_b, L_b) hinged on it and rotating in the vertical plane, q1 [rad]
+// from the horizontal; a hamper (point mass m_h) hangs on a massless link L_h from the beam tip,
+// q2 [rad] relative to the beam. Beam tip at (q3 + L_b c1, L_b s1), hamper at the tip plus
+// L_h (c12, s12); gravity along -y. Lagrange's equations, with a = (m_b / 2 + m_h) L_b:
+//   M11 = m_b L_b^2 / 3 + m_h (L_b^2 + 2 L_b L_h c2 + L_h^2),  M12 = m_h L_h (L_b c2 + L_h),
+//   M22 = m_h L_h^2,  M13 = -a s1 - m_h L_h s12,  M23 = -m_h L_h s12,  M33 = m_c + m_b + m_h,
+//   h1 = -m_h L_b L_h s2 (2 q1' q2' + q2'^2) + g (a c1 + m_h L_h c12),
+//   h2 = m_h L_h (L_b s2 q1'^2 + g c12),
+//   h3 = -a c1 q1'^2 - m_h L_h c12 (q1' + q2')^2.
+// Fully actuated (Q1, Q2 [N m], Q3 [N]); per-axis LuGre friction (rfpt.md §5.5) by default. The
+// parameter values are placeholders [A] (the source's model is not available): m_c = 30 kg,
+// m_b = 10 kg, L_b = 2 m, m_h = 20 kg, L_h = 1 m, g = 9.81 m/s^2.
+struct CartBeamHamperModel {
+  static constexpr int kDof = 3, kInputs = 3, kOutputs = 3;
+  static constexpr bool kDiagonalMass = false;
+  static const char* Name() { return "cart_beam_hamper"; }
+  static std::string Describe() {
+    return "Cart-beam-hamper (rfpt.md 5.2, placeholder model): beam q1 [rad] from the horizontal, "
+           "hamper link q2 [rad] relative to the beam, cart q3 [m]; inputs Q1, Q2 [N m], Q3 [N]; "
+           "LuGre friction per axis (rfpt.md 5.5).";
+  }
+  static std::array<CoordinateInfo, 3> Coordinates() {
+    return CartTwoPendulumsModel::Coordinates();
+  }
+  static std::array<InputInfo, 3> Inputs() { return CartTwoPendulumsModel::Inputs(); }
+  static std::array<OutputInfo, 3> Outputs() { return CartTwoPendulumsModel::Outputs(); }
+  static ParameterList Parameters() {
+    using model_detail::Param;
+    return {Param("m_c", "kg", 30.0, "cart mass (placeholder)"),
+            Param("m_b", "kg", 10.0, "beam mass, uniform rod (placeholder)"),
+            Param("L_b", "m", 2.0, "beam length (placeholder)"),
+            Param("m_h", "kg", 20.0, "hamper point mass (placeholder)"),
+            Param("L_h", "m", 1.0, "hamper link length (placeholder)"),
+            Param("g", "m/s^2", 9.81, "gravity")};
+  }
+  static PlantOptions DefaultOptions() { return model_detail::LuGreThreeAxes(); }
+  template <typename T>
+  static void Dynamics(const T* q, const T* qd, const T* p, Eigen::Matrix<T, 3, 3>* M,
+                       Eigen::Matrix<T, 3, 1>* h) {
+    using std::cos;
+    using std::sin;
+    const T &mc = p[0], &mb = p[1], &Lb = p[2], &mh = p[3], &Lh = p[4], &g = p[5];
+    const T s1 = sin(q[0]), c1 = cos(q[0]), s2 = sin(q[1]), c2 = cos(q[1]);
+    const T s12 = sin(q[0] + q[1]), c12 = cos(q[0] + q[1]);
+    const T a = (T(0.5) * mb + mh) * Lb, mhLh = mh * Lh, w = qd[0] + qd[1];
+    const T M12 = mhLh * (Lb * c2 + Lh), M13 = -a * s1 - mhLh * s12, M23 = -mhLh * s12;
+    *M << mb * Lb * Lb / T(3) + mh * (Lb * Lb + T(2) * Lb * Lh * c2 + Lh * Lh), M12, M13,  //
+        M12, mhLh * Lh, M23,                                                               //
+        M13, M23, mc + mb + mh;
+    (*h)[0] = -mhLh * Lb * s2 * (T(2) * qd[0] * qd[1] + qd[1] * qd[1]) + g * (a * c1 + mhLh * c12);
+    (*h)[1] = mhLh * (Lb * s2 * qd[0] * qd[0] + g * c12);
+    (*h)[2] = -a * c1 * qd[0] * qd[0] - mhLh * c12 * w * w;
+  }
+  template <typename T>
+  static void EvalOutputs(const T* q, const T* qd, const T* p, T* y) {
+    CartTwoPendulumsModel::EvalOutputs(q, qd, p, y);
+  }
+  template <typename T>
+  static void Feedback(const T* q, const T* qd, const FeedbackOptions& o, T* qc, T* qcd) {
+    CartTwoPendulumsModel::Feedback(q, qd, o, qc, qcd);
+  }
+  static double TaskScale(int) { return 1.0; }
+  static void RestPositions(const double* task_q0, double* q0) {
+    CartTwoPendulumsModel::RestPositions(task_q0, q0);
   }
 };
 

@@ -18,7 +18,7 @@ struct PlantModelList {};
 using BuiltinPlantModels =
     PlantModelList<RtRobotModel, XyTableFlexibleModel, XyTableModel, XyTableRigModel, EmpsModel,
                    CartTwoPendulumsModel, CartTwoPendulumsUnderactuatedModel, AgvOmniModel,
-                   PendulumSlidingMassModel>;
+                   PendulumSlidingMassModel, CartBeamHamperModel>;
 
 namespace plant_registry_detail {
 template <class F, class Model, class... Rest>

@@ -24,6 +24,7 @@ decltype(auto) VisitRegressor(const std::string& model, const std::string& field
   if (model == EmpsAsymmetricRegressor::Name()) return f(EmpsAsymmetricRegressor{});
   if (model == AgvOmniRegressor::Name()) return f(AgvOmniRegressor{});
   if (model == PendulumRigidRegressor::Name()) return f(PendulumRigidRegressor{});
+  if (model == CartBeamHamperRegressor::Name()) return f(CartBeamHamperRegressor{});
   std::string known;
   for (const auto& n : RegressorNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument(field + " = '" + model + "'; expected one of " + known);

@@ -197,6 +197,60 @@ struct CartTwoPendulumsRegressor {
   }
 };
 
+// Cart-beam-hamper (rfpt.md §5.2, the placeholder model of CartBeamHamperModel), linear in
+// a = (I1, mhLbLh, mhLh2, aLb, mhLh, gaLb, gmhLh, Mtot) with I1 = m_b L_b^2 / 3 + m_h (L_b^2 +
+// L_h^2), aLb = (m_b / 2 + m_h) L_b, gaLb = g aLb, gmhLh = g m_h L_h, Mtot = m_c + m_b + m_h, and
+// the Christoffel C (H' - 2C skew): the planar two-link block C11 = -mhLbLh s2 q2', C12 = -mhLbLh
+// s2 (q1' + q2'), C21 = mhLbLh s2 q1', and the cart row C31 = -aLb c1 q1' - mhLh c12 (q1' + q2'),
+// C32 = -mhLh c12 (q1' + q2'). Defaults: the placeholder parameters (m_c 30, m_b 10, m_h 20 kg,
+// L_b 2, L_h 1 m).
+struct CartBeamHamperRegressor {
+  static constexpr int kAxes = 3, kParams = 8;
+  static const char* Name() { return "cart_beam_hamper"; }
+  static ParameterList Parameters() {
+    return {{"I1", "kg m^2", 340.0 / 3.0, 0, 1e9, "m_b L_b^2 / 3 + m_h (L_b^2 + L_h^2)"},
+            {"mhLbLh", "kg m^2", 40.0, -1e9, 1e9, "m_h L_b L_h"},
+            {"mhLh2", "kg m^2", 20.0, 0, 1e9, "m_h L_h^2"},
+            {"aLb", "kg m", 50.0, -1e9, 1e9, "(m_b / 2 + m_h) L_b"},
+            {"mhLh", "kg m", 20.0, -1e9, 1e9, "m_h L_h"},
+            {"gaLb", "N m", 490.5, -1e9, 1e9, "g (m_b / 2 + m_h) L_b"},
+            {"gmhLh", "N m", 196.2, -1e9, 1e9, "g m_h L_h"},
+            {"Mtot", "kg", 60.0, 0, 1e9, "m_c + m_b + m_h"}};
+  }
+  static std::array<bool, kParams> IsFriction() { return {}; }
+  // The diagonal of M at the stretched-out pose q2 = 0.
+  static void DesignInertia(const double* a, const double*, double* inertia) {
+    inertia[0] = a[0] + 2.0 * a[1];
+    inertia[1] = a[2];
+    inertia[2] = a[7];
+  }
+  template <typename T>
+  static void Compute(const T* q, const T* qd, const T* qr_d, const T* qr_dd, T* Y) {
+    using std::cos;
+    using std::sin;
+    const T s1 = sin(q[0]), c1 = cos(q[0]), s2 = sin(q[1]), c2 = cos(q[1]);
+    const T s12 = sin(q[0] + q[1]), c12 = cos(q[0] + q[1]), w = qd[0] + qd[1];
+    for (int i = 0; i < 3 * kParams; ++i) Y[i] = T(0);
+    T* y1 = Y;
+    T* y2 = Y + kParams;
+    T* y3 = Y + 2 * kParams;
+    y1[0] = qr_dd[0];
+    y1[1] = c2 * (T(2) * qr_dd[0] + qr_dd[1]) - s2 * (qd[1] * qr_d[0] + w * qr_d[1]);
+    y1[2] = qr_dd[1];
+    y1[3] = -s1 * qr_dd[2];
+    y1[4] = -s12 * qr_dd[2];
+    y1[5] = c1;
+    y1[6] = c12;
+    y2[1] = c2 * qr_dd[0] + s2 * qd[0] * qr_d[0];
+    y2[2] = qr_dd[0] + qr_dd[1];
+    y2[4] = -s12 * qr_dd[2];
+    y2[6] = c12;
+    y3[3] = -s1 * qr_dd[0] - c1 * qd[0] * qr_d[0];
+    y3[4] = -s12 * (qr_dd[0] + qr_dd[1]) - c12 * w * (qr_d[0] + qr_d[1]);
+    y3[7] = qr_dd[2];
+  }
+};
+
 // Omni-wheel AGV inverse model (rfpt.md §5.1, (A.6.2.1) with F_e = 0), a = (m_hat, Theta_hat):
 // the wheel forces F_i = (2/3) m_hat f_i^T S'' + Theta_hat q3'' / (3 R) of a symmetric model
 // (mass centre at G, no Coriolis terms), with theta_i = q3 + 2 pi i / 3 and R = 2/sqrt(3) m.

@@ -86,6 +86,7 @@ TestPoint PointFor(const std::string& plant) {
       {"agv_omni",
        {{0.3, -0.2, 0.4, -1.0, -2.3}, {0.5, -0.3, 3.0, 0.1, -0.4}, {100.0, -50.0, 80.0}, 1e-7}},
       {"pendulum_sliding_mass", {{0.7, 0.62}, {1.2, -0.3}, {60.0}}},
+      {"cart_beam_hamper", {{0.4, -1.2, 0.3}, {0.7, -1.1, 0.5}, {600.0, 150.0, -80.0}}},
   };
   return points.at(plant);
 }

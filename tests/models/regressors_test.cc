@@ -214,6 +214,33 @@ TEST(RegressorPlantTest, CartTwoPendulumsMatchesFrictionlessCart) {
   CheckAgainstPlant<CartTwoPendulumsRegressor, CartTwoPendulumsModel>(spec);
 }
 
+// p = [m_c, m_b, L_b, m_h, L_h, g] -> the cart-beam-hamper regressor's a.
+std::vector<double> CartBeamHamperA(const std::vector<double>& p) {
+  const double mc = p[0], mb = p[1], Lb = p[2], mh = p[3], Lh = p[4], g = p[5];
+  const double aLb = (0.5 * mb + mh) * Lb;
+  return {mb * Lb * Lb / 3.0 + mh * (Lb * Lb + Lh * Lh),
+          mh * Lb * Lh,
+          mh * Lh * Lh,
+          aLb,
+          mh * Lh,
+          g * aLb,
+          g * mh * Lh,
+          mc + mb + mh};
+}
+
+TEST(RegressorPlantTest, CartBeamHamperMatchesFrictionlessPlant) {
+  PlantOptions o;
+  o.friction = {FrictionSpec{}, FrictionSpec{}, FrictionSpec{}};
+  PairSpec spec{"cart_beam_hamper", o, CartBeamHamperA, {-M_PI, -M_PI, -1.0}, {M_PI, M_PI, 1.0}};
+  CheckAgainstPlant<CartBeamHamperRegressor, CartBeamHamperModel>(spec);
+  // The regressor's defaults are the plant's placeholder parameters.
+  const auto plant = MakePlant("cart_beam_hamper", {});
+  const std::vector<double> a = CartBeamHamperA(plant->NominalParameters());
+  const ParameterList defaults = CartBeamHamperRegressor::Parameters();
+  for (size_t j = 0; j < a.size(); ++j)
+    EXPECT_NEAR(defaults[j].nominal, a[j], 1e-12 * std::abs(a[j])) << defaults[j].name;
+}
+
 // C(q, q') from the regressor (columns: Y(q, q', e_k, 0) a - Y(q, q', 0, 0) a) and H' from the
 // plant's mass matrix by central differences along q'; (H' - 2C) must be skew.
 template <class Regressor, class Model>
@@ -270,6 +297,16 @@ TEST(RegressorSkewTest, CartTwoPendulumsHdotMinus2CIsSkew) {
   }
 }
 
+TEST(RegressorSkewTest, CartBeamHamperHdotMinus2CIsSkew) {
+  const auto plant = MakePlant("cart_beam_hamper", {});
+  const std::vector<double> p = plant->NominalParameters();
+  const std::vector<double> a = CartBeamHamperA(p);
+  for (const auto& [q, qd] : std::vector<std::pair<std::vector<double>, std::vector<double>>>{
+           {{0.4, -1.2, 0.3}, {0.7, -1.1, 0.5}}, {{-0.9, 2.0, -0.4}, {-1.5, 0.8, 0.0}}}) {
+    CheckSkew<CartBeamHamperRegressor, CartBeamHamperModel>(p, a, q, qd);
+  }
+}
+
 TEST(RegressorStructureTest, MassCoulomb3IsDecoupledMassPlusCoulomb) {
   using R = MassCoulombRegressor<3>;
   EXPECT_STREQ(R::Name(), "mass_coulomb_3");
@@ -284,9 +321,9 @@ TEST(RegressorStructureTest, MassCoulomb3IsDecoupledMassPlusCoulomb) {
 
 TEST(RegressorMetadataTest, NamesMasksAxesAndDesignInertia) {
   EXPECT_EQ(RegressorNames(),
-            (std::vector<std::string>{"rt_robot", "rt_robot_rigid", "mass_coulomb_1",
-                                      "mass_coulomb_2", "mass_coulomb_3", "emps",
-                                      "cart_two_pendulums", "agv_omni", "pendulum_rigid"}));
+            (std::vector<std::string>{
+                "rt_robot", "rt_robot_rigid", "mass_coulomb_1", "mass_coulomb_2", "mass_coulomb_3",
+                "emps", "cart_two_pendulums", "agv_omni", "pendulum_rigid", "cart_beam_hamper"}));
   EXPECT_EQ(RegressorFrictionMask("rt_robot", "f"),
             (std::vector<bool>{false, false, false, true, true}));
   EXPECT_EQ(RegressorFrictionMask("mass_coulomb_2", "f"),
