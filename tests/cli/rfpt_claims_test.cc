@@ -1,10 +1,13 @@
-// The RFPT sources' figure claims (rfpt.md §6) as reproduced by the example configs, and what
-// the other commands do with a discrete-time RFPT loop (poles: its sampled-loop map; emit and
-// continuous mode: exit 2, saying why).
+// The RFPT sources' figure claims (rfpt.md §6) as reproduced by the example configs (AGV, cart +
+// two pendulums, cart-beam-hamper), and what the other commands do with a discrete-time RFPT loop
+// (poles: its sampled-loop map; emit and continuous mode: exit 2, saying why).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/cli/cli_test_util.h"
 
@@ -14,6 +17,11 @@ namespace {
 // The claims' factors (rfpt.md §6): adaptive max |e| at least this many times smaller.
 constexpr double kAgvMinImprovement = 5.0;   // x, y, q3 after the transient [-]
 constexpr double kMimoMinImprovement = 3.0;  // q1, q2, q3, A.8 fast motion [-]
+// Cart-beam-hamper (A.6.3), friction + disturbance, q1, q2, q3 after 2 s; measured 30.6 (q1) [-].
+constexpr double kHamperMinImprovement = 10.0;
+// Max error at A x/2, x2 or K x/2, x2 around the robust centre, relative to the centre's;
+// measured 2.02 (halving A or K doubles the error) [-].
+constexpr double kHamperRobustFactor = 2.5;
 
 nlohmann::json RunOk(const std::vector<std::string>& args) {
   CliResult r;
@@ -85,6 +93,44 @@ TEST(RfptUnderactuated, AdaptiveBeatsNonAdaptiveOnQ3AndEulerAgreesWithDormandPri
   EXPECT_LT(WindowMaxError(t, "q3"), WindowMaxError(b, "q3"));
   // Q3 is never commanded.
   EXPECT_EQ(a["peak_command"]["Q3"].get<double>(), 0.0);
+}
+
+// A.6.3 (cart-beam-hamper, the placeholder model of rfpt.md §5.2), with LuGre friction and an
+// external disturbance: the SISO RFPT (K = -32000, B = 1, A = 2e-6) tracks clearly better than
+// its non-adaptive baseline on every axis (window 2-10 s).
+TEST(RfptHamper, AdaptiveIsClearlyMorePreciseUnderFrictionAndDisturbance) {
+  const nlohmann::json adaptive = RunOk({Example("cart_beam_hamper_rfpt.yaml")});
+  const nlohmann::json baseline = RunOk({Example("cart_beam_hamper_rfpt_baseline.yaml")});
+  for (const char* out : {"q1", "q2", "q3"}) {
+    const double a = WindowMaxError(adaptive, out), b = WindowMaxError(baseline, out);
+    EXPECT_GE(b / a, kHamperMinImprovement) << out << ": adaptive " << a << ", baseline " << b;
+    EXPECT_LT(b, 0.5) << out;  // the baseline tracks too, only worse (not a diverging loop)
+  }
+}
+
+// A.6.3: the robust region around A = 4e-6, K = -6e4: halving or doubling A or K changes the max
+// error by at most kHamperRobustFactor, and every neighbour still beats the baseline clearly.
+TEST(RfptHamper, PerformanceIsInsensitiveToAAndKNearTheRobustCentre) {
+  const std::string config = Example("cart_beam_hamper_rfpt.yaml");
+  auto run = [&](double A, double K) {
+    std::ostringstream a, k;
+    a << "controller.A=" << A;
+    k << "controller.K=" << K;
+    return RunOk({config, "--set", a.str(), "--set", k.str()});
+  };
+  const double kA = 4e-6, kK = -6e4;
+  const nlohmann::json centre = run(kA, kK);
+  const nlohmann::json baseline = RunOk({Example("cart_beam_hamper_rfpt_baseline.yaml")});
+  for (const auto& [A, K] : std::vector<std::pair<double, double>>{
+           {0.5 * kA, kK}, {2.0 * kA, kK}, {kA, 0.5 * kK}, {kA, 2.0 * kK}}) {
+    const nlohmann::json j = run(A, K);
+    for (const char* out : {"q1", "q2", "q3"}) {
+      const double e = WindowMaxError(j, out), c = WindowMaxError(centre, out);
+      EXPECT_LE(e, kHamperRobustFactor * c) << "A " << A << ", K " << K << ", " << out;
+      EXPECT_GE(e, c / kHamperRobustFactor) << "A " << A << ", K " << K << ", " << out;
+      EXPECT_GE(WindowMaxError(baseline, out) / e, kHamperMinImprovement) << out;
+    }
+  }
 }
 
 TEST(RfptAgv, ContinuousModeIsRefusedWithTheReason) {
