@@ -1,5 +1,6 @@
-// The MRAC claims (rfpt.md §6, §8) on the sliding-mass pendulum (rfpt.md §5.4) as reproduced by
-// the example configs, bad config values, and the commands that refuse the discrete-time laws.
+// The MRAC claims (rfpt.md §6, §8) on the sliding-mass pendulum (rfpt.md §5.4) and the
+// cart-beam-hamper (§5.2) as reproduced by the example configs, bad config values, and the
+// commands that refuse the discrete-time laws.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,8 @@ namespace {
 
 // The claim's factor: the novel MRAC's max |e| at least this many times smaller [-].
 constexpr double kMracMinImprovement = 5.0;
+// The cart-beam-hamper, friction + disturbance, spline path: measured 101 (q2) [-].
+constexpr double kHamperMracMinImprovement = 20.0;
 
 nlohmann::json RunOk(const std::vector<std::string>& args) {
   CliResult r;
@@ -24,11 +27,12 @@ nlohmann::json RunOk(const std::vector<std::string>& args) {
   return j;
 }
 
-double WindowMaxError(const nlohmann::json& j) {
-  return j.at("metrics").at("q1").at("window").at("max_abs_error").get<double>();
+double WindowMaxError(const nlohmann::json& j, const std::string& axis = "q1") {
+  return j.at("metrics").at(axis).at("window").at("max_abs_error").get<double>();
 }
-double MaxForceMismatch(const nlohmann::json& j) {  // max |Q_Recalc - Q_Des| for t >= 1 s [N m]
-  return j.at("final_discrete_state").at("dQ_max_q1").get<double>();
+// max |Q_Recalc - Q_Des| from report_after_s on [N m or N].
+double MaxForceMismatch(const nlohmann::json& j, const std::string& axis = "q1") {
+  return j.at("final_discrete_state").at("dQ_max_" + axis).get<double>();
 }
 
 // A.7.2: the novel MRAC tracks q1 far better than the non-adaptive baseline (Q = Q_Des), and its
@@ -47,6 +51,33 @@ TEST(RfptMracPendulum, NovelMracIsAtLeastFiveTimesMorePreciseThanTheBaseline) {
                                         "controller.output=approximate_model", "--set",
                                         "controller.approximate_parameters={J: 12, mgl: 110}"});
   EXPECT_GE(b / WindowMaxError(variant), kMracMinImprovement);
+}
+
+// A.7.1: the novel MRAC on the cart-beam-hamper (placeholder model, LuGre friction and an
+// external disturbance, third-order spline path) against its non-adaptive baseline: every axis
+// tracks far better and the force mismatch |Q_Recalc - Q_Des| shrinks (window from 2 s).
+TEST(RfptMracHamper, NovelMracIsClearlyMorePreciseOnEveryAxisUnderFrictionAndDisturbance) {
+  const nlohmann::json adaptive = RunOk({Example("cart_beam_hamper_mrac_rfpt.yaml")});
+  const nlohmann::json baseline = RunOk({Example("cart_beam_hamper_mrac_rfpt_baseline.yaml")});
+  for (const char* axis : {"q1", "q2", "q3"}) {
+    const double a = WindowMaxError(adaptive, axis), b = WindowMaxError(baseline, axis);
+    EXPECT_GE(b / a, kHamperMracMinImprovement) << axis << ": adaptive " << a << ", baseline " << b;
+    EXPECT_LT(b, 0.5) << axis;  // imprecise, not diverging
+    const double dq_a = MaxForceMismatch(adaptive, axis), dq_b = MaxForceMismatch(baseline, axis);
+    EXPECT_LT(10.0 * dq_a, dq_b) << axis << ": adaptive " << dq_a << ", baseline " << dq_b;
+  }
+}
+
+// A.7.1: the traditional MRAC improves on the baseline too, the novel one more (every axis).
+TEST(MracLyapunovHamper, ImprovesOnTheBaselineLessThanTheNovelMrac) {
+  const nlohmann::json lyapunov = RunOk({Example("cart_beam_hamper_mrac_lyapunov.yaml")});
+  const nlohmann::json novel = RunOk({Example("cart_beam_hamper_mrac_rfpt.yaml")});
+  const nlohmann::json baseline = RunOk({Example("cart_beam_hamper_mrac_rfpt_baseline.yaml")});
+  for (const char* axis : {"q1", "q2", "q3"}) {
+    const double l = WindowMaxError(lyapunov, axis);
+    EXPECT_LT(l, WindowMaxError(baseline, axis)) << axis;
+    EXPECT_LT(WindowMaxError(novel, axis), l) << axis;
+  }
 }
 
 // The traditional MRAC also improves on the baseline ("both MRACs are acceptable").
