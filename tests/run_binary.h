@@ -13,12 +13,8 @@ struct ProcessResult {
   std::string out;  // captured stdout (and stderr when merged)
 };
 
-// Runs `ADAPTUNE_CLI_PATH ARGS` (ARGS already shell-quoted as needed), capturing stdout; stderr is
-// merged into it when `merge_stderr`, discarded otherwise.
-inline ProcessResult RunBinary(const std::string& args, bool merge_stderr = false) {
-  std::string command = "'";
-  command += ADAPTUNE_CLI_PATH;
-  command += "' " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+// Runs the shell command `command`, capturing its stdout (redirections are the command's).
+inline ProcessResult RunShell(const std::string& command) {
   ProcessResult r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -28,6 +24,15 @@ inline ProcessResult RunBinary(const std::string& args, bool merge_stderr = fals
   const int status = ::pclose(pipe);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// Runs `ADAPTUNE_CLI_PATH ARGS` (ARGS already shell-quoted as needed), capturing stdout; stderr is
+// merged into it when `merge_stderr`, discarded otherwise.
+inline ProcessResult RunBinary(const std::string& args, bool merge_stderr = false) {
+  std::string command = "'";
+  command += ADAPTUNE_CLI_PATH;
+  command += "' " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  return RunShell(command);
 }
 
 }  // namespace adaptune::test

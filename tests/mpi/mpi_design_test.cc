@@ -50,15 +50,7 @@ class MpiDesignTest : public ::testing::Test {
                                 ADAPTUNE_SOURCE_DIR + "/data/examples/" + problem + "' -q " + args +
                                 " -o '" + (dir_ / (name + ".yaml")).string() + "' --report '" +
                                 (dir_ / (name + ".json")).string() + "' 2>&1";
-    test::ProcessResult r;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (!pipe) return r;
-    char buffer[4096];
-    for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
-      r.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return test::RunShell(command);
   }
 
   // The report without what differs between runs of the same design: the wall time and where
