@@ -106,6 +106,7 @@ bool SimulationRecorder::Record(double t) {
   plant_.EvalOutputs(x.data(), p_.data(), y_.data());
   bool ok = StateOk(x);
   bool finite = true;
+  const bool in_window = InWindow(t);
   for (int j = 0; j < ny_; ++j) {
     const double e = y_[j] - qd_task[outs[j].axis];
     if (!std::isfinite(e)) {
@@ -113,7 +114,6 @@ bool SimulationRecorder::Record(double t) {
       continue;  // metrics and log hold finite samples only
     }
     if (std::abs(e) > o_.error_bound) ok = false;
-    const bool in_window = InWindow(t);
     acc_whole_[j].Add(e);
     if (in_window) acc_window_[j].Add(e);
     if (fine_) {
