@@ -1,9 +1,11 @@
 #include "data/sim_config.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -96,6 +98,110 @@ void ValidateTableChannels(const LoggedRun& run, const std::string& time, const 
     throw ConfigError(std::string(e.what()) + " (the table of " + f["file"].Path() + ", " +
                       f["file"].Where() + ")");
   }
+}
+
+// A file named by a trajectory field: absolute, or relative to the config's folder, then to the
+// current folder (shared data sets are given relative to the project root).
+std::string TrajectoryFile(const Field& f, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  const std::string file = f.AsString();
+  if (fs::path(file).is_absolute()) {
+    if (!fs::exists(file)) f.FailMessage("cannot read " + file + ": no such file");
+    return file;
+  }
+  std::string tried;
+  if (!base_dir.empty()) {
+    const fs::path p = (fs::path(base_dir) / file).lexically_normal();
+    if (fs::exists(p)) return p.string();
+    tried = p.string() + ", ";
+  }
+  if (fs::exists(file)) return file;
+  f.FailMessage("cannot read " + file + ": no such file (tried " + tried +
+                (fs::current_path() / file).lexically_normal().string() + ")");
+}
+
+// The rows of a whitespace-separated text table of numbers (blank lines and text after `#`
+// ignored). A token that is no number fails with the file, line and token.
+std::vector<std::vector<double>> ReadNumberRows(const Field& f, const std::string& file) {
+  std::ifstream in(file);
+  if (!in) f.FailMessage("cannot read " + file);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::vector<double> row;
+    for (std::string w; words >> w;) {
+      double v = 0.0;
+      const auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
+      if (ec != std::errc() || ptr != w.data() + w.size() || !std::isfinite(v))
+        f.FailMessage(file + ":" + std::to_string(line_no) + ": '" + w +
+                      "' is not a finite number");
+      row.push_back(v);
+    }
+    if (!row.empty()) rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// A list of equal-length lists of numbers (a matrix field of a `fourier` trajectory).
+std::vector<std::vector<double>> MatrixField(const Field& f, const std::string& rule) {
+  if (!f.IsSequence() || f.Size() == 0) f.Fail(rule);
+  std::vector<std::vector<double>> rows;
+  for (std::size_t i = 0; i < f.Size(); ++i) {
+    if (!f.At(i).IsSequence()) f.At(i).Fail(rule);
+    rows.push_back(f.At(i).AsDoubles());
+  }
+  return rows;
+}
+
+// `type: fourier` (docs/config.md): the coefficients as matrices in the file or from a
+// gen_params-style table (2n rows x L: rows 1..n hold a_{1..L,j}, rows n+1..2n b_{1..L,j}), q0 as
+// a list or from a file of n numbers.
+FourierOptions ParseFourier(const Field& f, const std::string& base_dir) {
+  f.CheckKeys({"type", "omega_f_rad_s", "duration_s", "q0_is", "q0_rad", "q0_file", "a_rad_s",
+               "b_rad_s", "coefficients_file", "cycles"});
+  FourierOptions o;
+  if (!f["omega_f_rad_s"].IsDefined()) f["omega_f_rad_s"].Fail("the fundamental in rad/s, > 0");
+  o.omega_f_rad_s = f["omega_f_rad_s"].AsDouble();
+  o.duration_s = f.Double("duration_s", 0.0);
+  const std::string q0_is = f.String("q0_is", "mean");
+  if (q0_is == "mean")
+    o.offset = FourierOffset::kMean;
+  else if (q0_is == "start")
+    o.offset = FourierOffset::kStart;
+  else
+    f["q0_is"].Fail("mean (q0 is the constant term) or start (q(0) = q0)");
+  // q0
+  if (f["q0_rad"].IsDefined() == f["q0_file"].IsDefined())
+    f.FailMessage("give exactly one of q0_rad (a list, one per joint) and q0_file");
+  if (f["q0_rad"].IsDefined()) {
+    o.q0 = f["q0_rad"].AsDoubles();
+  } else {
+    const std::string file = TrajectoryFile(f["q0_file"], base_dir);
+    for (const auto& row : ReadNumberRows(f["q0_file"], file))
+      o.q0.insert(o.q0.end(), row.begin(), row.end());
+  }
+  // a, b
+  const bool matrices = f["a_rad_s"].IsDefined() || f["b_rad_s"].IsDefined();
+  if (matrices == f["coefficients_file"].IsDefined())
+    f.FailMessage("give either a_rad_s and b_rad_s (n x L lists) or coefficients_file");
+  if (matrices) {
+    const std::string rule = "a list of n rows (one per joint) of L numbers [rad/s]";
+    o.a = MatrixField(f["a_rad_s"], rule);
+    o.b = MatrixField(f["b_rad_s"], rule);
+  } else {
+    const Field cf = f["coefficients_file"];
+    const std::string file = TrajectoryFile(cf, base_dir);
+    auto rows = ReadNumberRows(cf, file);
+    const std::size_t n = o.q0.size();
+    if (rows.size() != 2 * n)
+      cf.FailMessage(file + " has " + std::to_string(rows.size()) + " rows; expected 2 x " +
+                     std::to_string(n) + " (a then b, one row per joint of q0)");
+    o.a.assign(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(n));
+    o.b.assign(rows.begin() + static_cast<std::ptrdiff_t>(n), rows.end());
+  }
+  return o;
 }
 
 std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::string& base_dir) {
@@ -223,9 +329,13 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
                              get(f["accelerations"]));
     });
   }
+  if (type == "fourier") {
+    const FourierOptions o = ParseFourier(f, base_dir);
+    return wrap([&] { return std::make_unique<FourierTrajectory>(o); });
+  }
   f["type"].Fail(
       "one of rt_robot_3_10, xy_table_4_8, circle (xy_table_4_12), xy_table_5_18, sine, "
-      "quintic, constant, piecewise, csv");
+      "quintic, constant, piecewise, csv, fourier");
 }
 
 }  // namespace

@@ -458,6 +458,76 @@ void ValidateAxisArrays(const std::string& field, const std::vector<std::vector<
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+// Fourier
+
+FourierTrajectory::FourierTrajectory(FourierOptions options) : o_(std::move(options)) {
+  const size_t n = o_.q0.size();
+  if (n == 0) Fail("fourier.q0.size()", "0", ">= 1 (one per joint)");
+  for (size_t j = 0; j < n; ++j) RequireFinite(Index("fourier.q0", j), o_.q0[j]);
+  RequirePositive("fourier.omega_f_rad_s", o_.omega_f_rad_s);
+  for (const auto* m : {&o_.a, &o_.b}) {
+    const std::string name = m == &o_.a ? "fourier.a" : "fourier.b";
+    if (m->size() != n) {
+      Fail(name + ".size()", std::to_string(m->size()),
+           std::to_string(n) + " (one row per joint, as q0)");
+    }
+    for (size_t j = 0; j < n; ++j) {
+      const auto& row = (*m)[j];
+      if (row.empty()) Fail(Index(name, j) + ".size()", "0", ">= 1 harmonic");
+      if (row.size() != o_.a[0].size()) {
+        Fail(Index(name, j) + ".size()", std::to_string(row.size()),
+             std::to_string(o_.a[0].size()) + " (L, as fourier.a[0])");
+      }
+      for (size_t l = 0; l < row.size(); ++l) RequireFinite(Index(Index(name, j), l), row[l]);
+    }
+  }
+  duration_s_ = o_.duration_s;
+  if (duration_s_ == 0.0) {
+    duration_s_ = 2.0 * M_PI / o_.omega_f_rad_s;
+  } else if (!(duration_s_ > 0.0) || !std::isfinite(duration_s_)) {
+    Fail("fourier.duration_s", Num(duration_s_), "0 (one period) or > 0 and finite");
+  }
+  if (o_.offset != FourierOffset::kMean && o_.offset != FourierOffset::kStart) {
+    Fail("fourier.offset", std::to_string(static_cast<int>(o_.offset)), "kMean or kStart");
+  }
+  constant_ = o_.q0;
+  if (o_.offset == FourierOffset::kStart) {
+    for (size_t j = 0; j < n; ++j)
+      for (size_t l = 0; l < o_.b[j].size(); ++l)
+        constant_[j] += o_.b[j][l] / (static_cast<double>(l + 1) * o_.omega_f_rad_s);
+  }
+}
+
+void FourierTrajectory::Evaluate(double t, double* q, double* qd, double* qdd) const {
+  const size_t n = o_.q0.size();
+  const size_t harmonics = o_.a[0].size();
+  for (size_t j = 0; j < n; ++j) {
+    q[j] = constant_[j];
+    qd[j] = 0.0;
+    qdd[j] = 0.0;
+  }
+  for (size_t l = 0; l < harmonics; ++l) {
+    const double w = static_cast<double>(l + 1) * o_.omega_f_rad_s;
+    const double s = std::sin(w * t);
+    const double c = std::cos(w * t);
+    for (size_t j = 0; j < n; ++j) {
+      const double a = o_.a[j][l];
+      const double b = o_.b[j][l];
+      q[j] += (a * s - b * c) / w;
+      qd[j] += a * c + b * s;
+      qdd[j] += w * (b * c - a * s);
+    }
+  }
+}
+
+std::string FourierTrajectory::Describe() const {
+  return o_.name + ", " + Axes(NumAxes()) + ", L = " + std::to_string(NumHarmonics()) +
+         " harmonics of omega_f = " + Num(o_.omega_f_rad_s) +
+         " rad/s, q0 = " + (o_.offset == FourierOffset::kMean ? "mean" : "start point") +
+         ", duration " + Num(duration_s_) + " s";
+}
+
+// ---------------------------------------------------------------------------------------------
 // Factories
 
 std::unique_ptr<Trajectory> RtRobotTrajectory(double duration_s) {

@@ -147,6 +147,58 @@ std::unique_ptr<Trajectory> PiecewiseTrajectory(std::vector<std::unique_ptr<Traj
 std::unique_ptr<Trajectory> RepeatedTrajectory(std::unique_ptr<Trajectory> cycle, int cycles);
 
 // ---------------------------------------------------------------------------------------------
+// Finite Fourier series (excitation trajectories of serial arms).
+
+// Meaning of FourierOptions::q0.
+enum class FourierOffset {
+  // The spec formula as written (serial-robots.md, Swevers et al. 1997): q0 is the constant term,
+  // the mean of q over one period 2 pi / omega_f.
+  kMean,
+  // q0 is the start point q(0): the constant term is q0_j + sum_l b_lj / (l omega_f). This is how
+  // the Panda log of gen_params.txt / gen_q0.txt was commanded (the log starts at q0).
+  kStart,
+};
+
+// Per joint j (axis) with L harmonics of the fundamental omega_f [rad/s]:
+//   q_j(t)   = c_j + sum_{l=1..L} [ a_lj / (l w) sin(l w t) - b_lj / (l w) cos(l w t) ],
+//   q_j'(t)  = sum_l [ a_lj cos(l w t) + b_lj sin(l w t) ],
+//   q_j''(t) = sum_l l w [ -a_lj sin(l w t) + b_lj cos(l w t) ],
+// with c_j = q0_j (kMean) or q0_j + sum_l b_lj / (l w) (kStart). Periodic: evaluated by the
+// formula for every t (like `sine`); Duration() = duration_s.
+// Units: q0 in rad (m for a prismatic joint); a, b in rad/s (m/s); w in rad/s.
+struct FourierOptions {
+  std::vector<double> q0;              // one per joint [rad or m]; >= 1 joint, finite
+  std::vector<std::vector<double>> a;  // a[j][l-1], joint j, harmonic l [rad/s]; n x L, finite
+  std::vector<std::vector<double>> b;  // b[j][l-1] [rad/s]; same shape as a
+  double omega_f_rad_s = 0.0;          // fundamental angular frequency [rad/s]; > 0
+  double duration_s = 0.0;             // Duration() [s]; 0 = one period 2 pi / omega_f; else > 0
+  FourierOffset offset = FourierOffset::kMean;  // what q0 means; default the spec formula
+  std::string name = "fourier";                 // used by Describe()
+};
+
+// The finite Fourier trajectory of FourierOptions (exact derivatives).
+class FourierTrajectory final : public Trajectory {
+ public:
+  // Throws std::invalid_argument naming the field ("fourier.a[2].size() = 4; expected 5 (L, as
+  // a[0])").
+  explicit FourierTrajectory(FourierOptions options);
+  int NumAxes() const override { return static_cast<int>(o_.q0.size()); }
+  double Duration() const override { return duration_s_; }
+  void Evaluate(double t, double* q, double* qd, double* qdd) const override;
+  std::string Describe() const override;
+
+  const FourierOptions& Options() const { return o_; }
+  int NumHarmonics() const { return static_cast<int>(o_.a[0].size()); }
+  // The constant term c_j of q_j (see the class comment) [rad or m].
+  double Constant(int joint) const { return constant_[static_cast<size_t>(joint)]; }
+
+ private:
+  FourierOptions o_;
+  double duration_s_;
+  std::vector<double> constant_;
+};
+
+// ---------------------------------------------------------------------------------------------
 // Sampled table.
 
 // Trajectory through samples (t[k], q_per_axis[i][k]), t in s, positions in m or rad:
