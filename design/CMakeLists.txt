@@ -24,7 +24,9 @@ if(ADAPTUNE_DESIGN_SOURCES)
   add_library(adaptune_design STATIC ${ADAPTUNE_DESIGN_SOURCES})
   target_include_directories(adaptune_design PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                    $<INSTALL_INTERFACE:${ADAPTUNE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(adaptune_design PUBLIC adaptune_data Ceres::ceres ${CMAKE_DL_LIBS})
+  # adaptune_data_urdf: the excitation spec reads the chain from a URDF (design/excitation_spec.cc).
+  target_link_libraries(adaptune_design PUBLIC adaptune_data adaptune_data_urdf Ceres::ceres
+                        ${CMAKE_DL_LIBS})
   # Where LoadSolvers (design/optimizer.cc) looks for the module: by this file name, first at
   # this path relative to the running program (the installed layout bin/ -> lib/adaptune/), then
   # through the program's RUNPATH. In the build tree every program gets the module's build
