@@ -6,6 +6,7 @@
 #include "cli/checks.h"
 #include "cli/design.h"
 #include "cli/emit.h"
+#include "cli/excite.h"
 #include "cli/identify.h"
 #include "cli/observer.h"
 #include "cli/pipeline.h"
@@ -64,6 +65,13 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "controller gains as ros2_control (pid/JTC), C header, YAML; fitted friction as URDF/MuJoCo");
   SetupEmit(*emit_cmd, emit);
 
+  ExciteOptions excite;
+  CLI::App* excite_cmd = app.add_subcommand(
+      "excite",
+      "excitation trajectory for a serial arm: Fourier coefficients minimising the "
+      "base regressor's condition number within the joint limits");
+  SetupExcite(*excite_cmd, excite);
+
   PipelineOptions pipeline;
   CLI::App* pipeline_cmd = app.add_subcommand(
       "pipeline", "logged run -> identify -> design -> emit and poles, in one reproducible run");
@@ -91,6 +99,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (emit_cmd->parsed()) return RunEmit(emit, out, err);
     if (identify_cmd->parsed()) return RunIdentify(identify, out, err);
     if (pipeline_cmd->parsed()) return RunPipeline(pipeline, out, err);
+    if (excite_cmd->parsed()) return RunExcite(excite, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
