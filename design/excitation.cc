@@ -357,6 +357,9 @@ ExcitationSummary DesignExcitation(const SerialChain& chain, const BaseParameter
   s.coefficients = coords.ToOptions(s.optimizer.x_best.empty() ? problem.x0 : s.optimizer.x_best);
   const FourierTrajectory best(s.coefficients);
   s.optimised = Metrics(Sweep(chain, base, best, instants, beta), N, options.scaling);
+  if (!options.torque_limits)  // not a constraint: not part of the usage either
+    for (auto* m : {&s.optimised, &s.baseline})
+      for (auto& u : m->usage) u.torque = 0.0;
   s.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }

@@ -108,6 +108,8 @@ TEST(Examples, EveryExampleLoadsAndRuns) {
     if (name.rfind("design_", 0) == 0) continue;
     // pipeline_*.yaml are `adaptune pipeline` files and their --expect files.
     if (name.rfind("pipeline_", 0) == 0) continue;
+    // excite_*.yaml are `adaptune excite` specs (tests/cli/excite_cli_test.cc).
+    if (name.rfind("excite_", 0) == 0) continue;
     ++count;
     const std::string path = entry.path().string();
     CliResult r;
