@@ -75,12 +75,16 @@ void CheckOutputPath(const std::string& flag, const std::string& path) {
   if (!fs::is_directory(ps)) fail(parent.string() + " is not a folder");
 }
 
-void AddWorkLimitOptions(CLI::App& app, WorkLimits& limits) {
-  app.add_option("--max-steps", limits.max_steps,
+void AddMaxStepsOption(CLI::App& app, double& max_steps) {
+  app.add_option("--max-steps", max_steps,
                  "refuse a run estimated to take more integrator steps than this, in total "
                  "(docs/cli.md, Limits)")
       ->default_val(kDefaultMaxSteps)
       ->check(FiniteNumber(1));
+}
+
+void AddWorkLimitOptions(CLI::App& app, WorkLimits& limits) {
+  AddMaxStepsOption(app, limits.max_steps);
   app.add_option("--max-log-rows", limits.max_log_rows,
                  "refuse a simulation whose log would hold more rows in memory than this")
       ->default_val(kDefaultMaxLogRows)

@@ -26,6 +26,8 @@ void CheckOutputPath(const std::string& flag, const std::string& path);
 
 // Adds --max-steps and --max-log-rows (data/work_limits.h), each a finite number >= 1.
 void AddWorkLimitOptions(CLI::App& app, WorkLimits& limits);
+// Adds --max-steps alone (`identify`: the integrator steps of an output-error fit).
+void AddMaxStepsOption(CLI::App& app, double& max_steps);
 
 // One output of a command: the path and its full contents.
 struct OutputFile {

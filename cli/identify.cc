@@ -254,6 +254,7 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
                  "residual)");
   app.add_flag("--json", o.json, "print the report JSON on stdout instead of the brief report");
   AddFigureOptions(app, o.figures);
+  AddMaxStepsOption(app, o.max_steps);
   app.add_flag("--progress", o.progress,
                "method oe: show the iteration progress line on stderr even when it is not a "
                "terminal (shown on a terminal anyway)");
@@ -274,6 +275,7 @@ void SetupIdentify(CLI::App& app, IdentifyOptions& o) {
 int RunIdentify(const IdentifyOptions& o, std::ostream& out, std::ostream& err) {
   IdentifySpec spec = LoadIdentifySpec(o.spec, o.overrides);
   SelectRuns(spec, o.runs, o.validate, "--run", "--validate");
+  spec.oe.options.max_steps = o.max_steps;
   std::vector<ExpectedParameter> expected;
   if (!o.expect.empty()) expected = LoadExpectedParameters(o.expect, o.rtol);
   if (!o.output.empty()) CheckOutputPath("-o", o.output);

@@ -1,6 +1,6 @@
 // `adaptune identify SPEC.yaml [--set key=value]... [--run FILE]... [--validate FILE]...
 //  [-o fitted.yaml] [--report report.json] [--residuals series.csv|.mat] [--json]
-//  [--expect EXPECTED.yaml [--rtol R]]`
+//  [--expect EXPECTED.yaml [--rtol R]] [--max-steps N]`
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/figure_output.h"
+#include "data/work_limits.h"
 
 namespace adaptune::cli {
 
@@ -24,7 +25,8 @@ struct IdentifyOptions {
   std::string expect;                  // --expect: expected-parameter YAML
   double rtol = -1.0;                  // --rtol: default relative tolerance (< 0 = the file's)
   bool progress = false;  // --progress: the progress line of an oe fit also when not a terminal
-  FigureOutputOptions figures;  // --plot, --html
+  FigureOutputOptions figures;          // --plot, --html
+  double max_steps = kDefaultMaxSteps;  // --max-steps: integrator steps of an oe fit
 };
 
 void SetupIdentify(CLI::App& app, IdentifyOptions& options);

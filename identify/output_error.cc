@@ -501,6 +501,7 @@ bool OutputErrorOptions::IsValid(std::string* why) const {
   if (num_threads < 1) return fail("num_threads", num_threads, ">= 1");
   if (!(null_space_tolerance > 0 && null_space_tolerance < 1))
     return fail("null_space_tolerance", null_space_tolerance, "in (0, 1)");
+  if (!(max_steps > 0)) return fail("max_steps", max_steps, "> 0");
   if (!residual_analysis.IsValid(why)) {
     *why = "residual_analysis." + *why;
     return false;
@@ -580,9 +581,27 @@ class ProgressCallback : public ceres::IterationCallback {
 
 }  // namespace
 
+namespace {
+// Refuses a fit whose estimated integrator steps (OutputErrorOptions::max_steps) pass the limit.
+void CheckWork(const OutputErrorProblem& pr, const OutputErrorOptions& o) {
+  double samples = 0.0;
+  for (const auto& r : pr.runs)
+    if (!r.measured.empty()) samples += static_cast<double>(r.measured[0].size());
+  const double evaluations = o.max_iterations + 2.0;
+  const double steps = samples * o.substeps * evaluations;
+  if (steps <= o.max_steps) return;
+  Throw("options: the fit takes about " + Num(steps) + " integrator steps (" + Num(samples) +
+        " samples in " + std::to_string(pr.runs.size()) + " run(s) x substeps " +
+        std::to_string(o.substeps) + " x (max_iterations " + std::to_string(o.max_iterations) +
+        " + 2) cost evaluations); expected at most " + Num(o.max_steps) +
+        " (raise the limit with --max-steps N, or lower oe.options.max_iterations or substeps)");
+}
+}  // namespace
+
 OutputErrorSummary FitOutputError(const OutputErrorProblem& pr, const OutputErrorOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const Prepared P = Prepare(pr, o);
+  CheckWork(pr, o);
   const Plant& plant = *P.plant;
   const int nf = static_cast<int>(P.free.size());
   OutputErrorSummary sum;

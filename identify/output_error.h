@@ -114,6 +114,11 @@ struct OutputErrorOptions {
   // Relative singular value of the column-scaled Jacobian below which a direction counts as
   // unidentifiable (in (0, 1)).
   double null_space_tolerance = 1e-8;
+  // Work limit: the fit is refused before it starts (std::invalid_argument naming the figures)
+  // when its estimated integrator steps, samples of all runs x substeps x (max_iterations + 2)
+  // cost evaluations (one simulation of every run each, the Jacobian's dual numbers riding in the
+  // same pass; the + 2 are the start and the final simulation), pass this (> 0).
+  double max_steps = 1e9;
   // Called after every iteration (on the solver's thread); may be empty.
   std::function<void(const FitProgress&)> progress;
 

@@ -153,6 +153,24 @@ std::vector<Case> Corpus() {
         "6 scenario(s) x "
         "(optimizer.max_evaluations 1600 + 2)",
         "--max-steps N"}});
+  // Output error: the fit's simulations are counted before the solver starts (a log at rest is
+  // enough; nothing is fitted).
+  std::string rest_log = "t,T1_cmd,T3_cmd,phi1_measured,phi2_measured,phi3_measured\n";
+  for (int k = 0; k < 3000; ++k) rest_log += std::to_string(k * 1e-3) + ",0,0,0,0,0\n";
+  const std::string oe_spec = ReadText(Example("identify_xy_flex_oe.yaml"));
+  c.push_back({"identify_oe_work_over_the_limit",
+               {{"spec.yaml", oe_spec}, {"xy_flex_log.csv", rest_log}},
+               {"identify", "$D/spec.yaml", "--set", "oe.options.max_iterations=100000000", "-o",
+                "$D/fitted.yaml", "--report", "$D/r.json"},
+               kExitBadInput,
+               {"$D/spec.yaml: oe.options: the fit takes about 1.5e+12 integrator steps (1500 "
+                "samples in 3 run(s) x substeps 10 x (max_iterations 100000000 + 2) cost "
+                "evaluations); expected at most 1e+09 (raise the limit with --max-steps N"}});
+  c.push_back({"identify_max_steps_flag_is_the_limit",
+               {{"spec.yaml", oe_spec}, {"xy_flex_log.csv", rest_log}},
+               {"identify", "$D/spec.yaml", "--max-steps", "1e4", "-o", "$D/fitted.yaml"},
+               kExitBadInput,
+               {"the fit takes about 1.53e+06 integrator steps", "expected at most 10000"}});
   c.push_back({"design_sample_count",
                {},
                {"design", Example("design_rt_robot_w1.yaml"), "--set",
