@@ -68,11 +68,13 @@ void PrintReport(const DesignProblem& p, const DesignRunSummary& s, bool md, std
         << ", " << o.num_starts << " start(s)): " << DesignStatusName(o.status) << " ("
         << o.raw_status << "), " << o.num_evaluations << " evaluations, " << Num(o.time_s, 3)
         << " s on " << s.execution << ".\n\n";
+    if (!s.gradient_note.empty()) out << s.gradient_note << ".\n\n";
     out << "## Variables\n\n";
   } else {
     out << p.source << ": " << p.variables.size() << " variable(s), " << p.scenarios.size()
         << " scenario(s), " << s.constraint_names.size() << " constraint(s)\n";
     out << "  optimiser " << p.optimizer.algorithm << ": " << o.BriefReport() << "\n";
+    if (!s.gradient_note.empty()) out << "  " << s.gradient_note << "\n";
   }
   const std::vector<int> w4 = {34, 14, 14, 24};
   row({"variable", "baseline", "optimum", "bounds"}, w4);

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
+#include "design/design_gradient.h"
 #include "design/design_result_codec.h"
 #include "design/rfpt_design.h"
 
@@ -20,20 +22,6 @@ std::string Short(double v) {
   os.precision(6);
   os << v;
   return os.str();
-}
-
-double Figure(const ErrorMetrics& m, ObjectiveTerm::Metric metric, double span_s) {
-  switch (metric) {
-    case ObjectiveTerm::kMaxAbs:
-      return m.max_abs;
-    case ObjectiveTerm::kMeanAbs:
-      return m.mean_abs;
-    case ObjectiveTerm::kRms:
-      return m.rms;
-    case ObjectiveTerm::kIae:
-      return m.mean_abs * span_s;  // rectangle rule over the samples
-  }
-  return 0.0;
 }
 
 // Exact text of a double (hex float), for cache keys.
@@ -89,6 +77,7 @@ DesignEvaluator::DesignEvaluator(const DesignProblem& problem,
       executor_(executor ? std::move(executor)
                          : std::make_shared<ThreadBatchExecutor>(problem.threads)) {
   problem_.base = YAML::Clone(problem.base);
+  if (problem_.gradient == GradientMode::kExact) plan_ = PlanExactGradients(problem_);
   const DesignConstraints& c = problem_.constraints;
   if (c.all_stable) constraint_names_.push_back("all scenarios stable");
   for (std::size_t i = 0; i < c.poles.size(); ++i) {
@@ -116,6 +105,20 @@ DesignEvaluator::DesignEvaluator(const DesignProblem& problem,
                                      ? std::string(" over the run")
                                      : " over [" + Short(c.contraction.window_s[0]) + ", " +
                                            Short(c.contraction.window_s[1]) + "] s"));
+}
+
+std::string DesignEvaluator::GradientNote() const {
+  if (problem_.gradient != GradientMode::kExact) return "";
+  const OptimizerOptions& o = problem_.optimizer;
+  static const std::set<std::string> kGradientBased = {"slsqp", "mma", "lbfgs", "ipopt"};
+  if (!kGradientBased.count(o.algorithm) &&
+      !(o.algorithm == "mlsl" && kGradientBased.count(o.local_algorithm)))
+    return "gradient: exact has no effect: " + o.algorithm + " does not use gradients";
+  if (!UsesExactGradients())
+    return "gradient: finite differences (exact gradients not available: " + plan_.unsupported +
+           ")";
+  return "gradient: exact (forward-mode automatic differentiation of the scenarios; pole "
+         "constraints by central differences of the linearisation)";
 }
 
 std::vector<double> DesignEvaluator::ToCoordinates(const std::vector<double>& values) const {
@@ -178,13 +181,7 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
         else
           r.scenarios[s].observer_error = "observer: " + design->message;
       }
-    for (std::size_t i = 0; i < problem_.constraints.poles.size(); ++i)
-      for (double t : problem_.constraints.poles[i].at_s) {
-        PoleCheck pc;
-        pc.constraint = static_cast<int>(i);
-        pc.t_s = t;
-        r.poles.push_back(pc);
-      }
+    r.poles = PoleChecks();
   }
   const int npole = results.empty() ? 0 : static_cast<int>(results[0].poles.size());
   const int per_point = ns + npole;
@@ -202,18 +199,8 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
         return;
       }
       const SimulationConfig& c = *sims[p * ns + k];
-      SimulationOptions o = c.options;
-      if (!ob.window_s.empty()) {
-        o.window_start_s = ob.window_s[0];
-        o.window_end_s = ob.window_s[1];
-      }
-      // The contraction estimate reads every control cycle's deformed input from the log.
+      const SimulationOptions o = ScenarioOptions(c);
       const ContractionConstraint& cc = problem_.constraints.contraction;
-      o.log_every =
-          cc.Enabled() ? 1 : std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
-      // The points between the control instants only when a term asks for them (`at: all`).
-      o.inter_sample_metrics = false;
-      for (const ObjectiveTerm& term : ob.terms) o.inter_sample_metrics |= term.inter_sample;
       const SimulationSummary sum = Simulate(c.Problem(), o);
       if (cc.Enabled() && sum.IsUsable())
         sr.contraction = EstimateContraction(sum.log, cc.channels, cc.window_s);
@@ -246,7 +233,7 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
             const double span = term.over_window
                                     ? std::min(ob.window_s[1], sum.simulated_s) - ob.window_s[0]
                                     : sum.simulated_s;
-            v = term.weight * Figure(fig, term.metric, std::max(0.0, span)) / term.scale;
+            v = TermValue(term, fig.max_abs, fig.mean_abs, fig.rms, std::max(0.0, span));
           }
         sr.term_values.push_back(v);
         sr.value += v;
@@ -257,38 +244,7 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
       sr.value += sr.effort_value;
       if (!sum.IsUsable() || !std::isfinite(sr.value)) sr.value = ob.diverged_value;
     } else {
-      PoleCheck& pc = r.poles[k - ns];
-      const PoleConstraint& spec = problem_.constraints.poles[pc.constraint];
-      const SimulationConfig& c = *bases[p];
-      LinearisationOptions lo = spec.options;
-      lo.t_s = pc.t_s;
-      lo.a_star = c.controller_model_parameters;
-      for (double& a : lo.a_star) a *= spec.a_star_fraction;
-      try {
-        pc.analysis = AnalysePoles(Linearise(c, lo));
-        pc.ok = true;
-      } catch (const std::exception& e) {
-        pc.error = e.what();
-        return;
-      }
-      pc.max_abs_rad_s = 0.0;
-      pc.min_damping = 1.0;
-      pc.max_real_rad_s = -std::numeric_limits<double>::infinity();
-      double min_control = std::numeric_limits<double>::infinity(), max_adapt = 0.0;
-      for (const Pole& pole : pc.analysis.poles) {
-        if (pole.structural_zero) continue;
-        pc.max_abs_rad_s = std::max(pc.max_abs_rad_s, pole.natural_frequency_rad_s);
-        pc.min_damping = std::min(pc.min_damping, pole.damping_ratio);
-        pc.max_real_rad_s = std::max(pc.max_real_rad_s, pole.re);
-        if (pole.kind == StateKind::kControl)
-          min_control = std::min(min_control, pole.natural_frequency_rad_s);
-        if (pole.kind == StateKind::kAdaptation)
-          max_adapt = std::max(max_adapt, pole.natural_frequency_rad_s);
-      }
-      if (!std::isfinite(pc.max_real_rad_s)) pc.max_real_rad_s = 0.0;
-      pc.adaptation_fraction = std::isfinite(min_control) && min_control > 0
-                                   ? max_adapt / min_control
-                                   : std::numeric_limits<double>::infinity();
+      RunPoleCheck(*bases[p], &r.poles[k - ns]);
     }
   };
   // Slots of points that could not be built stay as they are on every process.
@@ -311,6 +267,102 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
   executor_->Run(tasks);
   for (auto& r : results) Finish(&r);
   return results;
+}
+
+std::vector<PoleCheck> DesignEvaluator::PoleChecks() const {
+  std::vector<PoleCheck> checks;
+  for (std::size_t i = 0; i < problem_.constraints.poles.size(); ++i)
+    for (double t : problem_.constraints.poles[i].at_s) {
+      PoleCheck pc;
+      pc.constraint = static_cast<int>(i);
+      pc.t_s = t;
+      checks.push_back(pc);
+    }
+  return checks;
+}
+
+std::vector<double> DesignEvaluator::PoleConstraintValues(const std::vector<double>& values) const {
+  std::vector<PoleCheck> checks = PoleChecks();
+  std::vector<double> c;
+  try {
+    const SimulationConfig base = BuildConfig(problem_, values, nullptr);
+    for (PoleCheck& pc : checks) RunPoleCheck(base, &pc);
+  } catch (const std::invalid_argument&) {
+    for (PoleCheck& pc : checks) pc.ok = false;
+  }
+  AppendPoleConstraints(checks, &c);
+  return c;
+}
+
+SimulationOptions DesignEvaluator::ScenarioOptions(const SimulationConfig& c) const {
+  const DesignObjective& ob = problem_.objective;
+  SimulationOptions o = c.options;
+  if (!ob.window_s.empty()) {
+    o.window_start_s = ob.window_s[0];
+    o.window_end_s = ob.window_s[1];
+  }
+  // The contraction estimate reads every control cycle's deformed input from the log.
+  o.log_every = problem_.constraints.contraction.Enabled()
+                    ? 1
+                    : std::max(1, static_cast<int>(o.duration_s / o.sample_period_s));
+  // The points between the control instants only when a term asks for them (`at: all`).
+  o.inter_sample_metrics = false;
+  for (const ObjectiveTerm& term : ob.terms) o.inter_sample_metrics |= term.inter_sample;
+  return o;
+}
+
+void DesignEvaluator::RunPoleCheck(const SimulationConfig& c, PoleCheck* out) const {
+  PoleCheck& pc = *out;
+  const PoleConstraint& spec = problem_.constraints.poles[pc.constraint];
+  LinearisationOptions lo = spec.options;
+  lo.t_s = pc.t_s;
+  lo.a_star = c.controller_model_parameters;
+  for (double& a : lo.a_star) a *= spec.a_star_fraction;
+  try {
+    pc.analysis = AnalysePoles(Linearise(c, lo));
+    pc.ok = true;
+  } catch (const std::exception& e) {
+    pc.error = e.what();
+    return;
+  }
+  pc.max_abs_rad_s = 0.0;
+  pc.min_damping = 1.0;
+  pc.max_real_rad_s = -std::numeric_limits<double>::infinity();
+  double min_control = std::numeric_limits<double>::infinity(), max_adapt = 0.0;
+  for (const Pole& pole : pc.analysis.poles) {
+    if (pole.structural_zero) continue;
+    pc.max_abs_rad_s = std::max(pc.max_abs_rad_s, pole.natural_frequency_rad_s);
+    pc.min_damping = std::min(pc.min_damping, pole.damping_ratio);
+    pc.max_real_rad_s = std::max(pc.max_real_rad_s, pole.re);
+    if (pole.kind == StateKind::kControl)
+      min_control = std::min(min_control, pole.natural_frequency_rad_s);
+    if (pole.kind == StateKind::kAdaptation)
+      max_adapt = std::max(max_adapt, pole.natural_frequency_rad_s);
+  }
+  if (!std::isfinite(pc.max_real_rad_s)) pc.max_real_rad_s = 0.0;
+  pc.adaptation_fraction = std::isfinite(min_control) && min_control > 0
+                               ? max_adapt / min_control
+                               : std::numeric_limits<double>::infinity();
+}
+
+void DesignEvaluator::AppendPoleConstraints(const std::vector<PoleCheck>& poles,
+                                            std::vector<double>* c) const {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < problem_.constraints.poles.size(); ++i) {
+    const PoleConstraint& spec = problem_.constraints.poles[i];
+    for (std::size_t j = 0; j < spec.at_s.size(); ++j, ++k) {
+      const PoleCheck& pc = poles[k];
+      const bool ok = pc.ok;
+      if (spec.max_abs_rad_s > 0)
+        c->push_back(ok ? pc.max_abs_rad_s / spec.max_abs_rad_s - 1.0 : 1.0);
+      if (spec.min_damping >= 0) c->push_back(ok ? spec.min_damping - pc.min_damping : 1.0);
+      if (spec.max_adaptation_fraction > 0)
+        c->push_back(ok && std::isfinite(pc.adaptation_fraction)
+                         ? pc.adaptation_fraction / spec.max_adaptation_fraction - 1.0
+                         : 1.0);
+      if (spec.stable) c->push_back(ok ? pc.max_real_rad_s : 1.0);
+    }
+  }
 }
 
 void DesignEvaluator::Finish(DesignPointResult* r) const {
@@ -339,23 +391,7 @@ void DesignEvaluator::Finish(DesignPointResult* r) const {
     for (const auto& s : r->scenarios) c += s.Ok() ? 0.0 : 1.0;
     r->constraints.push_back(c > 0 ? c : -1.0);
   }
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pb.constraints.poles.size(); ++i) {
-    const PoleConstraint& spec = pb.constraints.poles[i];
-    for (std::size_t j = 0; j < spec.at_s.size(); ++j, ++k) {
-      const PoleCheck& pc = r->poles[k];
-      const bool ok = pc.ok;
-      if (spec.max_abs_rad_s > 0)
-        r->constraints.push_back(ok ? pc.max_abs_rad_s / spec.max_abs_rad_s - 1.0 : 1.0);
-      if (spec.min_damping >= 0)
-        r->constraints.push_back(ok ? spec.min_damping - pc.min_damping : 1.0);
-      if (spec.max_adaptation_fraction > 0)
-        r->constraints.push_back(ok && std::isfinite(pc.adaptation_fraction)
-                                     ? pc.adaptation_fraction / spec.max_adaptation_fraction - 1.0
-                                     : 1.0);
-      if (spec.stable) r->constraints.push_back(ok ? pc.max_real_rad_s : 1.0);
-    }
-  }
+  AppendPoleConstraints(r->poles, &r->constraints);
   for (int in : peak_inputs_) {
     double peak = 0.0;
     for (const auto& s : r->scenarios)
@@ -401,6 +437,173 @@ void DesignEvaluator::EvaluateBatch(const std::vector<std::vector<double>>& coor
   }
 }
 
+void DesignEvaluator::DerivativesBatch(const std::vector<std::vector<double>>& coordinates,
+                                       std::vector<Derivatives>* out) const {
+  const int np = static_cast<int>(coordinates.size());
+  const int ns = static_cast<int>(problem_.scenarios.size());
+  const int nv = static_cast<int>(problem_.variables.size());
+  const bool poles = !problem_.constraints.poles.empty();
+  // Per point: the scenarios on Jets, then (with pole constraints) the pole constraints at
+  // x - h e_j and x + h e_j per variable (central differences of the cheap linearisation).
+  const int per_point = ns + (poles ? 2 * nv : 0);
+  std::vector<std::vector<double>> values(np);
+  std::vector<std::vector<std::unique_ptr<SimulationConfig>>> sims(np);
+  std::vector<std::string> errors(np);
+  std::vector<std::vector<double>> lo(np), hi(np);  // the difference points' coordinates
+  for (int p = 0; p < np; ++p) {
+    values[p] = FromCoordinates(coordinates[p]);
+    try {
+      for (int s = 0; s < ns; ++s)
+        sims[p].push_back(std::make_unique<SimulationConfig>(
+            BuildConfig(problem_, values[p], &problem_.scenarios[s])));
+    } catch (const std::invalid_argument& e) {
+      errors[p] = e.what();
+    }
+    for (int j = 0; j < nv; ++j) {
+      const DesignVariable& v = problem_.variables[j];
+      const double lower = v.ToCoordinate(v.lower), upper = v.ToCoordinate(v.upper);
+      const double h = problem_.optimizer.fd_step_rel * (upper - lower);
+      lo[p].push_back(std::max(lower, coordinates[p][j] - h));
+      hi[p].push_back(std::min(upper, coordinates[p][j] + h));
+    }
+  }
+  std::vector<ScenarioDerivatives> scen(static_cast<std::size_t>(np) * ns);
+  std::vector<std::vector<double>> pole_values(static_cast<std::size_t>(np) * 2 * nv);
+  BatchTasks tasks;
+  tasks.count = np * per_point;
+  tasks.run = [&](int task) {
+    const int p = task / per_point, k = task % per_point;
+    if (!errors[p].empty()) return;
+    if (k < ns) {
+      const SimulationConfig& c = *sims[p][k];
+      scen[p * ns + k] = DifferentiateScenario(problem_.objective, c, ScenarioOptions(c),
+                                               ControllerSensitivity(plan_, c, values[p]));
+      return;
+    }
+    const int j = (k - ns) / 2;
+    std::vector<double> x = coordinates[p];
+    x[j] = (k - ns) % 2 == 0 ? lo[p][j] : hi[p][j];
+    pole_values[p * 2 * nv + (k - ns)] = PoleConstraintValues(FromCoordinates(x));
+  };
+  tasks.save = [&](int task, BatchWriter* w) {
+    const int p = task / per_point, k = task % per_point;
+    if (!errors[p].empty()) return;
+    if (k >= ns) return w->Put(pole_values[p * 2 * nv + (k - ns)]);
+    const ScenarioDerivatives& d = scen[p * ns + k];
+    w->Put(d.ok);
+    w->Put(d.value);
+    w->Put(d.d_value);
+    w->Put(d.peak_command);
+    w->Put(static_cast<std::uint64_t>(d.d_peak_command.size()));
+    for (const auto& row : d.d_peak_command) w->Put(row);
+  };
+  tasks.load = [&](int task, BatchReader* in) {
+    const int p = task / per_point, k = task % per_point;
+    if (!errors[p].empty()) return;
+    if (k >= ns) return in->Get(&pole_values[p * 2 * nv + (k - ns)]);
+    ScenarioDerivatives& d = scen[p * ns + k];
+    in->Get(&d.ok);
+    in->Get(&d.value);
+    in->Get(&d.d_value);
+    in->Get(&d.peak_command);
+    std::uint64_t rows = 0;
+    in->Get(&rows);
+    d.d_peak_command.resize(rows);
+    for (auto& row : d.d_peak_command) in->Get(&row);
+  };
+  executor_->Run(tasks);
+
+  out->assign(np, Derivatives{});
+  for (int p = 0; p < np; ++p) {
+    if (!errors[p].empty()) {
+      (*out)[p].ok = false;
+      continue;
+    }
+    const std::vector<ScenarioDerivatives> s(scen.begin() + p * ns, scen.begin() + (p + 1) * ns);
+    const std::vector<std::vector<double>> pv(pole_values.begin() + p * 2 * nv,
+                                              pole_values.begin() + (p + 1) * 2 * nv);
+    (*out)[p] = AssembleDerivatives(values[p], s, pv, lo[p], hi[p]);
+  }
+}
+
+Derivatives DesignEvaluator::AssembleDerivatives(
+    const std::vector<double>& values, const std::vector<ScenarioDerivatives>& scen,
+    const std::vector<std::vector<double>>& pole_values, const std::vector<double>& lo,
+    const std::vector<double>& hi) const {
+  const DesignProblem& pb = problem_;
+  const int nv = static_cast<int>(pb.variables.size());
+  const bool epigraph = pb.objective.epigraph;
+  const int n = nv + (epigraph ? 1 : 0);
+  // d value / d coordinate: 1, or value ln 10 on a log scale.
+  std::vector<double> chain(nv, 1.0);
+  for (int j = 0; j < nv; ++j)
+    if (pb.variables[j].log_scale) chain[j] = values[j] * std::log(10.0);
+  // A scenario's value and gradient in coordinates (a diverged run scores a constant).
+  auto scenario_value = [&](std::size_t s) {
+    return scen[s].ok ? scen[s].value : pb.objective.diverged_value;
+  };
+  auto gradient = [&](const std::vector<double>& d_values, bool ok) {
+    std::vector<double> g(n, 0.0);
+    if (ok)
+      for (int j = 0; j < nv; ++j) g[j] = d_values[j] * chain[j];
+    return g;
+  };
+  Derivatives d;
+  // Objective: t (epigraph); the worst scenario's gradient (the first of equal worst ones: a
+  // subgradient of the max); or the weighted mean of the gradients.
+  d.objective.assign(n, 0.0);
+  if (epigraph) {
+    d.objective[nv] = 1.0;
+  } else if (pb.objective.worst_case) {
+    std::size_t worst = 0;
+    for (std::size_t s = 1; s < scen.size(); ++s)
+      if (scenario_value(s) > scenario_value(worst)) worst = s;
+    d.objective = gradient(scen[worst].d_value, scen[worst].ok);
+  } else {
+    double wsum = 0.0;
+    for (std::size_t s = 0; s < scen.size(); ++s) {
+      const std::vector<double> g = gradient(scen[s].d_value, scen[s].ok);
+      for (int j = 0; j < n; ++j) d.objective[j] += pb.scenarios[s].weight * g[j];
+      wsum += pb.scenarios[s].weight;
+    }
+    for (double& v : d.objective) v /= wsum;
+  }
+  // Constraints, rows in the order of ConstraintNames(), then the epigraph's.
+  auto row = [&](std::vector<double> r) {
+    d.constraints.insert(d.constraints.end(), r.begin(), r.end());
+  };
+  if (pb.constraints.all_stable) row(std::vector<double>(n, 0.0));  // piecewise constant
+  if (!pb.constraints.poles.empty()) {
+    const std::size_t nc = pole_values.empty() ? 0 : pole_values[0].size();
+    for (std::size_t i = 0; i < nc; ++i) {
+      std::vector<double> r(n, 0.0);
+      for (int j = 0; j < nv; ++j)
+        if (hi[j] > lo[j])
+          r[j] = (pole_values[2 * j + 1][i] - pole_values[2 * j][i]) / (hi[j] - lo[j]);
+      row(r);
+    }
+  }
+  for (int in : peak_inputs_) {
+    // The scenario of the largest peak (a subgradient of the max over scenarios and time).
+    std::size_t at = 0;
+    double peak = -1.0;
+    for (std::size_t s = 0; s < scen.size(); ++s)
+      if (scen[s].ok && scen[s].peak_command[in] > peak) peak = scen[s].peak_command[in], at = s;
+    std::vector<double> r =
+        peak >= 0 ? gradient(scen[at].d_peak_command[in], true) : std::vector<double>(n, 0.0);
+    for (double& v : r) v /= pb.constraints.peak_command[in];
+    row(r);
+  }
+  if (epigraph)
+    for (std::size_t s = 0; s < scen.size(); ++s) {
+      std::vector<double> r = gradient(scen[s].d_value, scen[s].ok);
+      r[nv] = -1.0;
+      for (double& v : r) v /= epigraph_scale_;
+      row(r);
+    }
+  return d;
+}
+
 int DesignEvaluator::NumOptimizerConstraints() const {
   return NumConstraints() +
          (problem_.objective.epigraph ? static_cast<int>(problem_.scenarios.size()) : 0);
@@ -431,6 +634,11 @@ OptimizationProblem DesignEvaluator::MakeOptimizationProblem() const {
   }
   op.evaluate_batch = [this](const std::vector<std::vector<double>>& points,
                              std::vector<Evaluation>* out) { EvaluateBatch(points, out); };
+  if (UsesExactGradients())
+    op.evaluate_derivatives = [this](const std::vector<std::vector<double>>& points,
+                                     std::vector<Derivatives>* out) {
+      DerivativesBatch(points, out);
+    };
   return op;
 }
 

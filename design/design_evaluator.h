@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "design/batch_executor.h"
+#include "design/design_gradient.h"
 #include "design/design_problem.h"
 #include "design/observer.h"
 #include "design/optimizer.h"
@@ -96,12 +97,41 @@ class DesignEvaluator {
   // Observer designs run so far (distinct observer sections and sample periods; each is designed
   // once and reused by every evaluation that has the same one).
   int NumObserverDesigns() const;
-  // The problem in optimiser coordinates, with evaluate_batch bound to this evaluator (which
-  // must outlive it).
+  // The problem in optimiser coordinates, with evaluate_batch (and, with exact gradients,
+  // evaluate_derivatives) bound to this evaluator (which must outlive it).
   OptimizationProblem MakeOptimizationProblem() const;
+
+  // optimizer.gradient = exact and the problem allows it (design/design_gradient.h).
+  bool UsesExactGradients() const {
+    return problem_.gradient == GradientMode::kExact && plan_.Supported();
+  }
+  // For the report: how the gradients are taken when the problem asks for exact ones, and why
+  // not when they are not available; "" when it does not ask.
+  std::string GradientNote() const;
+  // The optimiser's evaluate_derivatives: points in optimiser coordinates. The scenario values'
+  // gradients are exact (forward-mode Jets); the pole constraints' rows are central differences
+  // of the linearisation (step fd_step_rel x the coordinate range); stability rows are zero.
+  void DerivativesBatch(const std::vector<std::vector<double>>& coordinates,
+                        std::vector<Derivatives>* out) const;
 
  private:
   void Finish(DesignPointResult* r) const;
+  // The scenario's simulation options as the evaluator runs them (objective window, log
+  // decimation, inter-sample metrics).
+  SimulationOptions ScenarioOptions(const SimulationConfig& c) const;
+  std::vector<PoleCheck> PoleChecks() const;  // one unevaluated check per constraint and time
+  void RunPoleCheck(const SimulationConfig& base, PoleCheck* pc) const;
+  void AppendPoleConstraints(const std::vector<PoleCheck>& poles, std::vector<double>* c) const;
+  // The pole constraints' values at `values` (1 where a linearisation fails).
+  std::vector<double> PoleConstraintValues(const std::vector<double>& values) const;
+  // The optimiser's derivatives at one point from its scenarios' derivatives and the pole
+  // constraints at the difference points lo, hi (coordinates per variable).
+  Derivatives AssembleDerivatives(const std::vector<double>& values,
+                                  const std::vector<ScenarioDerivatives>& scenarios,
+                                  const std::vector<std::vector<double>>& pole_values,
+                                  const std::vector<double>& lo,
+                                  const std::vector<double>& hi) const;
+  ExactGradientPlan plan_;
   // DesignLoopObserver(config.observer, Ts) as `simulate` runs it, cached by its inputs.
   std::shared_ptr<const LoopObserverDesign> ObserverFor(const SimulationConfig& config) const;
   DesignProblem problem_;

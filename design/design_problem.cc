@@ -760,7 +760,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   const Field zf = root["optimizer"];
   zf.CheckKeys({"algorithm", "local_algorithm", "max_evaluations", "max_time_s", "x_tol_rel",
                 "f_tol_rel", "num_starts", "seed", "penalty_weight", "constraint_tol",
-                "fd_step_rel", "fd_central", "threads"});
+                "fd_step_rel", "fd_central", "gradient", "threads"});
   OptimizerOptions& o = p.optimizer;
   o.algorithm = zf.String("algorithm", o.algorithm);
   o.local_algorithm = zf.String("local_algorithm", o.local_algorithm);
@@ -778,13 +778,23 @@ DesignProblem ParseDesignProblem(const Field& root) {
   o.fd_central = zf.Bool("fd_central", o.fd_central);
   p.threads = zf.Int("threads", p.threads);
   if (p.threads < 1) zf["threads"].Fail(">= 1");
-  static const std::set<std::string> kAlgorithms = {
-      "bobyqa", "cobyla", "sbplx", "neldermead", "direct-l", "crs2", "isres", "mlsl", "ipopt"};
+  const std::string gradient = zf.String("gradient", "finite_difference");
+  if (gradient == "exact")
+    p.gradient = GradientMode::kExact;
+  else if (gradient != "finite_difference")
+    zf["gradient"].Fail("exact or finite_difference");
+  static const std::set<std::string> kAlgorithms = {"bobyqa", "cobyla", "sbplx", "neldermead",
+                                                    "slsqp",  "mma",    "lbfgs", "direct-l",
+                                                    "crs2",   "isres",  "mlsl",  "ipopt"};
   if (!kAlgorithms.count(o.algorithm))
     zf["algorithm"].Fail(
-        "one of bobyqa, cobyla, sbplx, neldermead, direct-l, crs2, isres, mlsl, ipopt");
-  if (!kAlgorithms.count(o.local_algorithm) || o.local_algorithm == "mlsl")
-    zf["local_algorithm"].Fail("a local algorithm: bobyqa, cobyla, sbplx, neldermead");
+        "one of bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs, direct-l, crs2, isres, "
+        "mlsl, ipopt");
+  static const std::set<std::string> kLocal = {"bobyqa", "cobyla", "sbplx", "neldermead",
+                                               "slsqp",  "mma",    "lbfgs"};
+  if (!kLocal.count(o.local_algorithm))
+    zf["local_algorithm"].Fail(
+        "a local algorithm: bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs");
   if (o.max_evaluations < 1) zf["max_evaluations"].Fail(">= 1");
   if (!(o.max_time_s >= 0)) zf["max_time_s"].Fail(">= 0 s (0 = no limit)");
   if (!(o.x_tol_rel >= 0)) zf["x_tol_rel"].Fail(">= 0");

@@ -106,6 +106,12 @@ struct DesignConstraints {
 // product is refused while it is built, before it takes memory or time.
 inline constexpr std::size_t kMaxDesignScenarios = 10000;
 
+// How the gradient-based algorithms (slsqp, mma, lbfgs, ipopt) get their derivatives
+// (`optimizer.gradient`): finite differences of the evaluations (default), or exact ones by
+// forward-mode automatic differentiation through the closed loop (design/design_gradient.h),
+// where the problem allows them (else finite differences, with the reason in the report).
+enum class GradientMode { kFiniteDifference, kExact };
+
 // The parsed problem.
 struct DesignProblem {
   std::string source;       // problem file name
@@ -116,6 +122,7 @@ struct DesignProblem {
   DesignObjective objective;
   DesignConstraints constraints;
   OptimizerOptions optimizer;
+  GradientMode gradient = GradientMode::kFiniteDifference;
   int threads = 2;  // scenario simulations in parallel, >= 1
   // Plant inputs / outputs of the base (for reports).
   std::vector<std::string> output_names, output_units, input_names, input_units;

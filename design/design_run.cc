@@ -39,6 +39,7 @@ DesignRunSummary RunDesign(const DesignProblem& problem, const DesignRunOptions&
                                 " processes; expected 0 (no time budget) or one process");
   DesignRunSummary s;
   s.execution = evaluator.Executor().Describe();
+  s.gradient_note = evaluator.GradientNote();
   for (const auto& v : problem.variables) s.variable_names.push_back(v.name);
   s.constraint_names = evaluator.ConstraintNames();
   s.baseline_values = problem.BaselineValues();

@@ -34,6 +34,9 @@ struct DesignRunSummary {
   DesignPointResult optimum;
   std::vector<std::string> constraint_names;
   std::string execution;  // where the evaluations ran (BatchExecutor::Describe)
+  // How the gradients were taken when the problem asked for exact ones (and why not, when they
+  // were not available); "" otherwise (DesignEvaluator::GradientNote).
+  std::string gradient_note;
   // optimum.objective / baseline.objective [-] (NaN when the baseline objective is 0).
   double ratio = 0.0;
   bool IsSolutionUsable() const { return optimizer.IsSolutionUsable() && optimum.feasible; }

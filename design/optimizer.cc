@@ -56,6 +56,9 @@ constexpr AlgorithmInfo kAlgorithms[] = {
     {"cobyla",     false, true,  false,     true},
     {"sbplx",      false, false, false,     true},
     {"neldermead", false, false, false,     true},
+    {"slsqp",      false, true,  false,     true},
+    {"mma",        false, true,  false,     true},
+    {"lbfgs",      false, false, false,     true},
     {"direct-l",   false, false, false,     false},
     {"crs2",       false, false, true,      false},
     {"isres",      false, true,  true,      false},
@@ -106,13 +109,16 @@ class Evaluator final : public SolverEvaluator {
   double ElapsedS() const override {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
-  int count() const override { return count_; }
-  int remaining() const { return options_.max_evaluations - count_; }
+  // Budget units used: points evaluated plus exact-derivative evaluations.
+  int count() const override { return count_ + derivative_count_; }
+  int value_count() const { return count_; }
+  int derivative_count() const { return derivative_count_; }
+  int remaining() const { return options_.max_evaluations - count(); }
   // Evaluations beyond `limit` are refused (a start's share of the budget); <= max_evaluations.
   void set_limit(int limit) { limit_ = std::min(limit, options_.max_evaluations); }
   int limit() const override { return limit_; }
-  bool budget_exhausted() const { return count_ >= options_.max_evaluations; }
-  bool limit_reached() const override { return count_ >= limit_; }
+  bool budget_exhausted() const { return count() >= options_.max_evaluations; }
+  bool limit_reached() const override { return count() >= limit_; }
   bool time_exhausted() const override { return time_exhausted_; }
   // True when no further evaluation can be made (share, budget, time or SIGINT/SIGTERM within
   // an InterruptScope).
@@ -143,7 +149,7 @@ class Evaluator final : public SolverEvaluator {
       if (!cache_.count(p) && std::find(fresh.begin(), fresh.end(), p) == fresh.end())
         fresh.push_back(p);
     if (!fresh.empty()) {
-      if ((!ignore_time && MustStop()) || count_ + static_cast<int>(fresh.size()) > limit_)
+      if ((!ignore_time && MustStop()) || count() + static_cast<int>(fresh.size()) > limit_)
         return false;
       std::vector<Evaluation> results;
       problem_.evaluate_batch(fresh, &results);
@@ -173,6 +179,16 @@ class Evaluator final : public SolverEvaluator {
   double Objective(const Evaluation& e) const override { return e.ok ? e.objective : kFailedValue; }
   double Constraint(const Evaluation& e, int i) const override {
     return e.ok ? e.constraints[i] : kFailedValue;
+  }
+
+  int DerivativeCost() const override {
+    if (problem_.evaluate_derivatives) return 1;
+    return options_.fd_central ? 2 * problem_.num_variables : problem_.num_variables;
+  }
+
+  bool Differentiate(const std::vector<double>& x, Derivatives* d) override {
+    if (problem_.evaluate_derivatives) return Exact(x, d);
+    return FiniteDifferences(x, d);
   }
 
   bool has_feasible() const { return has_feasible_; }
@@ -215,10 +231,83 @@ class Evaluator final : public SolverEvaluator {
     cache_.emplace(x, std::move(e));
   }
 
+  // evaluate_derivatives at x, cached like the values; one budget unit.
+  bool Exact(const std::vector<double>& x, Derivatives* d) {
+    d->ok = true;
+    auto it = derivative_cache_.find(x);
+    if (it == derivative_cache_.end()) {
+      if (MustStop() || count() + 1 > limit_) return false;
+      std::vector<Derivatives> out;
+      problem_.evaluate_derivatives({x}, &out);
+      const std::size_t n = static_cast<std::size_t>(problem_.num_variables);
+      const std::size_t m = static_cast<std::size_t>(problem_.num_constraints);
+      if (out.size() != 1 ||
+          (out[0].ok && (out[0].objective.size() != n || out[0].constraints.size() != n * m)))
+        throw std::invalid_argument(
+            "evaluate_derivatives returned " + std::to_string(out.size()) +
+            " results or results of the wrong size for one point; expected one with " +
+            std::to_string(n) + " objective and " + std::to_string(n * m) +
+            " constraint derivatives");
+      ++derivative_count_;
+      for (double v : out[0].objective) out[0].ok &= std::isfinite(v);
+      for (double v : out[0].constraints) out[0].ok &= std::isfinite(v);
+      it = derivative_cache_.emplace(x, std::move(out[0])).first;
+    }
+    *d = it->second;
+    return d->ok;
+  }
+
+  // One batch: x, then per coordinate the forward point and the backward one (the backward one
+  // only for central differences or when the forward step would leave the bounds);
+  // d = (e_hi - e_lo) / (x_hi - x_lo) with the points actually used.
+  bool FiniteDifferences(const std::vector<double>& p, Derivatives* d) {
+    const int n = problem_.num_variables, m = problem_.num_constraints;
+    const bool central = options_.fd_central;
+    std::vector<std::vector<double>> batch{p};
+    std::vector<int> plus(n, -1), minus(n, -1);
+    std::vector<double> h(n);
+    for (int i = 0; i < n; ++i) {
+      h[i] = options_.fd_step_rel * (problem_.upper[i] - problem_.lower[i]);
+      bool can_plus = p[i] + h[i] <= problem_.upper[i];
+      bool can_minus = p[i] - h[i] >= problem_.lower[i];
+      if (can_plus) {
+        plus[i] = static_cast<int>(batch.size());
+        batch.push_back(p);
+        batch.back()[i] = p[i] + h[i];
+      }
+      if (can_minus && (central || plus[i] < 0)) {
+        minus[i] = static_cast<int>(batch.size());
+        batch.push_back(p);
+        batch.back()[i] = p[i] - h[i];
+      }
+    }
+    std::vector<Evaluation> out;
+    d->ok = true;
+    if (!Evaluate(batch, &out)) return false;
+    for (const Evaluation& e : out)
+      if (!e.ok) d->ok = false;
+    if (!d->ok) return false;
+    d->objective.assign(n, 0.0);
+    d->constraints.assign(static_cast<size_t>(n) * m, 0.0);
+    for (int i = 0; i < n; ++i) {
+      const Evaluation& hi = plus[i] >= 0 ? out[plus[i]] : out[0];
+      const Evaluation& lo = minus[i] >= 0 ? out[minus[i]] : out[0];
+      double dx =
+          (plus[i] >= 0 ? batch[plus[i]][i] : p[i]) - (minus[i] >= 0 ? batch[minus[i]][i] : p[i]);
+      d->objective[i] = (hi.objective - lo.objective) / dx;
+      for (int j = 0; j < m; ++j)
+        d->constraints[static_cast<size_t>(j) * n + i] =
+            (hi.constraints[j] - lo.constraints[j]) / dx;
+    }
+    return true;
+  }
+
   const OptimizationProblem& problem_;
   const OptimizerOptions& options_;
   std::chrono::steady_clock::time_point start_;
   int count_ = 0;
+  int derivative_count_ = 0;
+  std::map<std::vector<double>, Derivatives> derivative_cache_;
   int limit_ = 0;
   bool time_exhausted_ = false;
   bool interrupted_ = false;
@@ -475,8 +564,11 @@ std::string OptimizerSummary::BriefReport() const {
   s += ", f(x0) = " + Num(initial_objective);
   s += status == kInfeasible ? ", least infeasible f = " : ", f_best = ";
   s += Num(best.objective);
-  s += ", " + std::to_string(num_evaluations) + " evaluations, " + std::to_string(num_starts) +
-       (num_starts == 1 ? " start, " : " starts, ") + Num(time_s) + " s";
+  s += ", " + std::to_string(num_evaluations) + " evaluations, ";
+  if (num_derivative_evaluations > 0)
+    s += std::to_string(num_derivative_evaluations) + " exact gradients, ";
+  s += std::to_string(num_starts) + (num_starts == 1 ? " start, " : " starts, ") + Num(time_s) +
+       " s";
   return s;
 }
 
@@ -563,15 +655,19 @@ OptimizerSummary Minimize(const OptimizationProblem& problem, const OptimizerOpt
   evaluator.set_limit(options.max_evaluations);
 
   summary.raw_status = last_raw;
-  summary.num_evaluations = evaluator.count();
+  summary.num_evaluations = evaluator.value_count();
+  summary.num_derivative_evaluations = evaluator.derivative_count();
   summary.x_best = evaluator.x_best();
   summary.best = evaluator.best();
   summary.history = evaluator.TakeHistory();
   summary.time_s = evaluator.ElapsedS();
 
-  const std::string counts = std::to_string(summary.num_evaluations) + " evaluations, " +
-                             std::to_string(summary.num_starts) + " of " +
-                             std::to_string(options.num_starts) + " starts";
+  const std::string counts =
+      std::to_string(summary.num_evaluations) + " evaluations, " +
+      (summary.num_derivative_evaluations > 0
+           ? std::to_string(summary.num_derivative_evaluations) + " exact-gradient evaluations, "
+           : std::string()) +
+      std::to_string(summary.num_starts) + " of " + std::to_string(options.num_starts) + " starts";
   if (!evaluator.has_feasible()) {
     summary.status = OptimizerSummary::kInfeasible;
     summary.message =

@@ -30,6 +30,13 @@ struct Evaluation {
   bool ok = true;
 };
 
+// The derivatives at one point, in the optimiser's coordinates.
+struct Derivatives {
+  std::vector<double> objective;    // df/dx_j, size num_variables
+  std::vector<double> constraints;  // dc_i/dx_j at [i * num_variables + j] (row-major)
+  bool ok = true;                   // false: not available at this point (e.g. a failed run)
+};
+
 // minimise f(x) subject to lower <= x <= upper and c(x) <= 0. The coordinates are the
 // optimiser's (already scaled, e.g. log10 of a rate); the caller maps them to physical values.
 struct OptimizationProblem {
@@ -45,6 +52,12 @@ struct OptimizationProblem {
   // itself use threads.
   std::function<void(const std::vector<std::vector<double>>& points, std::vector<Evaluation>* out)>
       evaluate_batch;
+  // Optional: the exact derivatives of the objective and the constraints at every point of the
+  // batch (out->size() == points.size()), for the gradient-based algorithms (slsqp, mma, lbfgs,
+  // ipopt); the same contract as evaluate_batch. Empty: they differentiate evaluate_batch by
+  // finite differences (fd_step_rel, fd_central).
+  std::function<void(const std::vector<std::vector<double>>& points, std::vector<Derivatives>* out)>
+      evaluate_derivatives;
   bool IsValid(std::string* why) const;
 };
 
@@ -55,9 +68,11 @@ struct OptimizerProgress {
 };
 
 struct OptimizerOptions {
-  // One of: bobyqa, cobyla, sbplx, neldermead (NLopt local, derivative-free), direct-l, crs2,
-  // isres, mlsl (NLopt global; mlsl runs local_algorithm from its sample points), ipopt
-  // (interior point; gradients by finite differences of evaluate_batch).
+  // One of: bobyqa, cobyla, sbplx, neldermead (NLopt local, derivative-free), slsqp, mma, lbfgs
+  // (NLopt local, gradient-based), direct-l, crs2, isres, mlsl (NLopt global; mlsl runs
+  // local_algorithm from its sample points), ipopt (interior point). The gradient-based ones use
+  // OptimizationProblem::evaluate_derivatives when given, else finite differences of
+  // evaluate_batch.
   std::string algorithm = "bobyqa";
   std::string local_algorithm = "bobyqa";  // the local optimiser of mlsl
   int max_evaluations = 200;               // total over all starts; > 0
@@ -70,15 +85,16 @@ struct OptimizerOptions {
   // Starts: x0 first, then num_starts - 1 points drawn uniformly in the bounds with seed.
   int num_starts = 1;  // >= 1
   std::uint64_t seed = 1;
-  // Algorithms without native constraints (bobyqa, sbplx, neldermead, direct-l, crs2, mlsl)
-  // minimise f + penalty_weight * sum(max(0, c_i)^2); cobyla, isres and ipopt take the
-  // constraints natively.
+  // Algorithms without native constraints (bobyqa, sbplx, neldermead, lbfgs, direct-l, crs2, mlsl)
+  // minimise f + penalty_weight * sum(max(0, c_i)^2); cobyla, slsqp, mma, isres and ipopt take
+  // the constraints natively.
   double penalty_weight = 1e4;   // >= 0
   double constraint_tol = 1e-6;  // a point is feasible when every c_i <= constraint_tol
-  // Ipopt: forward-difference step relative to the bound range [-]; > 0.
+  // Finite-difference gradients (ipopt, slsqp, mma, lbfgs without evaluate_derivatives):
+  // forward-difference step relative to the bound range [-]; > 0.
   double fd_step_rel = 1e-6;
-  // Ipopt: central differences (2n points per gradient, error O(h^2)) instead of forward ones
-  // (n points, error O(h)).
+  // Finite-difference gradients: central differences (2n points per gradient, error O(h^2)) instead
+  // of forward ones (n points, error O(h)).
   bool fd_central = false;
   // Called after every batch (on the calling thread); may be empty.
   std::function<void(const OptimizerProgress&)> progress;
@@ -108,10 +124,12 @@ struct OptimizerSummary {
   std::string raw_status;  // the backend's own status text (e.g. "NLOPT_XTOL_REACHED")
   std::string message;
   std::string algorithm;
-  std::vector<double> x_best;      // best feasible point (or least infeasible when kInfeasible)
-  Evaluation best;                 // its evaluation
-  double initial_objective = 0.0;  // at x0
-  int num_evaluations = 0;
+  std::vector<double> x_best;          // best feasible point (or least infeasible when kInfeasible)
+  Evaluation best;                     // its evaluation
+  double initial_objective = 0.0;      // at x0
+  int num_evaluations = 0;             // of evaluate_batch (points)
+  int num_derivative_evaluations = 0;  // of evaluate_derivatives (points; each counts in the
+                                       // max_evaluations budget as one evaluation)
   int num_starts = 0;
   double time_s = 0.0;
   std::vector<OptimizerHistoryEntry> history;

@@ -49,6 +49,15 @@ class SolverEvaluator {
   virtual double Penalised(const Evaluation& e) const = 0;
   virtual double Objective(const Evaluation& e) const = 0;
   virtual double Constraint(const Evaluation& e, int i) const = 0;
+  // The derivatives at x (clamped into the bounds by the caller): OptimizationProblem::
+  // evaluate_derivatives when the problem has it, else finite differences of Evaluate (one batch
+  // of n or 2n points, OptimizerOptions::fd_step_rel / fd_central; steps that would leave the
+  // bounds are taken backwards). False when the derivatives are not available: d->ok false when
+  // the point (or a difference point) could not be evaluated, d->ok true when the budget or the
+  // time is used up (nothing evaluated). May throw.
+  virtual bool Differentiate(const std::vector<double>& x, Derivatives* d) = 0;
+  // Points one Differentiate call costs in the budget (1 with exact derivatives, else n or 2n).
+  virtual int DerivativeCost() const = 0;
 };
 
 // How one start ended.
@@ -71,7 +80,7 @@ struct NloptStart {
 
 // Bumped whenever a type above or the table below changes, so that a module from another build
 // is refused with a clear message instead of crashing.
-inline constexpr int kSolversAbiVersion = 1;
+inline constexpr int kSolversAbiVersion = 2;
 
 // The sizes of the types that cross the boundary, as a second check that the module and the
 // program were built from the same sources (a forgotten version bump, a stale module found

@@ -1,6 +1,6 @@
 // The Ipopt backend of Minimize (design/optimizer.h): one start of Ipopt through its C++ TNLP
-// interface, with finite-difference gradients. Part of the module adaptune_solvers
-// (design/optimizer_backend.h).
+// interface, with the core's gradients (exact or finite differences). Part of the module
+// adaptune_solvers (design/optimizer_backend.h).
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
@@ -14,9 +14,9 @@ namespace adaptune::optimizer_internal {
 namespace {
 
 // Ipopt sees the problem as min f(x), lower <= x <= upper, -inf <= g(x) = c(x) <= 0. Gradients
-// of f and the dense constraint Jacobian come from one finite-difference batch per point
-// (x and x + h_i e_i, or x +- h_i e_i), h_i = fd_step_rel * (upper_i - lower_i); steps that would
-// leave the bounds are taken backwards (one-sided). The Hessian is Ipopt's limited-memory
+// of f and the dense constraint Jacobian come from the core (SolverEvaluator::Differentiate):
+// the problem's exact derivatives, or one finite-difference batch per point (x and x + h_i e_i,
+// or x +- h_i e_i), h_i = fd_step_rel * (upper_i - lower_i). The Hessian is Ipopt's limited-memory
 // quasi-Newton approximation. When the budget or the time runs out, evaluations return false and
 // the intermediate callback stops Ipopt.
 class IpoptProblem : public Ipopt::TNLP {
@@ -127,47 +127,24 @@ class IpoptProblem : public Ipopt::TNLP {
     return value_.ok ? &value_ : nullptr;  // false: Ipopt cuts the step back
   }
 
+  // The core's derivatives at x (exact, or one finite-difference batch), kept for the pair of
+  // calls (gradient, Jacobian) Ipopt makes at the same point.
   bool Differentiate(const Ipopt::Number* x) {
     std::vector<double> p = Point(x);
     if (have_derivatives_ && p == derivative_point_) return true;
-    const int n = problem_.num_variables, m = problem_.num_constraints;
-    const bool central = options_.fd_central;
-    // Per coordinate: the forward and the backward point (the backward one only for central
-    // differences or when the forward step would leave the bounds).
-    std::vector<std::vector<double>> batch{p};
-    std::vector<int> plus(n, -1), minus(n, -1);
-    std::vector<double> h(n);
-    for (int i = 0; i < n; ++i) {
-      h[i] = options_.fd_step_rel * (problem_.upper[i] - problem_.lower[i]);
-      bool can_plus = p[i] + h[i] <= problem_.upper[i];
-      bool can_minus = p[i] - h[i] >= problem_.lower[i];
-      if (can_plus) {
-        plus[i] = static_cast<int>(batch.size());
-        batch.push_back(p);
-        batch.back()[i] = p[i] + h[i];
+    if (stopped_ || error_) return false;
+    Derivatives d;
+    try {
+      if (!evaluator_->Differentiate(p, &d)) {
+        if (d.ok) stopped_ = true;  // the budget or the time, not a failed point
+        return false;
       }
-      if (can_minus && (central || plus[i] < 0)) {
-        minus[i] = static_cast<int>(batch.size());
-        batch.push_back(p);
-        batch.back()[i] = p[i] - h[i];
-      }
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
     }
-    std::vector<Evaluation> out;
-    if (!Batch(batch, &out)) return false;
-    for (const Evaluation& e : out)
-      if (!e.ok) return false;
-    grad_f_.assign(n, 0.0);
-    jac_g_.assign(static_cast<size_t>(n) * m, 0.0);
-    for (int i = 0; i < n; ++i) {
-      // d = (e_hi - e_lo) / (x_hi - x_lo) with the points actually used.
-      const Evaluation& hi = plus[i] >= 0 ? out[plus[i]] : out[0];
-      const Evaluation& lo = minus[i] >= 0 ? out[minus[i]] : out[0];
-      double dx =
-          (plus[i] >= 0 ? batch[plus[i]][i] : p[i]) - (minus[i] >= 0 ? batch[minus[i]][i] : p[i]);
-      grad_f_[i] = (hi.objective - lo.objective) / dx;
-      for (int j = 0; j < m; ++j)
-        jac_g_[static_cast<size_t>(j) * n + i] = (hi.constraints[j] - lo.constraints[j]) / dx;
-    }
+    grad_f_ = std::move(d.objective);
+    jac_g_ = std::move(d.constraints);
     derivative_point_ = std::move(p);
     have_derivatives_ = true;
     return true;
@@ -238,13 +215,12 @@ StartOutcome RunIpopt(const OptimizationProblem& problem, const OptimizerOptions
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
       new Ipopt::IpoptApplication(/*create_console_out=*/false);
   Ipopt::SmartPtr<Ipopt::OptionsList> o = app->Options();
-  const int n = problem.num_variables;
-  const int per_gradient = options.fd_central ? 2 * n : n;
+  const int per_gradient = evaluator->DerivativeCost();
   const int share = evaluator->limit() - evaluator->count();
   o->SetIntegerValue("print_level", 0);
   o->SetStringValue("sb", "yes");
   o->SetStringValue("hessian_approximation", "limited-memory");
-  // Every iteration costs at least one trial point and one finite-difference gradient.
+  // Every iteration costs at least one trial point and one gradient.
   o->SetIntegerValue("max_iter", std::max(1, share / (per_gradient + 1)));
   o->SetNumericValue("tol", std::max(options.f_tol_rel, 1e-12));
   o->SetNumericValue("acceptable_tol", std::max(options.x_tol_rel, 1e-10));

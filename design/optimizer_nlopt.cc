@@ -3,6 +3,7 @@
 // (design/optimizer_backend.h).
 #include <nlopt.h>
 
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <string>
@@ -26,6 +27,8 @@ constexpr NloptAlgorithm kNloptAlgorithms[] = {
     {"sbplx", NLOPT_LN_SBPLX},       {"neldermead", NLOPT_LN_NELDERMEAD},
     {"direct-l", NLOPT_GN_DIRECT_L}, {"crs2", NLOPT_GN_CRS2_LM},
     {"isres", NLOPT_GN_ISRES},       {"mlsl", NLOPT_G_MLSL_LDS},
+    {"slsqp", NLOPT_LD_SLSQP},       {"mma", NLOPT_LD_MMA},
+    {"lbfgs", NLOPT_LD_LBFGS},
 };
 
 // False for a name that is not an NLopt algorithm (the core validated the name, so only a module
@@ -73,22 +76,77 @@ struct NloptContext {
     if (evaluator->MustStop()) nlopt_force_stop(opt);
     return true;
   }
+
+  // The derivatives at x into `derivatives` (a gradient-based algorithm asked for them); false
+  // (zero derivatives) when they are not available: the budget or the time (NLopt is told to
+  // stop), a failed point or a parked error.
+  bool Differentiate(const double* x) {
+    derivatives.objective.assign(n, 0.0);
+    derivatives.constraints.assign(static_cast<std::size_t>(n) * m, 0.0);
+    if (error) return false;
+    Derivatives d;
+    try {
+      if (!evaluator->Differentiate(std::vector<double>(x, x + n), &d)) {
+        if (d.ok) nlopt_force_stop(opt);
+        return false;
+      }
+    } catch (...) {
+      error = std::current_exception();
+      nlopt_force_stop(opt);
+      return false;
+    }
+    derivatives = std::move(d);
+    if (evaluator->MustStop()) nlopt_force_stop(opt);
+    return true;
+  }
+  int m = 0;                // constraints
+  Derivatives derivatives;  // at the last point differentiated
 };
 
-double NloptObjective(unsigned n, const double* x, double* /*grad*/, void* data) {
-  auto* ctx = static_cast<NloptContext*>(data);
+// The gradient of the objective NLopt minimises: df, or for the penalised form
+// df + 2 penalty_weight sum_{c_i > 0} c_i dc_i.
+void ObjectiveGradient(NloptContext* ctx, double penalty_weight, double* grad) {
+  const Derivatives& d = ctx->derivatives;
+  for (int j = 0; j < ctx->n; ++j) grad[j] = d.objective[j];
+  if (!ctx->penalised || !ctx->last.ok) return;
+  for (int i = 0; i < ctx->m; ++i) {
+    const double c = ctx->last.constraints[i];
+    if (c <= 0) continue;
+    for (int j = 0; j < ctx->n; ++j)
+      grad[j] += 2.0 * penalty_weight * c * d.constraints[static_cast<std::size_t>(i) * ctx->n + j];
+  }
+}
+
+struct ObjectiveData {
+  NloptContext* ctx;
+  double penalty_weight;
+};
+
+double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
+  const auto* od = static_cast<ObjectiveData*>(data);
+  NloptContext* ctx = od->ctx;
   (void)n;
   if (!ctx->Eval(x)) return kFailedValue;
+  if (grad) {
+    ctx->Differentiate(x);
+    ObjectiveGradient(ctx, od->penalty_weight, grad);
+  }
   return ctx->penalised ? ctx->evaluator->Penalised(ctx->last)
                         : ctx->evaluator->Objective(ctx->last);
 }
 
-void NloptConstraints(unsigned m, double* result, unsigned /*n*/, const double* x, double* /*grad*/,
+void NloptConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                       void* data) {
   auto* ctx = static_cast<NloptContext*>(data);
   bool ok = ctx->Eval(x);  // normally a cache hit: NLopt evaluates f first at the same x
   for (unsigned i = 0; i < m; ++i)
     result[i] = ok ? ctx->evaluator->Constraint(ctx->last, static_cast<int>(i)) : kFailedValue;
+  if (grad) {
+    // Normally the derivatives the objective's callback just took at the same x.
+    if (ok) ctx->Differentiate(x);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(m) * n; ++k)
+      grad[k] = ok ? ctx->derivatives.constraints[k] : 0.0;
+  }
 }
 
 struct NloptDeleter {
@@ -121,10 +179,12 @@ StartOutcome RunNlopt(const OptimizationProblem& problem, const OptimizerOptions
   ctx.evaluator = evaluator;
   ctx.opt = opt.get();
   ctx.n = problem.num_variables;
+  ctx.m = problem.num_constraints;
   ctx.penalised = !start.native_constraints && problem.num_constraints > 0;
+  ObjectiveData objective{&ctx, options.penalty_weight};
   nlopt_set_lower_bounds(opt.get(), problem.lower.data());
   nlopt_set_upper_bounds(opt.get(), problem.upper.data());
-  nlopt_set_min_objective(opt.get(), NloptObjective, &ctx);
+  nlopt_set_min_objective(opt.get(), NloptObjective, &objective);
   if (start.native_constraints && problem.num_constraints > 0) {
     std::vector<double> tol(problem.num_constraints, 0.0);
     nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(problem.num_constraints),

@@ -47,10 +47,12 @@ std::unique_ptr<Controller> MakeSlotineLi(const SlotineLiOptions& options,
 // The Slotine-Li law for any scalar type (used by the controller and, through autodiff, by
 // closed-loop linearisation):  q~ = q - q_d, s = q~' + Lambda q~, q_r' = q_d' - Lambda q~,
 // q_r'' = q_d'' - Lambda q~', tau = Y a_hat - Kd s, a_hat' = -Gamma^-1 Y^T s.
-template <class Regressor, typename T>
+// G: the gains' scalar type (double; or T, for derivatives with respect to the gains, as the
+// exact design gradients take them, design/design_gradient.h).
+template <class Regressor, typename T, typename G = double>
 void SlotineLiLaw(const T* q, const T* qd, const T* q_d, const T* qd_d, const T* qdd_d,
-                  const T* a_hat, const double* Kd, const double* Lambda, const double* gamma_inv,
-                  bool adapt, T* tau, T* a_hat_dot) {
+                  const T* a_hat, const G* Kd, const G* Lambda, const G* gamma_inv, bool adapt,
+                  T* tau, T* a_hat_dot) {
   constexpr int n = Regressor::kAxes, m = Regressor::kParams;
   T s[n], qr_d[n], qr_dd[n], Y[n * m];
   for (int i = 0; i < n; ++i) {

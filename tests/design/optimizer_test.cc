@@ -521,12 +521,12 @@ TEST(OptimizerTest, InvalidOptionsNameFieldValueAndRule) {
   OptimizerOptions o = Options("simplex", 100);
   EXPECT_EQ(InvalidArgumentMessage(p, o),
             "optimizer options: algorithm = 'simplex'; expected one of bobyqa, cobyla, sbplx, "
-            "neldermead, direct-l, crs2, isres, mlsl, ipopt");
+            "neldermead, slsqp, mma, lbfgs, direct-l, crs2, isres, mlsl, ipopt");
   o = Options("mlsl", 100);
   o.local_algorithm = "crs2";
   EXPECT_EQ(InvalidArgumentMessage(p, o),
             "optimizer options: local_algorithm = 'crs2'; expected one of bobyqa, cobyla, sbplx, "
-            "neldermead");
+            "neldermead, slsqp, mma, lbfgs");
   o = Options("bobyqa", 0);
   EXPECT_EQ(InvalidArgumentMessage(p, o), "optimizer options: max_evaluations = 0; expected > 0");
   o = Options("bobyqa", 4);
