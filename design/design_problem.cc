@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "design/design_scenarios.h"
+#include "design/optimizer_config.h"
 #include "design/rfpt_design.h"
 
 namespace adaptune {
@@ -758,24 +759,21 @@ DesignProblem ParseDesignProblem(const Field& root) {
 
   // --- optimizer ---------------------------------------------------------------------------
   const Field zf = root["optimizer"];
-  zf.CheckKeys({"algorithm", "local_algorithm", "max_evaluations", "max_time_s", "x_tol_rel",
-                "f_tol_rel", "num_starts", "seed", "penalty_weight", "constraint_tol",
-                "fd_step_rel", "fd_central", "gradient", "threads"});
   OptimizerOptions& o = p.optimizer;
-  o.algorithm = zf.String("algorithm", o.algorithm);
+  ReadOptimizerOptions(zf,
+                       {"bobyqa", "cobyla", "sbplx", "neldermead", "slsqp", "mma", "lbfgs",
+                        "direct-l", "crs2", "isres", "mlsl", "ipopt"},
+                       "one of bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs, direct-l, "
+                       "crs2, isres, mlsl, ipopt",
+                       {"local_algorithm", "penalty_weight", "gradient", "threads"}, &o);
   o.local_algorithm = zf.String("local_algorithm", o.local_algorithm);
-  o.max_evaluations = zf.Int("max_evaluations", o.max_evaluations);
-  o.max_time_s = zf.Double("max_time_s", o.max_time_s);
-  o.x_tol_rel = zf.Double("x_tol_rel", o.x_tol_rel);
-  o.f_tol_rel = zf.Double("f_tol_rel", o.f_tol_rel);
-  o.num_starts = zf.Int("num_starts", o.num_starts);
-  const int seed = zf.Int("seed", 1);
-  if (seed < 0) zf["seed"].Fail(">= 0");
-  o.seed = static_cast<std::uint64_t>(seed);
+  static const std::set<std::string> kLocal = {"bobyqa", "cobyla", "sbplx", "neldermead",
+                                               "slsqp",  "mma",    "lbfgs"};
+  if (!kLocal.count(o.local_algorithm))
+    zf["local_algorithm"].Fail(
+        "a local algorithm: bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs");
   o.penalty_weight = zf.Double("penalty_weight", o.penalty_weight);
-  o.constraint_tol = zf.Double("constraint_tol", o.constraint_tol);
-  o.fd_step_rel = zf.Double("fd_step_rel", o.fd_step_rel);
-  o.fd_central = zf.Bool("fd_central", o.fd_central);
+  if (!(o.penalty_weight >= 0)) zf["penalty_weight"].Fail(">= 0");
   p.threads = zf.Int("threads", p.threads);
   if (p.threads < 1) zf["threads"].Fail(">= 1");
   const std::string gradient = zf.String("gradient", "finite_difference");
@@ -783,26 +781,6 @@ DesignProblem ParseDesignProblem(const Field& root) {
     p.gradient = GradientMode::kExact;
   else if (gradient != "finite_difference")
     zf["gradient"].Fail("exact or finite_difference");
-  static const std::set<std::string> kAlgorithms = {"bobyqa", "cobyla", "sbplx", "neldermead",
-                                                    "slsqp",  "mma",    "lbfgs", "direct-l",
-                                                    "crs2",   "isres",  "mlsl",  "ipopt"};
-  if (!kAlgorithms.count(o.algorithm))
-    zf["algorithm"].Fail(
-        "one of bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs, direct-l, crs2, isres, "
-        "mlsl, ipopt");
-  static const std::set<std::string> kLocal = {"bobyqa", "cobyla", "sbplx", "neldermead",
-                                               "slsqp",  "mma",    "lbfgs"};
-  if (!kLocal.count(o.local_algorithm))
-    zf["local_algorithm"].Fail(
-        "a local algorithm: bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs");
-  if (o.max_evaluations < 1) zf["max_evaluations"].Fail(">= 1");
-  if (!(o.max_time_s >= 0)) zf["max_time_s"].Fail(">= 0 s (0 = no limit)");
-  if (!(o.x_tol_rel >= 0)) zf["x_tol_rel"].Fail(">= 0");
-  if (!(o.f_tol_rel >= 0)) zf["f_tol_rel"].Fail(">= 0");
-  if (o.num_starts < 1) zf["num_starts"].Fail(">= 1");
-  if (!(o.penalty_weight >= 0)) zf["penalty_weight"].Fail(">= 0");
-  if (!(o.constraint_tol >= 0)) zf["constraint_tol"].Fail(">= 0");
-  if (!(o.fd_step_rel > 0)) zf["fd_step_rel"].Fail("> 0");
   return p;
 }
 

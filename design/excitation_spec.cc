@@ -12,6 +12,7 @@
 #include "data/serial_chain_io.h"
 #include "data/sim_config.h"
 #include "data/yaml_reader.h"
+#include "design/optimizer_config.h"
 
 namespace adaptune {
 namespace {
@@ -130,23 +131,8 @@ void ParseLimits(const Field& f, const std::string& spec_dir, ExcitationSpec* s)
 // `optimizer: {algorithm, max_evaluations, max_time_s, x_tol_rel, f_tol_rel, num_starts, seed,
 // constraint_tol, fd_step_rel, fd_central}` (design/optimizer.h).
 void ParseOptimizer(const Field& f, OptimizerOptions* o) {
-  f.CheckKeys({"algorithm", "max_evaluations", "max_time_s", "x_tol_rel", "f_tol_rel", "num_starts",
-               "seed", "constraint_tol", "fd_step_rel", "fd_central"});
-  o->algorithm = f.String("algorithm", o->algorithm);
-  static const std::set<std::string> kConstrained = {"cobyla", "isres", "ipopt"};
-  if (!kConstrained.count(o->algorithm))
-    f["algorithm"].Fail("cobyla, isres or ipopt (algorithms with native constraints)");
-  o->max_evaluations = f.Int("max_evaluations", o->max_evaluations);
-  o->max_time_s = f.Double("max_time_s", o->max_time_s);
-  o->x_tol_rel = f.Double("x_tol_rel", o->x_tol_rel);
-  o->f_tol_rel = f.Double("f_tol_rel", o->f_tol_rel);
-  o->num_starts = f.Int("num_starts", o->num_starts);
-  const int seed = f.Int("seed", 1);
-  if (seed < 0) f["seed"].Fail(">= 0");
-  o->seed = static_cast<std::uint64_t>(seed);
-  o->constraint_tol = f.Double("constraint_tol", o->constraint_tol);
-  o->fd_step_rel = f.Double("fd_step_rel", o->fd_step_rel);
-  o->fd_central = f.Bool("fd_central", o->fd_central);
+  ReadOptimizerOptions(f, {"cobyla", "isres", "ipopt"},
+                       "cobyla, isres or ipopt (algorithms with native constraints)", {}, o);
   std::string why;
   if (!o->IsValid(&why)) f.FailMessage(why);
 }
