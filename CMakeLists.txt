@@ -33,7 +33,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(ZLIB REQUIRED)
 # Debian's liburdfdom-dev installs urdfdom-config.cmake (targets urdfdom::urdfdom_model, ...);
-# only data/'s adaptune_data_urdf links it (data/urdf_chain.cc).
+# adaptune_data links it (data/urdf_chain.cc).
 find_package(urdfdom REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)

@@ -1,12 +1,11 @@
 # data/: logged runs and configuration files in and out (CSV, MATLAB .mat, YAML).
 file(GLOB ADAPTUNE_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(REMOVE_ITEM ADAPTUNE_DATA_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
 add_library(adaptune_data STATIC ${ADAPTUNE_DATA_SOURCES})
 target_include_directories(adaptune_data PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${ADAPTUNE_INSTALL_INCLUDEDIR}>)
 set_target_properties(adaptune_data PROPERTIES EXPORT_NAME data)
 target_link_libraries(adaptune_data PUBLIC adaptune_models yaml-cpp nlohmann_json::nlohmann_json
-                      PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
+                      PRIVATE ZLIB::ZLIB urdfdom::urdfdom_model ${CMAKE_DL_LIBS})
 
 # matio serves MAT 4 and MAT 7.3 files and is loaded with dlopen on first use (data/mat.h): only
 # its header is used at build time, and its soname is looked up here.
@@ -38,9 +37,11 @@ set(ADAPTUNE_HAVE_OPENSSL ${OpenSSL_FOUND} PARENT_SCOPE)
 # own library so that programs that do not read URDF do not load urdfdom,
 # console_bridge and tinyxml at start-up (the link line has no --as-needed; docs/benchmarks.md).
 # The urdfdom headers stay private to it.
-add_library(adaptune_data_urdf STATIC ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.cc)
+# The URDF loader is part of adaptune_data (simulate configs name a URDF as plant.chain);
+# adaptune_data_urdf stays as an interface target for the consumers that link it by name.
+add_library(adaptune_data_urdf INTERFACE)
 set_target_properties(adaptune_data_urdf PROPERTIES EXPORT_NAME data_urdf)
-target_link_libraries(adaptune_data_urdf PUBLIC adaptune_data PRIVATE urdfdom::urdfdom_model)
+target_link_libraries(adaptune_data_urdf INTERFACE adaptune_data)
 
 # Figures drawn with PLplot (data/plot/plot_writer.h) and the HTML report: an output layer that
 # only the command line links, so that PLplot stays out of models/, identify/ and design/ (which

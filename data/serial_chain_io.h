@@ -9,8 +9,7 @@
 // std::invalid_argument naming the file, the element or field, the value and the rule; a file
 // that cannot be read throws std::runtime_error.
 //
-// Link: the DH functions are in adaptune_data; the URDF functions are in adaptune_data_urdf
-// (data/CMakeLists.txt), so that only programs that read URDF load urdfdom.
+// Link: adaptune_data (the URDF functions link urdfdom; data/CMakeLists.txt).
 #pragma once
 
 #include <Eigen/Dense>

@@ -8,16 +8,19 @@
 #include <set>
 #include <sstream>
 
+#include "data/chain_plant_config.h"
 #include "data/config_values.h"
 #include "data/logged_run.h"
 #include "data/rfpt_config.h"
+#include "models/serial_chain_plant.h"
 
 namespace adaptune {
 namespace {
 
 FrictionSpec ParseFriction(const Field& f, FrictionSpec spec) {
   f.CheckKeys({"kind", "shape", "smooth_sign_width", "Fc", "Fv", "Fc_neg", "Fv_neg", "Fs", "vs",
-               "sigma0", "sigma1", "harmonic", "Fh", "harmonic_period", "harmonic_phase"});
+               "sigma0", "sigma1", "harmonic", "Fh", "harmonic_period", "harmonic_phase", "offset",
+               "Fo"});
   if (f["kind"].IsDefined()) {
     const FrictionKind kind = [&] {
       try {
@@ -53,6 +56,10 @@ FrictionSpec ParseFriction(const Field& f, FrictionSpec spec) {
   spec.Fh = f.Double("Fh", spec.Fh);
   spec.harmonic_period = f.Double("harmonic_period", spec.harmonic_period);
   spec.harmonic_phase = f.Double("harmonic_phase", spec.harmonic_phase);
+  const bool had_offset = spec.offset;
+  spec.offset = f.Bool("offset", spec.offset);
+  if (spec.offset != had_offset) spec.names.clear();
+  spec.Fo = f.Double("Fo", spec.Fo);
   try {
     spec.Validate(f.Path());
   } catch (const std::invalid_argument& e) {
@@ -725,27 +732,70 @@ void ConvertPlantVectorsToSi(YAML::Node root, const Plant& plant, const LengthUn
   ScaleNamed(Child(pf, "initial_state"), sf, plant.StateNames());
 }
 
+// The controller's model as the slotine_li / pd parser needs it: a static regressor by name
+// (models/regressors.h) or the plant's serial chain (models/serial_chain_controller.h).
+struct ControllerModelView {
+  ParameterList info;
+  int axes = 0;
+  std::vector<bool> friction;
+  std::vector<double> nominal;
+  std::shared_ptr<const SerialChainControllerModel> chain;
+  std::vector<double> DesignInertia(const std::string& model, const std::vector<double>& a,
+                                    const std::vector<double>& wp) const {
+    return chain ? chain->DesignInertia(a, wp) : adaptune::DesignInertia(model, a, wp);
+  }
+};
+
+ControllerModelView ResolveControllerModel(
+    const Field& cf, const std::string& plant_model,
+    const std::shared_ptr<const SerialChainControllerModel>& chain_model,
+    const SimulationConfig& c) {
+  const std::string name = cf["model"].AsString();
+  ControllerModelView v;
+  if (name == "serial_chain") {
+    if (!chain_model)
+      cf["model"].Fail(
+          "a plant of model serial_chain (controller.model serial_chain adapts the "
+          "plant's chain in its base parameters); plant.model is " +
+          plant_model);
+    v.chain = chain_model;
+    v.info = chain_model->parameters;
+    v.axes = chain_model->NumAxes();
+    v.friction = chain_model->friction;
+    // The default model parameters: the base parameters of the plant as configured.
+    v.nominal = chain_model->BaseOf(ChainFullParameters(*c.plant, c.plant_parameters));
+    return v;
+  }
+  try {
+    v.info = RegressorParameters(name, cf["model"].Path());
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(cf["model"].Where() + ": " + e.what());
+  }
+  v.axes = static_cast<int>(RegressorAxes(name, "controller.model"));
+  v.friction = RegressorFrictionMask(name, "controller.model");
+  v.nominal = NominalValues(v.info);
+  return v;
+}
+
 // The `controller:` section of types slotine_li and pd (docs/config.md): the model, its
 // parameters, the gains, Gamma^-1, initial estimates and the feedback weighting.
 void ParseSlotineLiController(const Field& cf, const std::string& model,
-                              const std::string& base_dir, SimulationConfig& c) {
+                              const std::string& base_dir,
+                              const std::shared_ptr<const SerialChainControllerModel>& chain_model,
+                              SimulationConfig& c) {
   cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "gains", "gamma_inv",
                 "initial_estimates", "friction_compensation", "motor_weight",
                 "end_effector_weight"});
   SlotineLiOptions& so = c.controller_options;
   so.model = cf["model"].AsString();
-  ParameterList a_info;
-  try {
-    a_info = RegressorParameters(so.model, cf["model"].Path());
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(cf["model"].Where() + ": " + e.what());
-  }
-  const int axes = static_cast<int>(RegressorAxes(so.model, "controller.model"));
+  const ControllerModelView view = ResolveControllerModel(cf, model, chain_model, c);
+  const ParameterList& a_info = view.info;
+  const int axes = view.axes;
   if (axes != c.plant->NumAxes())
     cf["model"].Fail("a controller model with " + std::to_string(c.plant->NumAxes()) +
                      " axes for plant " + model + " (" + so.model + " has " + std::to_string(axes) +
                      ")");
-  c.controller_model_parameters = NominalValues(a_info);
+  c.controller_model_parameters = view.nominal;
   if (cf["model_parameters_file"].IsDefined())
     c.controller_model_parameters = ParametersFromFile(cf["model_parameters_file"], base_dir,
                                                        a_info, c.controller_model_parameters, true);
@@ -777,8 +827,13 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
       form({"omega0_rad_s", "beta", "working_point"});
       const auto w0 = per_axis("omega0_rad_s", true);
       const auto beta = per_axis("beta", true);
-      const auto inertia =
-          DesignInertia(so.model, c.controller_model_parameters, gf.Doubles("working_point", {}));
+      std::vector<double> wp = gf.Doubles("working_point", {});
+      if (view.chain && wp.empty()) {  // a chain's design point: the trajectory's start
+        std::vector<double> qd(axes), qdd(axes);
+        wp.resize(axes);
+        c.trajectory->Evaluate(0.0, wp.data(), qd.data(), qdd.data());
+      }
+      const auto inertia = view.DesignInertia(so.model, c.controller_model_parameters, wp);
       // The gains scale with the model's inertia: a non-positive one is the model parameters'
       // fault, not the gains'.
       for (std::size_t i = 0; i < inertia.size(); ++i) {
@@ -806,7 +861,7 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
     throw ConfigError(gf.Where() + ": " + e.what());
   }
   const int m = static_cast<int>(a_info.size());
-  const std::vector<bool> fr = RegressorFrictionMask(so.model, "controller.model");
+  const std::vector<bool>& fr = view.friction;
   if (c.controller_type == "pd") {
     // PD: tau = -Kd e' - Kp e + f * (friction terms of the model), estimates frozen.
     const double frac = cf.Double("friction_compensation", 0.0);
@@ -823,6 +878,8 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
       cf["friction_compensation"].FailMessage(
           "belongs to type pd; for slotine_li set initial_estimates");
     so.gamma_inv = cf["gamma_inv"].AsDoubles();
+    if (view.chain && so.gamma_inv.size() == 1)  // one value for every base parameter
+      so.gamma_inv.assign(m, so.gamma_inv[0]);
     if (static_cast<int>(so.gamma_inv.size()) != m)
       cf["gamma_inv"].Fail(std::to_string(m) + " entries (" + ParameterNames(a_info) + ")");
     for (int j = 0; j < m; ++j)
@@ -865,7 +922,12 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
   if (!(fb.motor_weight + fb.end_effector_weight > 0))
     cf["motor_weight"].Fail("motor_weight + end_effector_weight > 0");
   try {
-    c.controller = MakeSlotineLi(so, "controller");
+    if (view.chain) {
+      c.chain_controller_model = view.chain;
+      c.controller = MakeSerialChainSlotineLi(so, view.chain, "controller");
+    } else {
+      c.controller = MakeSlotineLi(so, "controller");
+    }
   } catch (const std::invalid_argument& e) {
     throw ConfigError(cf.Where() + ": " + e.what());
   }
@@ -892,16 +954,35 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   // --- plant -------------------------------------------------------------------------------
   const Field pf = root["plant"];
   if (!pf.IsMap()) pf.Fail("a map with at least `model`");
-  pf.CheckKeys({"model", "parameters", "parameters_file", "friction", "actuators", "sensors",
-                "initial_state"});
   const std::string model = pf["model"].AsString();
+  const bool is_chain = model == "serial_chain";
+  std::set<std::string> plant_keys = {"model",     "parameters", "parameters_file", "friction",
+                                      "actuators", "sensors",    "initial_state"};
+  if (is_chain) plant_keys.insert({"chain", "gravity_m_s2", "base_parameters"});
+  pf.CheckKeys(plant_keys);
+  ChainPlantConfig chain;
   PlantOptions popt;
-  try {
-    popt = DefaultPlantOptions(model);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(pf["model"].Where() + ": " + e.what());
+  if (is_chain) {
+    if (!units.IsSi()) root["units"].FailMessage("plant.model serial_chain takes SI configs only");
+    chain = ParseChainPlant(pf, base_dir);
+    popt = SerialChainPlantOptions(*chain.chain);
+  } else {
+    try {
+      popt = DefaultPlantOptions(model);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(pf["model"].Where() + ": " + e.what() +
+                        ", or serial_chain (with plant.chain: PATH)");
+    }
   }
-  std::unique_ptr<Plant> probe = MakePlant(model, popt);  // for coordinate and input names
+  auto make_plant = [&](const PlantOptions& o) {
+    if (!is_chain) return MakePlant(model, o);
+    try {
+      return MakeSerialChainPlant(chain.chain, o, pf["chain"].Path());
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(pf["chain"].Where() + ": " + e.what());
+    }
+  };
+  std::unique_ptr<Plant> probe = make_plant(popt);  // for coordinate and input names
   if (!units.IsSi()) ConvertToSi(root.Node(), *probe, units, c.source);
   if (pf["friction"].IsDefined()) {
     const Field ff = pf["friction"];
@@ -933,7 +1014,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
       }
     }
   }
-  c.plant = MakePlant(model, popt);
+  c.plant = make_plant(popt);
   if (!units.IsSi()) {
     ConvertPlantVectorsToSi(root.Node(), *c.plant, units, c.source);
     // The document now holds SI values (the conversion works on the caller's YAML tree): say so,
@@ -944,7 +1025,10 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     u["force"] = "N";
   }
   c.plant_parameters = c.plant->NominalParameters();
-  if (pf["parameters_file"].IsDefined())  // only the names the plant has are taken
+  if (pf["parameters_file"].IsDefined() && is_chain)  // base parameters + friction
+    c.plant_parameters = ChainParametersFromFile(pf["parameters_file"], base_dir, chain, *c.plant,
+                                                 c.plant_parameters);
+  else if (pf["parameters_file"].IsDefined())  // only the names the plant has are taken
     c.plant_parameters = ParametersFromFile(pf["parameters_file"], base_dir, c.plant->Parameters(),
                                             c.plant_parameters, false);
   c.plant_parameters = NamedValues(pf["parameters"], c.plant->Parameters(), c.plant_parameters);
@@ -1008,7 +1092,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
                                 " takes SI configs only (units: m, N)");
     c.controller = ParseRfptController(cf, *c.plant, base_dir, &c.controller_model_parameters);
   } else if (c.controller_type == "slotine_li" || c.controller_type == "pd") {
-    ParseSlotineLiController(cf, model, base_dir, c);
+    ParseSlotineLiController(cf, model, base_dir, chain.model, c);
   } else {
     cf["type"].Fail(
         "slotine_li, pd, rfpt, rfpt_mimo, rfpt_underactuated, rfpt_mrac or mrac_lyapunov");
@@ -1105,9 +1189,13 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     const Field gf = cf["gains"];
     std::vector<double> inertia;
     try {
-      inertia = DesignInertia(
-          c.controller->Name(), c.controller_model_parameters,
-          c.controller->IsDiscreteTime() ? std::vector<double>{} : gf.Doubles("working_point", {}));
+      if (c.chain_controller_model)
+        inertia = c.chain_controller_model->DesignInertia(c.controller_model_parameters,
+                                                          gf.Doubles("working_point", {}));
+      else
+        inertia = DesignInertia(c.controller->Name(), c.controller_model_parameters,
+                                c.controller->IsDiscreteTime() ? std::vector<double>{}
+                                                               : gf.Doubles("working_point", {}));
     } catch (const std::invalid_argument& e) {
       throw ConfigError(gf.Where() + ": " + e.what());
     }

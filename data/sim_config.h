@@ -11,6 +11,7 @@
 
 #include "data/yaml_reader.h"
 #include "models/plant.h"
+#include "models/serial_chain_controller.h"
 #include "models/simulator.h"
 #include "models/slotine_li.h"
 #include "models/trajectory.h"
@@ -56,6 +57,9 @@ struct SimulationConfig {
   // slotine_li / pd: resolved (gains, Gamma^-1, initial estimates); unused for rfpt.
   SlotineLiOptions controller_options;
   std::vector<double> controller_model_parameters;  // the controller's model a
+  // controller.model = serial_chain: the chain and its base parameters (the regressor of a
+  // run-time model; null for the static regressors of models/regressors.h).
+  std::shared_ptr<const SerialChainControllerModel> chain_controller_model;
   std::unique_ptr<Controller> controller;
   std::unique_ptr<Trajectory> trajectory;
   SimulationOptions options;  // options.observer stays empty until DesignLoopObserver fills it

@@ -28,6 +28,7 @@ struct BorrowedConfig {
     c.controller_type = from.controller_type;
     c.controller_options = from.controller_options;
     c.controller_model_parameters = from.controller_model_parameters;
+    c.chain_controller_model = from.chain_controller_model;
     c.controller.reset(from.controller.get());
     c.trajectory.reset(from.trajectory.get());
     c.options = from.options;

@@ -10,6 +10,7 @@
 
 #include "models/plant_registry.h"
 #include "models/regressor_registry.h"
+#include "models/serial_chain_controller.h"
 
 namespace adaptune {
 namespace {
@@ -31,49 +32,99 @@ struct Setup {
   double t = 0.0;
 };
 
-// The closed loop z' = f(z) for the concrete plant type P and regressor R, any scalar T.
-template <class P, class R, typename T>
-void PlantLoop(const P& plant, const Setup& s, const T* z, T* zdot, T* tau_out) {
-  constexpr int n = P::kDof, na = R::kAxes, m = R::kParams;
-  if constexpr (P::kInputs != na) {
-    Fail("controller.model " + std::string(R::Name()) + " has " + std::to_string(na) +
-         " axes; the plant " + P::ModelType::Name() + " has " + std::to_string(P::kInputs));
-  } else {
-    const int nx = plant.NumStates();
-    T qc[na], qcd[na], qdes[na], qddes[na], qdddes[na], tau[na], adot[m], a_fixed[m];
-    P::ModelType::Feedback(z, z + n, s.feedback, qc, qcd);
-    for (int i = 0; i < na; ++i) {
-      qdes[i] = T(s.q_des[i]);
-      qddes[i] = T(s.qd_des[i]);
-      qdddes[i] = T(s.qdd_des[i]);
-    }
-    for (int j = 0; j < m; ++j) a_fixed[j] = T(s.law.a_hat0[j]);
-    const T* a_hat = s.estimate_states ? z + nx : a_fixed;
-    SlotineLiLaw<R, T>(qc, qcd, qdes, qddes, qdddes, a_hat, s.law.gains.Kd.data(),
-                       s.law.gains.Lambda.data(), s.law.gamma_inv.data(), s.law.adapt, tau, adot);
-    std::vector<T> p(s.p.begin(), s.p.end());
-    plant.DerivativesT(T(s.t), z, tau, p.data(), zdot);
-    if (s.estimate_states)
-      for (int j = 0; j < m; ++j) zdot[nx + j] = adot[j];
-    if (tau_out)
-      for (int i = 0; i < na; ++i) tau_out[i] = tau[i];
+// The control law the linearisation differentiates, for a static regressor R (models/
+// regressors.h) or a serial chain's run-time model (models/serial_chain_controller.h):
+//   Axes(), Params(), Name(), Friction(), Info(), DesignInertia(a, working point),
+//   Apply<T>(law options, q, q', q_d, q_d', q_d'', a_hat, tau, a_hat'), MakeController(options).
+template <class R>
+struct RegressorLaw {
+  int Axes() const { return R::kAxes; }
+  int Params() const { return R::kParams; }
+  std::string Name() const { return R::Name(); }
+  std::vector<bool> Friction() const {
+    const auto f = R::IsFriction();
+    return std::vector<bool>(f.begin(), f.end());
   }
-}
+  ParameterList Info() const { return RegressorParameters(R::Name(), "controller.model"); }
+  std::vector<double> DesignInertia(const std::vector<double>& a,
+                                    const std::vector<double>& wp) const {
+    return adaptune::DesignInertia(R::Name(), a, wp);
+  }
+  template <typename T>
+  void Apply(const SlotineLiOptions& law, const T* q, const T* qd, const T* qdes, const T* qddes,
+             const T* qdddes, const T* a_hat, T* tau, T* adot) const {
+    SlotineLiLaw<R, T>(q, qd, qdes, qddes, qdddes, a_hat, law.gains.Kd.data(),
+                       law.gains.Lambda.data(), law.gamma_inv.data(), law.adapt, tau, adot);
+  }
+  std::unique_ptr<Controller> MakeController(const SlotineLiOptions& law) const {
+    return MakeSlotineLi(law, "controller");
+  }
+};
 
-// The design model  I_i qc_i'' = tau_i  per axis under the law; z = [qc, qc', a_hat].
-template <class R, typename T>
-void DesignLoop(const Setup& s, const T* z, T* zdot, T* tau_out) {
-  constexpr int na = R::kAxes, m = R::kParams;
-  T qdes[na], qddes[na], qdddes[na], tau[na], adot[m], a_fixed[m];
+struct SerialChainLaw {
+  std::shared_ptr<const SerialChainControllerModel> model;
+  int Axes() const { return model->NumAxes(); }
+  int Params() const { return model->NumParams(); }
+  std::string Name() const { return "serial_chain"; }
+  std::vector<bool> Friction() const { return model->friction; }
+  ParameterList Info() const { return model->parameters; }
+  std::vector<double> DesignInertia(const std::vector<double>& a,
+                                    const std::vector<double>& wp) const {
+    return model->DesignInertia(a, wp);
+  }
+  template <typename T>
+  void Apply(const SlotineLiOptions& law, const T* q, const T* qd, const T* qdes, const T* qddes,
+             const T* qdddes, const T* a_hat, T* tau, T* adot) const {
+    SerialChainSlotineLiLaw<T>(*model, q, qd, qdes, qddes, qdddes, a_hat, law.gains.Kd.data(),
+                               law.gains.Lambda.data(), law.gamma_inv.data(), law.adapt, tau, adot);
+  }
+  std::unique_ptr<Controller> MakeController(const SlotineLiOptions& law) const {
+    return MakeSerialChainSlotineLi(law, model, "controller");
+  }
+};
+
+// The closed loop z' = f(z) for the concrete plant type P and the law, any scalar T.
+template <class P, class Law, typename T>
+void PlantLoop(const P& plant, const Law& law, const Setup& s, const T* z, T* zdot, T* tau_out) {
+  constexpr int n = P::kDof;
+  const int na = law.Axes(), m = law.Params();
+  if (P::kInputs != na)
+    Fail("controller.model " + law.Name() + " has " + std::to_string(na) + " axes; the plant " +
+         plant.Name() + " has " + std::to_string(P::kInputs));
+  const int nx = plant.NumStates();
+  std::vector<T> qc(na), qcd(na), qdes(na), qddes(na), qdddes(na), tau(na), adot(m), a_fixed(m);
+  plant.model().Feedback(z, z + n, s.feedback, qc.data(), qcd.data());
   for (int i = 0; i < na; ++i) {
     qdes[i] = T(s.q_des[i]);
     qddes[i] = T(s.qd_des[i]);
     qdddes[i] = T(s.qdd_des[i]);
   }
   for (int j = 0; j < m; ++j) a_fixed[j] = T(s.law.a_hat0[j]);
-  const T* a_hat = s.estimate_states ? z + 2 * na : a_fixed;
-  SlotineLiLaw<R, T>(z, z + na, qdes, qddes, qdddes, a_hat, s.law.gains.Kd.data(),
-                     s.law.gains.Lambda.data(), s.law.gamma_inv.data(), s.law.adapt, tau, adot);
+  const T* a_hat = s.estimate_states ? z + nx : a_fixed.data();
+  law.Apply(s.law, qc.data(), qcd.data(), qdes.data(), qddes.data(), qdddes.data(), a_hat,
+            tau.data(), adot.data());
+  std::vector<T> p(s.p.begin(), s.p.end());
+  plant.DerivativesT(T(s.t), z, tau.data(), p.data(), zdot);
+  if (s.estimate_states)
+    for (int j = 0; j < m; ++j) zdot[nx + j] = adot[j];
+  if (tau_out)
+    for (int i = 0; i < na; ++i) tau_out[i] = tau[i];
+}
+
+// The design model  I_i qc_i'' = tau_i  per axis under the law; z = [qc, qc', a_hat].
+template <class Law, typename T>
+void DesignLoop(const Law& law, const Setup& s, const T* z, T* zdot, T* tau_out) {
+  const int na = law.Axes(), m = law.Params();
+  std::vector<T> qdes(na), qddes(na), qdddes(na), tau(na), adot(m), a_fixed(m);
+  for (int i = 0; i < na; ++i) {
+    qdes[i] = T(s.q_des[i]);
+    qddes[i] = T(s.qd_des[i]);
+    qdddes[i] = T(s.qdd_des[i]);
+  }
+  for (int j = 0; j < m; ++j) a_fixed[j] = T(s.law.a_hat0[j]);
+  const T* a_hat = s.estimate_states ? z + 2 * na : a_fixed.data();
+  law.Apply(s.law, z, z + na, qdes.data(), qddes.data(), qdddes.data(), a_hat, tau.data(),
+            adot.data());
   for (int i = 0; i < na; ++i) {
     zdot[i] = z[na + i];
     zdot[na + i] = tau[i] / T(s.design_inertia[i]);
@@ -98,7 +149,7 @@ void ResolvePlant(const SimulationConfig& c, const LinearisationOptions& o, Setu
     for (auto& f : po.friction) f = FrictionSpec{};
   if (!o.include_actuator_states)
     for (auto& a : po.actuators) a.lag = false;
-  std::shared_ptr<const Plant> reduced = MakePlant(c.plant->Name(), po, "plant.model");
+  std::shared_ptr<const Plant> reduced = c.plant->Rebuild(po);
   const ParameterList& old_info = c.plant->Parameters();
   for (const auto& info : reduced->Parameters()) {
     const int k = FindParameter(old_info, info.name);
@@ -161,6 +212,230 @@ bool LinearisationOptions::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// The linearisation for one control law (RegressorLaw or SerialChainLaw).
+template <class Law>
+Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOptions& o,
+                            const Law& law) {
+  const int na = law.Axes(), m = law.Params();
+  Setup s;
+  s.t = o.t_s;
+  s.feedback = c.options.feedback;
+  s.law = c.controller_options;
+  // --- estimates ----------------------------------------------------------------------
+  std::vector<double> a_star = o.a_star.empty() ? c.controller_model_parameters : o.a_star;
+  if (static_cast<int>(a_star.size()) != m)
+    Fail("a_star = " + FormatValues(a_star) + " has " + std::to_string(a_star.size()) +
+         " entries; expected " + std::to_string(m) + " for model " + law.Name());
+  const std::vector<bool> friction = law.Friction();
+  if (o.mode == LinearisationOptions::kPd) {
+    if (o.pd_friction_compensation >= 0) {
+      s.law.a_hat0.assign(m, 0.0);
+      for (int j = 0; j < m; ++j)
+        if (friction[j]) s.law.a_hat0[j] = o.pd_friction_compensation * a_star[j];
+    } else if (c.controller_type != "pd") {
+      s.law.a_hat0.assign(m, 0.0);
+    }  // else: the config's PD estimates (friction_compensation) as loaded
+  } else {
+    s.law.a_hat0 = a_star;
+  }
+  s.law.adapt = o.mode == LinearisationOptions::kAdaptive;
+  s.estimate_states = s.law.adapt;
+  if (static_cast<int>(s.law.gamma_inv.size()) != m) s.law.gamma_inv.assign(m, 0.0);
+
+  // --- desired values -----------------------------------------------------------------
+  std::vector<double> qt(na), qdt(na), qddt(na);
+  if (c.trajectory->NumAxes() != na)
+    Fail("trajectory has " + std::to_string(c.trajectory->NumAxes()) + " axes; controller " +
+         "model " + law.Name() + " has " + std::to_string(na));
+  c.trajectory->Evaluate(o.t_s, qt.data(), qdt.data(), qddt.data());
+  for (int i = 0; i < na; ++i) {
+    const double scale = c.plant->TaskScale(i);
+    s.q_des.push_back(qt[i] / scale);
+    s.qd_des.push_back(qdt[i] / scale);
+    s.qdd_des.push_back(qddt[i] / scale);
+  }
+
+  Linearisation lin;
+  lin.t_s = o.t_s;
+  lin.mode = o.mode;
+  lin.controller_model = law.Name();
+  const ParameterList a_info = law.Info();
+  std::vector<double> z;
+  lin.tau_star.assign(na, 0.0);
+
+  if (o.design_model_plant) {
+    s.design_inertia = law.DesignInertia(a_star, qt);
+    for (int i = 0; i < na; ++i)
+      if (!(s.design_inertia[i] > 0))
+        Fail("design model inertia of axis " + std::to_string(i) + " = " +
+             std::to_string(s.design_inertia[i]) + " at a* = " + FormatValues(a_star) +
+             "; expected > 0");
+    lin.plant = "design_model";
+    lin.num_plant_states = 2 * na;
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < na; ++i) {
+        const auto& in = c.plant->Inputs()[i];
+        const auto& coord = c.plant->Coordinates()[in.dof];
+        lin.state_names.push_back("qc" + std::to_string(i) + (k ? "_dot" : ""));
+        lin.state_units.push_back(k ? coord.velocity_unit : coord.unit);
+        lin.state_kinds.push_back(StateKind::kControl);
+      }
+    z = s.q_des;
+    z.insert(z.end(), s.qd_des.begin(), s.qd_des.end());
+    if (s.estimate_states) z.insert(z.end(), s.law.a_hat0.begin(), s.law.a_hat0.end());
+    DesignLoop<Law, double>(law, s, z.data(), std::vector<double>(z.size()).data(),
+                            lin.tau_star.data());
+  } else {
+    ResolvePlant(c, o, &s);
+    const Plant& plant = *s.plant;
+    if (plant.NumAxes() != na)
+      Fail("controller.model " + law.Name() + " has " + std::to_string(na) + " axes; the plant " +
+           plant.Name() + " has " + std::to_string(plant.NumAxes()));
+    lin.plant = plant.Name();
+    const int n = plant.NumDof(), nx = plant.NumStates();
+    lin.num_plant_states = nx;
+    lin.state_names = plant.StateNames();
+    lin.state_units = plant.StateUnits();
+    std::vector<bool> driven(n, false);
+    for (const auto& in : plant.Inputs()) driven[in.dof] = true;
+    for (int j = 0; j < nx; ++j)
+      lin.state_kinds.push_back(j < 2 * n && driven[j % n] ? StateKind::kControl
+                                                           : StateKind::kUnmodelled);
+    // z*: positions and rates from the task values through the (linear) rest-position map.
+    const std::vector<double> xq = plant.RestState(qt);
+    const std::vector<double> xv = plant.RestState(qdt);
+    z.assign(nx, 0.0);
+    for (int j = 0; j < n; ++j) {
+      z[j] = xq[j];
+      z[n + j] = xv[j];
+    }
+    if (s.estimate_states) z.insert(z.end(), s.law.a_hat0.begin(), s.law.a_hat0.end());
+    VisitPlant(plant, [&](const auto& concrete) {
+      using P = std::decay_t<decltype(concrete)>;
+      std::vector<double> zdot(z.size());
+      PlantLoop<P, Law, double>(concrete, law, s, z.data(), zdot.data(), lin.tau_star.data());
+      // Lags at their equilibrium y = tau(z*), y' = 0 (tau does not depend on lag states).
+      for (int i = 0; i < plant.NumInputs(); ++i) {
+        const int so = concrete.LagStateOffset(i);
+        if (so < 0) continue;
+        z[so] = lin.tau_star[i];
+        z[so + 1] = 0.0;
+      }
+      // LuGre z_j at dz_j/dt = 0; dz_j/dt is affine in z_j and independent of the other z.
+      std::vector<double> z1 = z, zdot1(z.size());
+      for (int j = 0; j < n; ++j)
+        if (concrete.LuGreStateOffset(j) >= 0) z1[concrete.LuGreStateOffset(j)] = 1.0;
+      PlantLoop<P, Law, double>(concrete, law, s, z.data(), zdot.data(), nullptr);
+      PlantLoop<P, Law, double>(concrete, law, s, z1.data(), zdot1.data(), nullptr);
+      for (int j = 0; j < n; ++j) {
+        const int zo = concrete.LuGreStateOffset(j);
+        if (zo < 0) continue;
+        const double slope = zdot1[zo] - zdot[zo];
+        z[zo] = slope != 0.0 ? -zdot[zo] / slope : 0.0;
+      }
+    });
+  }
+  if (s.estimate_states) {
+    lin.num_estimates = m;
+    for (const auto& a : a_info) {
+      lin.state_names.push_back("a_hat_" + a.name);
+      lin.state_units.push_back(a.unit);
+      lin.state_kinds.push_back(StateKind::kAdaptation);
+    }
+  }
+  const int nz = static_cast<int>(z.size());
+  if (nz > kMaxStates)
+    Fail("linearisation: " + std::to_string(nz) + " closed-loop states; at most " +
+         std::to_string(kMaxStates) + " supported");
+
+  // --- Jacobian by automatic differentiation ------------------------------------------
+  std::vector<Jet> zj(nz), fj(nz);
+  for (int k = 0; k < nz; ++k) zj[k] = Jet(z[k], k);
+  // Captures a copy of the setup: the std::function outlives this call.
+  auto shared = std::make_shared<Setup>(s);
+  if (o.design_model_plant) {
+    DesignLoop<Law, Jet>(law, s, zj.data(), fj.data(), nullptr);
+    lin.f = [shared, law](const double* zz, double* dz) {
+      DesignLoop<Law, double>(law, *shared, zz, dz, nullptr);
+    };
+  } else {
+    VisitPlant(*s.plant, [&](const auto& concrete) {
+      using P = std::decay_t<decltype(concrete)>;
+      PlantLoop<P, Law, Jet>(concrete, law, s, zj.data(), fj.data(), nullptr);
+    });
+    // The double closed loop from the runtime interfaces (virtual Plant, Controller).
+    SlotineLiOptions law_options = s.law;
+    auto controller = std::shared_ptr<const Controller>(law.MakeController(law_options));
+    lin.f = [shared, controller](const double* zz, double* dz) {
+      const Setup& st = *shared;
+      const Plant& pl = *st.plant;
+      const int n = pl.NumDof(), nx = pl.NumStates(), na2 = pl.NumAxes();
+      std::vector<double> qc(na2), qcd(na2), tau(na2), adot(controller->NumContinuousStates());
+      pl.Feedback(zz, zz + n, st.feedback, qc.data(), qcd.data());
+      const ControllerSignals sig{qc.data(), qcd.data(), st.q_des.data(), st.qd_des.data(),
+                                  st.qdd_des.data()};
+      const double* a_hat = st.estimate_states ? zz + nx : st.law.a_hat0.data();
+      controller->Compute(sig, a_hat, tau.data(), adot.data());
+      pl.Derivatives(st.t, zz, tau.data(), st.p.data(), dz);
+      if (st.estimate_states)
+        for (int j = 0; j < controller->NumContinuousStates(); ++j) dz[nx + j] = adot[j];
+    };
+  }
+  // --- the plant alone with the command held at tau* (for the sampled loop) ---------------
+  const int nxp = lin.num_plant_states;
+  lin.plant_A = Eigen::MatrixXd::Zero(nxp, nxp);
+  if (o.design_model_plant) {
+    for (int i = 0; i < nxp / 2; ++i) lin.plant_A(i, nxp / 2 + i) = 1.0;  // qc' integrates
+  } else {
+    VisitPlant(*s.plant, [&](const auto& concrete) {
+      std::vector<Jet> xj(nxp), dxj(nxp), uj, pj;
+      for (int k = 0; k < nxp; ++k) xj[k] = Jet(z[k], k);
+      for (double u : lin.tau_star) uj.push_back(Jet(u));
+      for (double v : s.p) pj.push_back(Jet(v));
+      concrete.DerivativesT(Jet(s.t), xj.data(), uj.data(), pj.data(), dxj.data());
+      for (int r = 0; r < nxp; ++r)
+        for (int k = 0; k < nxp; ++k) lin.plant_A(r, k) = dxj[r].v[k];
+    });
+  }
+  lin.z_star = Eigen::Map<const Eigen::VectorXd>(z.data(), nz);
+  lin.zdot_star.resize(nz);
+  lin.A.resize(nz, nz);
+  for (int r = 0; r < nz; ++r) {
+    lin.zdot_star[r] = fj[r].a;
+    for (int k = 0; k < nz; ++k) lin.A(r, k) = fj[r].v[k];
+  }
+
+  // --- classification basis: undriven DOFs as deflections from a driven DOF --------------
+  lin.basis = Eigen::MatrixXd::Identity(nz, nz);
+  lin.basis_names = lin.state_names;
+  lin.basis_kinds = lin.state_kinds;
+  if (!o.design_model_plant) {
+    const Plant& plant = *s.plant;
+    const int n = plant.NumDof();
+    std::vector<bool> driven(n, false);
+    for (const auto& in : plant.Inputs()) driven[in.dof] = true;
+    for (int j = 0; j < n; ++j) {
+      if (driven[j]) continue;
+      int ref = -1;
+      for (int k = j - 1; k >= 0 && ref < 0; --k)
+        if (driven[k]) ref = k;
+      for (int k = j + 1; k < n && ref < 0; ++k)
+        if (driven[k]) ref = k;
+      if (ref < 0) continue;
+      for (int d = 0; d < 2; ++d) {
+        lin.basis(d * n + j, d * n + ref) = -1.0;
+        lin.basis_names[d * n + j] =
+            lin.state_names[d * n + j] + "-" + lin.state_names[d * n + ref];
+      }
+    }
+  }
+  return lin;
+}
+
+}  // namespace
+
 Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) Fail("linearisation options: " + why);
@@ -171,223 +446,10 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
       "cycle's response or on states updated at control instants; a continuous-time Jacobian of "
       "it does not exist (`poles` analyses its sampled-loop map instead: docs/poles.md, "
       "'Discrete-time loops')");
-  const std::string& model = c.controller_options.model;
-
-  return VisitRegressor(model, "controller.model", [&](auto regressor) -> Linearisation {
-    using R = decltype(regressor);
-    constexpr int na = R::kAxes, m = R::kParams;
-    Setup s;
-    s.t = o.t_s;
-    s.feedback = c.options.feedback;
-    s.law = c.controller_options;
-    // --- estimates ----------------------------------------------------------------------
-    std::vector<double> a_star = o.a_star.empty() ? c.controller_model_parameters : o.a_star;
-    if (static_cast<int>(a_star.size()) != m)
-      Fail("a_star = " + FormatValues(a_star) + " has " + std::to_string(a_star.size()) +
-           " entries; expected " + std::to_string(m) + " for model " + R::Name());
-    const auto friction = R::IsFriction();
-    if (o.mode == LinearisationOptions::kPd) {
-      if (o.pd_friction_compensation >= 0) {
-        s.law.a_hat0.assign(m, 0.0);
-        for (int j = 0; j < m; ++j)
-          if (friction[j]) s.law.a_hat0[j] = o.pd_friction_compensation * a_star[j];
-      } else if (c.controller_type != "pd") {
-        s.law.a_hat0.assign(m, 0.0);
-      }  // else: the config's PD estimates (friction_compensation) as loaded
-    } else {
-      s.law.a_hat0 = a_star;
-    }
-    s.law.adapt = o.mode == LinearisationOptions::kAdaptive;
-    s.estimate_states = s.law.adapt;
-    if (static_cast<int>(s.law.gamma_inv.size()) != m) s.law.gamma_inv.assign(m, 0.0);
-
-    // --- desired values -----------------------------------------------------------------
-    std::vector<double> qt(na), qdt(na), qddt(na);
-    if (c.trajectory->NumAxes() != na)
-      Fail("trajectory has " + std::to_string(c.trajectory->NumAxes()) + " axes; controller " +
-           "model " + R::Name() + " has " + std::to_string(na));
-    c.trajectory->Evaluate(o.t_s, qt.data(), qdt.data(), qddt.data());
-    for (int i = 0; i < na; ++i) {
-      const double scale = c.plant->TaskScale(i);
-      s.q_des.push_back(qt[i] / scale);
-      s.qd_des.push_back(qdt[i] / scale);
-      s.qdd_des.push_back(qddt[i] / scale);
-    }
-
-    Linearisation lin;
-    lin.t_s = o.t_s;
-    lin.mode = o.mode;
-    lin.controller_model = R::Name();
-    const ParameterList a_info = RegressorParameters(model, "controller.model");
-    std::vector<double> z;
-    lin.tau_star.assign(na, 0.0);
-
-    if (o.design_model_plant) {
-      s.design_inertia = DesignInertia(model, a_star, qt);
-      for (int i = 0; i < na; ++i)
-        if (!(s.design_inertia[i] > 0))
-          Fail("design model inertia of axis " + std::to_string(i) + " = " +
-               std::to_string(s.design_inertia[i]) + " at a* = " + FormatValues(a_star) +
-               "; expected > 0");
-      lin.plant = "design_model";
-      lin.num_plant_states = 2 * na;
-      for (int k = 0; k < 2; ++k)
-        for (int i = 0; i < na; ++i) {
-          const auto& in = c.plant->Inputs()[i];
-          const auto& coord = c.plant->Coordinates()[in.dof];
-          lin.state_names.push_back("qc" + std::to_string(i) + (k ? "_dot" : ""));
-          lin.state_units.push_back(k ? coord.velocity_unit : coord.unit);
-          lin.state_kinds.push_back(StateKind::kControl);
-        }
-      z = s.q_des;
-      z.insert(z.end(), s.qd_des.begin(), s.qd_des.end());
-      if (s.estimate_states) z.insert(z.end(), s.law.a_hat0.begin(), s.law.a_hat0.end());
-      DesignLoop<R, double>(s, z.data(), std::vector<double>(z.size()).data(), lin.tau_star.data());
-    } else {
-      ResolvePlant(c, o, &s);
-      const Plant& plant = *s.plant;
-      if (plant.NumAxes() != na)
-        Fail("controller.model " + std::string(R::Name()) + " has " + std::to_string(na) +
-             " axes; the plant " + plant.Name() + " has " + std::to_string(plant.NumAxes()));
-      lin.plant = plant.Name();
-      const int n = plant.NumDof(), nx = plant.NumStates();
-      lin.num_plant_states = nx;
-      lin.state_names = plant.StateNames();
-      lin.state_units = plant.StateUnits();
-      std::vector<bool> driven(n, false);
-      for (const auto& in : plant.Inputs()) driven[in.dof] = true;
-      for (int j = 0; j < nx; ++j)
-        lin.state_kinds.push_back(j < 2 * n && driven[j % n] ? StateKind::kControl
-                                                             : StateKind::kUnmodelled);
-      // z*: positions and rates from the task values through the (linear) rest-position map.
-      const std::vector<double> xq = plant.RestState(qt);
-      const std::vector<double> xv = plant.RestState(qdt);
-      z.assign(nx, 0.0);
-      for (int j = 0; j < n; ++j) {
-        z[j] = xq[j];
-        z[n + j] = xv[j];
-      }
-      if (s.estimate_states) z.insert(z.end(), s.law.a_hat0.begin(), s.law.a_hat0.end());
-      VisitPlant(plant, [&](const auto& concrete) {
-        using P = std::decay_t<decltype(concrete)>;
-        std::vector<double> zdot(z.size());
-        PlantLoop<P, R, double>(concrete, s, z.data(), zdot.data(), lin.tau_star.data());
-        // Lags at their equilibrium y = tau(z*), y' = 0 (tau does not depend on lag states).
-        for (int i = 0; i < plant.NumInputs(); ++i) {
-          const int so = concrete.LagStateOffset(i);
-          if (so < 0) continue;
-          z[so] = lin.tau_star[i];
-          z[so + 1] = 0.0;
-        }
-        // LuGre z_j at dz_j/dt = 0; dz_j/dt is affine in z_j and independent of the other z.
-        std::vector<double> z1 = z, zdot1(z.size());
-        for (int j = 0; j < n; ++j)
-          if (concrete.LuGreStateOffset(j) >= 0) z1[concrete.LuGreStateOffset(j)] = 1.0;
-        PlantLoop<P, R, double>(concrete, s, z.data(), zdot.data(), nullptr);
-        PlantLoop<P, R, double>(concrete, s, z1.data(), zdot1.data(), nullptr);
-        for (int j = 0; j < n; ++j) {
-          const int zo = concrete.LuGreStateOffset(j);
-          if (zo < 0) continue;
-          const double slope = zdot1[zo] - zdot[zo];
-          z[zo] = slope != 0.0 ? -zdot[zo] / slope : 0.0;
-        }
-      });
-    }
-    if (s.estimate_states) {
-      lin.num_estimates = m;
-      for (const auto& a : a_info) {
-        lin.state_names.push_back("a_hat_" + a.name);
-        lin.state_units.push_back(a.unit);
-        lin.state_kinds.push_back(StateKind::kAdaptation);
-      }
-    }
-    const int nz = static_cast<int>(z.size());
-    if (nz > kMaxStates)
-      Fail("linearisation: " + std::to_string(nz) + " closed-loop states; at most " +
-           std::to_string(kMaxStates) + " supported");
-
-    // --- Jacobian by automatic differentiation ------------------------------------------
-    std::vector<Jet> zj(nz), fj(nz);
-    for (int k = 0; k < nz; ++k) zj[k] = Jet(z[k], k);
-    // Captures a copy of the setup: the std::function outlives this call.
-    auto shared = std::make_shared<Setup>(s);
-    if (o.design_model_plant) {
-      DesignLoop<R, Jet>(s, zj.data(), fj.data(), nullptr);
-      lin.f = [shared](const double* zz, double* dz) {
-        DesignLoop<R, double>(*shared, zz, dz, nullptr);
-      };
-    } else {
-      VisitPlant(*s.plant, [&](const auto& concrete) {
-        using P = std::decay_t<decltype(concrete)>;
-        PlantLoop<P, R, Jet>(concrete, s, zj.data(), fj.data(), nullptr);
-      });
-      // The double closed loop from the runtime interfaces (virtual Plant, Controller).
-      SlotineLiOptions law = s.law;
-      auto controller = std::shared_ptr<const Controller>(MakeSlotineLi(law, "controller"));
-      lin.f = [shared, controller](const double* zz, double* dz) {
-        const Setup& st = *shared;
-        const Plant& pl = *st.plant;
-        const int n = pl.NumDof(), nx = pl.NumStates(), na2 = pl.NumAxes();
-        std::vector<double> qc(na2), qcd(na2), tau(na2), adot(controller->NumContinuousStates());
-        pl.Feedback(zz, zz + n, st.feedback, qc.data(), qcd.data());
-        const ControllerSignals sig{qc.data(), qcd.data(), st.q_des.data(), st.qd_des.data(),
-                                    st.qdd_des.data()};
-        const double* a_hat = st.estimate_states ? zz + nx : st.law.a_hat0.data();
-        controller->Compute(sig, a_hat, tau.data(), adot.data());
-        pl.Derivatives(st.t, zz, tau.data(), st.p.data(), dz);
-        if (st.estimate_states)
-          for (int j = 0; j < controller->NumContinuousStates(); ++j) dz[nx + j] = adot[j];
-      };
-    }
-    // --- the plant alone with the command held at tau* (for the sampled loop) ---------------
-    const int nxp = lin.num_plant_states;
-    lin.plant_A = Eigen::MatrixXd::Zero(nxp, nxp);
-    if (o.design_model_plant) {
-      for (int i = 0; i < nxp / 2; ++i) lin.plant_A(i, nxp / 2 + i) = 1.0;  // qc' integrates
-    } else {
-      VisitPlant(*s.plant, [&](const auto& concrete) {
-        std::vector<Jet> xj(nxp), dxj(nxp), uj, pj;
-        for (int k = 0; k < nxp; ++k) xj[k] = Jet(z[k], k);
-        for (double u : lin.tau_star) uj.push_back(Jet(u));
-        for (double v : s.p) pj.push_back(Jet(v));
-        concrete.DerivativesT(Jet(s.t), xj.data(), uj.data(), pj.data(), dxj.data());
-        for (int r = 0; r < nxp; ++r)
-          for (int k = 0; k < nxp; ++k) lin.plant_A(r, k) = dxj[r].v[k];
-      });
-    }
-    lin.z_star = Eigen::Map<const Eigen::VectorXd>(z.data(), nz);
-    lin.zdot_star.resize(nz);
-    lin.A.resize(nz, nz);
-    for (int r = 0; r < nz; ++r) {
-      lin.zdot_star[r] = fj[r].a;
-      for (int k = 0; k < nz; ++k) lin.A(r, k) = fj[r].v[k];
-    }
-
-    // --- classification basis: undriven DOFs as deflections from a driven DOF --------------
-    lin.basis = Eigen::MatrixXd::Identity(nz, nz);
-    lin.basis_names = lin.state_names;
-    lin.basis_kinds = lin.state_kinds;
-    if (!o.design_model_plant) {
-      const Plant& plant = *s.plant;
-      const int n = plant.NumDof();
-      std::vector<bool> driven(n, false);
-      for (const auto& in : plant.Inputs()) driven[in.dof] = true;
-      for (int j = 0; j < n; ++j) {
-        if (driven[j]) continue;
-        int ref = -1;
-        for (int k = j - 1; k >= 0 && ref < 0; --k)
-          if (driven[k]) ref = k;
-        for (int k = j + 1; k < n && ref < 0; ++k)
-          if (driven[k]) ref = k;
-        if (ref < 0) continue;
-        for (int d = 0; d < 2; ++d) {
-          lin.basis(d * n + j, d * n + ref) = -1.0;
-          lin.basis_names[d * n + j] =
-              lin.state_names[d * n + j] + "-" + lin.state_names[d * n + ref];
-        }
-      }
-    }
-    return lin;
+  if (c.chain_controller_model)
+    return LineariseWith(c, o, SerialChainLaw{c.chain_controller_model});
+  return VisitRegressor(c.controller_options.model, "controller.model", [&](auto regressor) {
+    return LineariseWith(c, o, RegressorLaw<decltype(regressor)>{});
   });
 }
 

@@ -214,7 +214,6 @@ template <typename T, class PlantT>
 bool SimulateRun(const PlantT& plant, const Prepared& P, const OutputErrorProblem& pr,
                  const OutputErrorOptions& o, int r, const T* p, const T* x0, T* residuals,
                  OutputErrorRunResult* rec) {
-  using Model = typename PlantT::ModelType;
   constexpr int n = PlantT::kDof;
   const OutputErrorRun& run = pr.runs[r];
   const Prepared::Run& pre = P.runs[r];
@@ -241,10 +240,10 @@ bool SimulateRun(const PlantT& plant, const Prepared& P, const OutputErrorProble
         return false;
       }
     }
-    Model::EvalOutputs(x.data(), x.data() + n, p, y.data());
+    plant.model().EvalOutputs(x.data(), x.data() + n, p, y.data());
     if (closed) {
       T qc[n], qcd[n];
-      Model::Feedback(x.data(), x.data() + n, FeedbackOptions{}, qc, qcd);
+      plant.model().Feedback(x.data(), x.data() + n, FeedbackOptions{}, qc, qcd);
       u[0] = cascade.Update(T(run.reference[0][k]), qc[0]);
     } else {
       for (int i = 0; i < nu; ++i) u[i] = T(run.inputs[i][k]);

@@ -119,4 +119,16 @@ Eigen::MatrixXd BaseParameters::BaseRegressor(const Eigen::MatrixXd& Y) const {
   return Yb;
 }
 
+Eigen::VectorXd StandardFromBase(const BaseParameters& base, const Eigen::VectorXd& beta,
+                                 const Eigen::VectorXd& nominal) {
+  if (beta.size() != base.rank || nominal.size() != base.num_standard)
+    throw std::invalid_argument("StandardFromBase: " + std::to_string(beta.size()) + " base and " +
+                                std::to_string(nominal.size()) + " standard values; expected " +
+                                std::to_string(base.rank) + " and " +
+                                std::to_string(base.num_standard));
+  const Eigen::MatrixXd& K = base.K;
+  const Eigen::VectorXd step = (K * K.transpose()).ldlt().solve(beta - K * nominal);
+  return nominal + K.transpose() * step;
+}
+
 }  // namespace adaptune

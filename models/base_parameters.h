@@ -59,6 +59,14 @@ struct BaseParameters {
 BaseParameters ComputeBaseParameters(const SerialChain& chain,
                                      const BaseParameterOptions& options = {});
 
+// A standard parameter vector (P entries) with base parameters `beta` (r): the prior `nominal`
+// (P) corrected by the minimum-norm step, pi = nominal + K^T (K K^T)^-1 (beta - K nominal), so
+// K pi = beta to round-off. Every pi with K pi = beta gives the same torques, hence the same
+// M(q), C and g; this one is the nearest to the prior (docs/serial_chain.md, "Base parameters as
+// plant parameters"). Throws std::invalid_argument on size mismatch.
+Eigen::VectorXd StandardFromBase(const BaseParameters& base, const Eigen::VectorXd& beta,
+                                 const Eigen::VectorXd& nominal);
+
 // The stacked standard regressor (num_samples n x P) on the random states of `options`, the
 // matrix ComputeBaseParameters factors (exposed for cross-checks).
 Eigen::MatrixXd StackedRandomRegressor(const SerialChain& chain,

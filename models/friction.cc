@@ -7,14 +7,26 @@ namespace adaptune {
 int FrictionSpec::NumParams() const {
   int n = 0;
   switch (kind) {
-    case FrictionKind::kNone: n = 0; break;
-    case FrictionKind::kCoulomb: n = 1; break;
-    case FrictionKind::kCoulombViscous: n = 2; break;
-    case FrictionKind::kAsymmetric: n = 4; break;
-    case FrictionKind::kStribeck: n = 4; break;
-    case FrictionKind::kLuGre: n = 6; break;
+    case FrictionKind::kNone:
+      n = 0;
+      break;
+    case FrictionKind::kCoulomb:
+      n = 1;
+      break;
+    case FrictionKind::kCoulombViscous:
+      n = 2;
+      break;
+    case FrictionKind::kAsymmetric:
+      n = 4;
+      break;
+    case FrictionKind::kStribeck:
+      n = 4;
+      break;
+    case FrictionKind::kLuGre:
+      n = 6;
+      break;
   }
-  return n + (harmonic ? 1 : 0);
+  return n + (harmonic ? 1 : 0) + (offset ? 1 : 0);
 }
 
 ParameterList FrictionSpec::Parameters(const std::string& dof, const std::string& fu,
@@ -25,10 +37,12 @@ ParameterList FrictionSpec::Parameters(const std::string& dof, const std::string
   ParameterList list;
   auto add = [&](const std::string& base, const std::string& unit, double nominal, double lo,
                  const std::string& what) {
-    list.push_back({base + "_" + dof, unit, nominal, lo, inf, what + " on " + dof});
+    list.push_back({base + "_" + dof, unit, nominal, signed_coefficients ? -inf : lo, inf,
+                    what + " on " + dof});
   };
   switch (kind) {
-    case FrictionKind::kNone: break;
+    case FrictionKind::kNone:
+      break;
     case FrictionKind::kCoulomb:
       add("Fc", fu, Fc, 0.0, "Coulomb friction");
       break;
@@ -58,6 +72,7 @@ ParameterList FrictionSpec::Parameters(const std::string& dof, const std::string
       break;
   }
   if (harmonic) add("Fh", fu, Fh, 0.0, "position-harmonic friction ripple");
+  if (offset) add("Fo", fu, Fo, -inf, "constant friction offset");
   if (!names.empty()) {
     if (names.size() != list.size()) {
       throw std::invalid_argument("friction on " + dof + ": " + std::to_string(names.size()) +
@@ -85,24 +100,32 @@ void FrictionSpec::Validate(const std::string& prefix) const {
 
 const char* FrictionKindName(FrictionKind kind) {
   switch (kind) {
-    case FrictionKind::kNone: return "none";
-    case FrictionKind::kCoulomb: return "coulomb";
-    case FrictionKind::kCoulombViscous: return "coulomb_viscous";
-    case FrictionKind::kAsymmetric: return "asymmetric";
-    case FrictionKind::kStribeck: return "stribeck";
-    case FrictionKind::kLuGre: return "lugre";
+    case FrictionKind::kNone:
+      return "none";
+    case FrictionKind::kCoulomb:
+      return "coulomb";
+    case FrictionKind::kCoulombViscous:
+      return "coulomb_viscous";
+    case FrictionKind::kAsymmetric:
+      return "asymmetric";
+    case FrictionKind::kStribeck:
+      return "stribeck";
+    case FrictionKind::kLuGre:
+      return "lugre";
   }
   return "?";
 }
 
 FrictionKind ParseFrictionKind(const std::string& text, const std::string& field) {
-  for (FrictionKind k : {FrictionKind::kNone, FrictionKind::kCoulomb, FrictionKind::kCoulombViscous,
-                         FrictionKind::kAsymmetric, FrictionKind::kStribeck, FrictionKind::kLuGre}) {
+  for (FrictionKind k :
+       {FrictionKind::kNone, FrictionKind::kCoulomb, FrictionKind::kCoulombViscous,
+        FrictionKind::kAsymmetric, FrictionKind::kStribeck, FrictionKind::kLuGre}) {
     if (text == FrictionKindName(k)) return k;
   }
-  throw std::invalid_argument(field + " = '" + text +
-                              "'; expected one of none, coulomb, coulomb_viscous, asymmetric, stribeck, "
-                              "lugre");
+  throw std::invalid_argument(
+      field + " = '" + text +
+      "'; expected one of none, coulomb, coulomb_viscous, asymmetric, stribeck, "
+      "lugre");
 }
 
 }  // namespace adaptune

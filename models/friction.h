@@ -51,6 +51,13 @@ struct FrictionSpec {
   double Fh = 0.0;               // ripple amplitude [N] (a parameter when harmonic)
   double harmonic_period = 1.0;  // travel per ripple period [m or rad], > 0
   double harmonic_phase = 0.0;   // [rad]
+  // Constant offset added to any kind: F += Fo (a parameter when offset; the serial chains'
+  // tau_f = fv qd + fc sign(qd) + fo, ../shared/spec/serial-robots.md).
+  bool offset = false;
+  double Fo = 0.0;  // [N]
+  // true: no lower bound on the levels and coefficients (identified values of an arm, e.g. a
+  // slightly negative viscous coefficient, taken as they are); false: levels >= 0.
+  bool signed_coefficients = false;
   // Optional names overriding the generated parameter names (same order as the parameter block).
   std::vector<std::string> names;
 
@@ -80,7 +87,8 @@ T StribeckLevel(const T& v, const T& Fc, const T& Fs, const T& vs, StribeckShape
 // Friction force [N] for velocity v, position q, LuGre state z (ignored unless kLuGre), with the
 // parameter block p (NumParams() entries). Writes dz/dt to *zdot when the kind has a state.
 template <typename T>
-__attribute__((always_inline)) inline T FrictionForce(const FrictionSpec& spec, const T& q, const T& v, const T& z, const T* p, T* zdot) {
+__attribute__((always_inline)) inline T FrictionForce(const FrictionSpec& spec, const T& q,
+                                                      const T& v, const T& z, const T* p, T* zdot) {
   using std::cos;
   const double w = spec.smooth_sign_width;
   T force(0);
@@ -122,11 +130,13 @@ __attribute__((always_inline)) inline T FrictionForce(const FrictionSpec& spec, 
     }
   }
   if (spec.harmonic) {
-    const T level = p[k] * (T(1) + cos(T(2.0 * M_PI / spec.harmonic_period) * q +
-                                       T(spec.harmonic_phase))) /
-                    T(2);
+    const T level =
+        p[k] * (T(1) + cos(T(2.0 * M_PI / spec.harmonic_period) * q + T(spec.harmonic_phase))) /
+        T(2);
     force += level * SmoothSign(v, w);
+    ++k;
   }
+  if (spec.offset) force += p[k];
   return force;
 }
 

@@ -5,7 +5,8 @@
 // Params p = [model parameters, friction block per DOF (DOF order), (omega_i, zeta_i) per lagged
 //             input].
 //
-// A Model provides (all static):
+// A Model provides (static or, for models that carry data such as SerialChainModel<N>, const
+// members; the plant holds one Model instance and calls them through it):
 //   kDof, kInputs, kOutputs, kDiagonalMass (M(q) always diagonal); Name(); Describe();
 //   Coordinates(); Inputs(); Outputs(); Parameters(); DefaultOptions();
 //   template <T> Dynamics(q, qd, p, Matrix<T,n,n>* M, Matrix<T,n,1>* h);
@@ -16,8 +17,10 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "models/plant.h"
 
@@ -44,28 +47,29 @@ class MechanicalPlant final : public Plant {
   static_assert(kCoupledDof == kDof || kCoupledDof <= 4, "kCoupledDof: at most 4");
   using ModelType = Model;
 
-  explicit MechanicalPlant(const PlantOptions& options) {
+  explicit MechanicalPlant(const PlantOptions& options, Model model = Model())
+      : model_(std::move(model)) {
     PlantOptions opt = options;
-    const PlantOptions defaults = Model::DefaultOptions();
+    const PlantOptions defaults = model_.DefaultOptions();
     if (opt.friction.empty()) opt.friction = defaults.friction;
     if (opt.actuators.empty()) opt.actuators = defaults.actuators;
     if (static_cast<int>(opt.friction.size()) != kDof) {
       throw std::invalid_argument("plant.friction: " + std::to_string(opt.friction.size()) +
-                                  " entries for " + Model::Name() + ", expected one per DOF (" +
+                                  " entries for " + model_.Name() + ", expected one per DOF (" +
                                   std::to_string(kDof) + ")");
     }
     if (static_cast<int>(opt.actuators.size()) != kInputs) {
       throw std::invalid_argument("plant.actuators: " + std::to_string(opt.actuators.size()) +
-                                  " entries for " + Model::Name() + ", expected one per input (" +
+                                  " entries for " + model_.Name() + ", expected one per input (" +
                                   std::to_string(kInputs) + ")");
     }
-    for (const auto& c : Model::Coordinates()) coordinates_.push_back(c);
-    for (const auto& i : Model::Inputs()) inputs_.push_back(i);
-    for (const auto& o : Model::Outputs()) outputs_.push_back(o);
+    for (const auto& c : model_.Coordinates()) coordinates_.push_back(c);
+    for (const auto& i : model_.Inputs()) inputs_.push_back(i);
+    for (const auto& o : model_.Outputs()) outputs_.push_back(o);
     friction_ = opt.friction;
     actuators_ = opt.actuators;
 
-    parameters_ = Model::Parameters();
+    parameters_ = model_.Parameters();
     num_model_params_ = static_cast<int>(parameters_.size());
     for (int j = 0; j < kDof; ++j) {
       const auto& c = coordinates_[j];
@@ -93,7 +97,7 @@ class MechanicalPlant final : public Plant {
     for (int j = 0; j < kDof; ++j) {
       const FrictionSpec& f = friction_[j];
       if (f.kind == FrictionKind::kNone && !f.harmonic) continue;
-      const bool plain = !f.harmonic && f.smooth_sign_width <= 0.0;
+      const bool plain = !f.harmonic && !f.offset && f.smooth_sign_width <= 0.0;
       simple_friction_[num_active_friction_] = plain && f.kind == FrictionKind::kCoulomb ? 1
                                                : plain && f.kind == FrictionKind::kCoulombViscous
                                                    ? 2
@@ -126,8 +130,13 @@ class MechanicalPlant final : public Plant {
     }
   }
 
-  std::string Name() const override { return Model::Name(); }
-  std::string Describe() const override { return Model::Describe(); }
+  std::string Name() const override { return model_.Name(); }
+  std::unique_ptr<Plant> Rebuild(const PlantOptions& options) const override {
+    return std::make_unique<MechanicalPlant<Model>>(options, model_);
+  }
+  // The model instance (its data, e.g. a serial chain, and its templated functions).
+  const Model& model() const { return model_; }
+  std::string Describe() const override { return model_.Describe(); }
 
   // Offsets into p and x (for identification and linearisation code).
   int NumModelParams() const { return num_model_params_; }
@@ -148,12 +157,12 @@ class MechanicalPlant final : public Plant {
     const T* qd = x + kDof;
     Eigen::Matrix<T, kDof, kDof> M;
     Eigen::Matrix<T, kDof, 1> rhs;
-    Model::Dynamics(q, qd, p, &M, &rhs);  // rhs holds h here
+    model_.Dynamics(q, qd, p, &M, &rhs);  // rhs holds h here
     rhs = -rhs;
     if constexpr (kHasInputMap) {
       // Generalised force B(q) (u_a + d) through the model's input map.
       Eigen::Matrix<T, kDof, kInputs> Bq;
-      Model::InputMap(q, p, &Bq);
+      model_.InputMap(q, p, &Bq);
       Eigen::Matrix<T, kInputs, 1> ua;
       for (int i = 0; i < kInputs; ++i) {
         const int so = lag_state_offset_[i];
@@ -210,8 +219,7 @@ class MechanicalPlant final : public Plant {
       // M = blockdiag(M_c (kCoupledDof x kCoupledDof), diagonal): the coupled block by its
       // closed-form inverse, the rest entry by entry.
       constexpr int c = kCoupledDof;
-      qdd.template head<c>() =
-          M.template topLeftCorner<c, c>().inverse() * rhs.template head<c>();
+      qdd.template head<c>() = M.template topLeftCorner<c, c>().inverse() * rhs.template head<c>();
       for (int j = c; j < kDof; ++j) qdd[j] = rhs[j] / M(j, j);
     } else {
       qdd = M.llt().solve(rhs);  // M is symmetric positive definite; fixed-size Cholesky
@@ -227,24 +235,25 @@ class MechanicalPlant final : public Plant {
     DerivativesT<double>(t, x, u, p, xdot);
   }
   void EvalOutputs(const double* x, const double* p, double* y) const override {
-    Model::EvalOutputs(x, x + kDof, p, y);
+    model_.EvalOutputs(x, x + kDof, p, y);
   }
   void Feedback(const double* q, const double* qd, const FeedbackOptions& options, double* qc,
                 double* qcd) const override {
-    Model::Feedback(q, qd, options, qc, qcd);
+    model_.Feedback(q, qd, options, qc, qcd);
   }
-  double TaskScale(int axis) const override { return Model::TaskScale(axis); }
+  double TaskScale(int axis) const override { return model_.TaskScale(axis); }
   std::vector<double> RestState(const std::vector<double>& task_q0) const override {
     if (static_cast<int>(task_q0.size()) != kInputs) {
       throw std::invalid_argument("initial position: " + std::to_string(task_q0.size()) +
                                   " values, expected " + std::to_string(kInputs));
     }
     std::vector<double> x(NumStates(), 0.0);
-    Model::RestPositions(task_q0.data(), x.data());
+    model_.RestPositions(task_q0.data(), x.data());
     return x;
   }
 
  private:
+  Model model_;
   int num_model_params_ = 0;
   int num_active_friction_ = 0;
   std::array<int, kDof> active_friction_{};  // DOFs with friction, in order

@@ -45,6 +45,8 @@ struct FeedbackOptions {
   double end_effector_weight = 0.0;  // W_e >= 0, W_m + W_e > 0
 };
 
+struct PlantOptions;
+
 // Runtime description and double-precision dynamics of a plant.
 class Plant {
  public:
@@ -52,6 +54,9 @@ class Plant {
 
   virtual std::string Name() const = 0;
   virtual std::string Describe() const = 0;  // one paragraph: model, equations, options
+  // The same model with other structural options (friction kinds, actuator lags), e.g. a copy
+  // without friction for a linearisation; the model's own data (a serial chain) is kept.
+  virtual std::unique_ptr<Plant> Rebuild(const PlantOptions& options) const = 0;
   int NumDof() const { return static_cast<int>(coordinates_.size()); }
   int NumInputs() const { return static_cast<int>(inputs_.size()); }
   int NumStates() const { return static_cast<int>(state_names_.size()); }

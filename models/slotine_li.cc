@@ -15,37 +15,9 @@ template <class Regressor>
 class SlotineLiController final : public Controller {
  public:
   SlotineLiController(const SlotineLiOptions& o, const std::string& field) : options_(o) {
-    constexpr int n = Regressor::kAxes, m = Regressor::kParams;
     ParameterList info = Regressor::Parameters();
-    if (!o.parameter_units.empty()) {
-      if (o.parameter_units.size() != info.size())
-        Fail(field + ".parameter_units: " + std::to_string(o.parameter_units.size()) +
-             " entries; expected " + std::to_string(info.size()));
-      for (std::size_t j = 0; j < info.size(); ++j) info[j].unit = o.parameter_units[j];
-    }
-    auto check = [&](const std::vector<double>& v, int size, const std::string& name) {
-      if (static_cast<int>(v.size()) != size) {
-        Fail(field + "." + name + " = " + FormatValues(v) + " has " + std::to_string(v.size()) +
-             " entries; expected " + std::to_string(size) + " for model " + Regressor::Name());
-      }
-      for (double x : v)
-        if (!std::isfinite(x))
-          Fail(field + "." + name + " = " + FormatValues(v) + "; expected finite");
-    };
-    check(o.gains.Kd, n, "Kd");
-    check(o.gains.Lambda, n, "Lambda");
-    check(o.gamma_inv, m, "gamma_inv");
-    check(o.a_hat0, m, "initial_estimates");
-    for (double v : o.gamma_inv)
-      if (v < 0)
-        Fail(field + ".gamma_inv = " + FormatValues(o.gamma_inv) + "; expected entries >= 0");
-    for (double v : o.gains.Kd)
-      if (v <= 0) Fail(field + ".Kd = " + FormatValues(o.gains.Kd) + "; expected entries > 0");
-    for (double v : o.gains.Lambda)
-      if (v < 0)
-        Fail(field + ".Lambda = " + FormatValues(o.gains.Lambda) + "; expected entries >= 0");
-    for (const auto& p : info)
-      states_.push_back({p.name, p.unit, p.name + "_hat", "estimate of " + p.description});
+    CheckSlotineLiOptions(o, Regressor::kAxes, Regressor::Name(), field, &info);
+    states_ = EstimateStates(info);
   }
   std::string Family() const override { return options_.adapt ? "slotine_li" : "pd"; }
   std::string Name() const override { return Regressor::Name(); }
@@ -69,6 +41,45 @@ class SlotineLiController final : public Controller {
 };
 
 }  // namespace
+
+void CheckSlotineLiOptions(const SlotineLiOptions& o, int n, const std::string& model,
+                           const std::string& field, ParameterList* info) {
+  const int m = static_cast<int>(info->size());
+  if (!o.parameter_units.empty()) {
+    if (o.parameter_units.size() != info->size())
+      Fail(field + ".parameter_units: " + std::to_string(o.parameter_units.size()) +
+           " entries; expected " + std::to_string(info->size()));
+    for (std::size_t j = 0; j < info->size(); ++j) (*info)[j].unit = o.parameter_units[j];
+  }
+  auto check = [&](const std::vector<double>& v, int size, const std::string& name) {
+    if (static_cast<int>(v.size()) != size) {
+      Fail(field + "." + name + " = " + FormatValues(v) + " has " + std::to_string(v.size()) +
+           " entries; expected " + std::to_string(size) + " for model " + model);
+    }
+    for (double x : v)
+      if (!std::isfinite(x))
+        Fail(field + "." + name + " = " + FormatValues(v) + "; expected finite");
+  };
+  check(o.gains.Kd, n, "Kd");
+  check(o.gains.Lambda, n, "Lambda");
+  check(o.gamma_inv, m, "gamma_inv");
+  check(o.a_hat0, m, "initial_estimates");
+  for (double v : o.gamma_inv)
+    if (v < 0)
+      Fail(field + ".gamma_inv = " + FormatValues(o.gamma_inv) + "; expected entries >= 0");
+  for (double v : o.gains.Kd)
+    if (v <= 0) Fail(field + ".Kd = " + FormatValues(o.gains.Kd) + "; expected entries > 0");
+  for (double v : o.gains.Lambda)
+    if (v < 0)
+      Fail(field + ".Lambda = " + FormatValues(o.gains.Lambda) + "; expected entries >= 0");
+}
+
+ControllerSignalList EstimateStates(const ParameterList& info) {
+  ControllerSignalList states;
+  for (const auto& p : info)
+    states.push_back({p.name, p.unit, p.name + "_hat", "estimate of " + p.description});
+  return states;
+}
 
 Gains Gains::FromBandwidth(const std::vector<double>& w0, const std::vector<double>& beta,
                            const std::vector<double>& inertia) {

@@ -44,6 +44,13 @@ struct SlotineLiOptions {
 std::unique_ptr<Controller> MakeSlotineLi(const SlotineLiOptions& options,
                                           const std::string& field = "controller");
 
+// Checks the options against a model with n axes and the parameters *info (whose units
+// options.parameter_units overrides when given); throws std::invalid_argument naming `field`.
+void CheckSlotineLiOptions(const SlotineLiOptions& options, int n, const std::string& model,
+                           const std::string& field, ParameterList* info);
+// The estimates as controller states: name, unit, log name NAME_hat.
+ControllerSignalList EstimateStates(const ParameterList& info);
+
 // The Slotine-Li law for any scalar type (used by the controller and, through autodiff, by
 // closed-loop linearisation):  q~ = q - q_d, s = q~' + Lambda q~, q_r' = q_d' - Lambda q~,
 // q_r'' = q_d'' - Lambda q~', tau = Y a_hat - Kd s, a_hat' = -Gamma^-1 Y^T s.

@@ -1,0 +1,304 @@
+// Closed loops of the serial-chain plant under the chain's Slotine–Li / PD controller
+// (docs/serial_chain.md, "The chain as a plant"): the Lyapunov function of Slotine & Li decreases
+// along a continuous-time loop, the adaptive law tracks better than PD from wrong estimates on
+// the two-link arm and on the Panda, the linearisation's Jacobian agrees with finite differences
+// of its closed loop, the identified Panda (when the shared log is present) loads as plant
+// parameters with the identified base parameters and goes through simulate and poles, and bad
+// chain configs are named.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "data/chain_plant_config.h"
+#include "data/sim_config.h"
+#include "design/linearise.h"
+#include "models/plant_registry.h"
+#include "models/serial_chain_plant.h"
+#include "tests/run_binary.h"
+#include "tests/temp_cleanup.h"
+
+namespace adaptune {
+namespace {
+
+namespace fs = std::filesystem;
+using adaptune::test::RunBinary;
+
+const std::string kSource = ADAPTUNE_SOURCE_DIR;
+
+class SerialChainLoopTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("adaptune_chain_loop_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    test_cleanup::RemoveWhenTestEnds(dir_);
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  // A two-link config: `controller` is the controller section's body.
+  std::string TwoLink(const std::string& controller, const std::string& extra = "") {
+    return Write("two_link.yaml",
+                 "plant:\n  model: serial_chain\n  chain: " + kSource +
+                     "/data/robots/two_link_dh.yaml\n" + extra + "controller:\n" + controller +
+                     "trajectory:\n  type: sine\n  axes:\n"
+                     "    - {offset: 0.2, amplitude: 0.5, frequency_hz: 0.5, waveform: cos}\n"
+                     "    - {offset: 0.3, amplitude: 0.4, frequency_hz: 0.7, waveform: cos}\n"
+                     "sampling: {mode: sampled, period_s: 0.001}\n"
+                     "duration_s: 8\nmetrics: {window_s: [6, 8]}\n");
+  }
+  fs::path dir_;
+};
+
+double WindowRms(const SimulationSummary& s) {
+  double sum = 0.0;
+  for (const auto& m : s.metrics) sum += m.window.rms * m.window.rms;
+  return std::sqrt(sum);
+}
+
+SimulationSummary Run(const std::string& path) {
+  const SimulationConfig c = LoadSimulationConfig(path);
+  SimulationSummary s = Simulate(c.Problem(), c.options);
+  EXPECT_TRUE(s.IsUsable()) << s.message;
+  return s;
+}
+
+// V = 1/2 s^T M(q) s + 1/2 sum (a_hat - a)^2 / gamma_k has V' = -s^T Kd s along the continuous
+// loop (M' - 2C skew, Y_b a exact): integrated with RK4 at 0.5 ms, V never rises by more than
+// the integration error. Coulomb friction off (its sign switch is not smooth for RK4).
+TEST_F(SerialChainLoopTest, LyapunovFunctionDecreasesOnTheTwoLinkArm) {
+  const SimulationConfig c = LoadSimulationConfig(
+      TwoLink("  type: slotine_li\n  model: serial_chain\n  gains: {Kd: [20, 10], Lambda: [5, 5]}\n"
+              "  gamma_inv: 0.5\n  initial_estimates: {fraction: 0.5}\n",
+              "  parameters: {fc_1: 0, fc_2: 0}\n"));
+  ASSERT_TRUE(c.chain_controller_model);
+  const Plant& plant = *c.plant;
+  const SerialChainControllerModel& model = *c.chain_controller_model;
+  const int n = 2, nx = plant.NumStates(), m = model.NumParams();
+  ASSERT_EQ(nx, 4);
+  const std::vector<double> a_true = c.controller_model_parameters;
+  const std::vector<double>& gamma = c.controller_options.gamma_inv;
+  ASSERT_EQ(static_cast<int>(gamma.size()), m);
+  const Eigen::VectorXd p_full = ChainFullParameters(plant, c.plant_parameters);
+  auto f = [&](double t, const std::vector<double>& z, std::vector<double>* dz) {
+    std::vector<double> qd(n), qdd(n), qddd(n), tau(n);
+    c.trajectory->Evaluate(t, qd.data(), qdd.data(), qddd.data());
+    const ControllerSignals sig{z.data(), z.data() + n, qd.data(), qdd.data(), qddd.data()};
+    dz->assign(z.size(), 0.0);
+    c.controller->Compute(sig, z.data() + nx, tau.data(), dz->data() + nx);
+    plant.Derivatives(t, z.data(), tau.data(), c.plant_parameters.data(), dz->data());
+  };
+  auto V = [&](double t, const std::vector<double>& z) {
+    std::vector<double> q_d(n), qd_d(n), qdd_d(n);
+    c.trajectory->Evaluate(t, q_d.data(), qd_d.data(), qdd_d.data());
+    Eigen::VectorXd s(n);
+    for (int i = 0; i < n; ++i)
+      s[i] = (z[n + i] - qd_d[i]) + c.controller_options.gains.Lambda[i] * (z[i] - q_d[i]);
+    Eigen::MatrixXd M;
+    model.chain->MassMatrix(z.data(), p_full.data(), &M);
+    double v = 0.5 * s.dot(M * s);
+    for (int k = 0; k < m; ++k) {
+      const double d = z[nx + k] - a_true[k];
+      v += 0.5 * d * d / gamma[k];
+    }
+    return v;
+  };
+  std::vector<double> z = plant.RestState({0.7, 0.7});
+  z[0] += 0.1;  // start off the trajectory
+  for (double a : c.controller_options.a_hat0) z.push_back(a);
+  const double h = 5e-4;
+  const double v0 = V(0.0, z);
+  double v_prev = v0, worst_rise = 0.0;
+  std::vector<double> k1, k2, k3, k4, tmp(z.size());
+  for (int step = 0; step < 8000; ++step) {
+    const double t = step * h;
+    auto axpy = [&](const std::vector<double>& k, double w) {
+      for (std::size_t i = 0; i < z.size(); ++i) tmp[i] = z[i] + w * k[i];
+      return tmp;
+    };
+    f(t, z, &k1);
+    f(t + h / 2, axpy(k1, h / 2), &k2);
+    f(t + h / 2, axpy(k2, h / 2), &k3);
+    f(t + h, axpy(k3, h), &k4);
+    for (std::size_t i = 0; i < z.size(); ++i)
+      z[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    const double v = V(t + h, z);
+    worst_rise = std::max(worst_rise, v - v_prev);
+    v_prev = v;
+  }
+  EXPECT_LT(worst_rise, 1e-9 * v0);
+  EXPECT_LT(v_prev, 0.5 * v0);
+  RecordProperty("V0", std::to_string(v0));
+  RecordProperty("V_end", std::to_string(v_prev));
+}
+
+// From 50 % estimates, Slotine–Li tracks the two-link arm far better than PD with the same Kd,
+// Lambda (PD: the estimates frozen at zero), and its estimates stay bounded.
+TEST_F(SerialChainLoopTest, AdaptiveTracksBetterThanPdOnTheTwoLinkArm) {
+  const std::string gains = "  gains: {Kd: [20, 10], Lambda: [5, 5]}\n";
+  const SimulationSummary pd = Run(TwoLink("  type: pd\n  model: serial_chain\n" + gains));
+  const SimulationSummary adaptive =
+      Run(TwoLink("  type: slotine_li\n  model: serial_chain\n" + gains +
+                  "  gamma_inv: 2\n  initial_estimates: {fraction: 0.5}\n"));
+  EXPECT_LT(WindowRms(adaptive), 0.2 * WindowRms(pd));
+  for (double a : adaptive.final_estimates) EXPECT_LT(std::abs(a), 100.0);
+  RecordProperty("rms_pd_rad", std::to_string(WindowRms(pd)));
+  RecordProperty("rms_adaptive_rad", std::to_string(WindowRms(adaptive)));
+}
+
+// The same on the 7-joint Panda (the project's placeholder inertials as the truth).
+TEST_F(SerialChainLoopTest, AdaptiveTracksBetterThanPdOnThePanda) {
+  auto config = [&](const std::string& controller) {
+    return Write("panda.yaml",
+                 "plant:\n  model: serial_chain\n  chain: " + kSource +
+                     "/data/robots/panda.urdf\ncontroller:\n  model: serial_chain\n"
+                     "  gains: {Kd: 10, Lambda: 5}\n" +
+                     controller +
+                     "trajectory:\n  type: sine\n  axes:\n"
+                     "    - {offset: 0, amplitude: 0.4, frequency_hz: 0.3, waveform: cos}\n"
+                     "    - {offset: 0, amplitude: 0.3, frequency_hz: 0.25, waveform: cos}\n"
+                     "    - {offset: 0, amplitude: 0.4, frequency_hz: 0.35, waveform: cos}\n"
+                     "    - {offset: -1.6, amplitude: 0.4, frequency_hz: 0.3, waveform: cos}\n"
+                     "    - {offset: 0, amplitude: 0.5, frequency_hz: 0.4, waveform: cos}\n"
+                     "    - {offset: 1.6, amplitude: 0.4, frequency_hz: 0.3, waveform: cos}\n"
+                     "    - {offset: 0.8, amplitude: 0.5, frequency_hz: 0.45, waveform: cos}\n"
+                     "sampling: {mode: sampled, period_s: 0.001}\n"
+                     "duration_s: 8\nmetrics: {window_s: [6, 8]}\n");
+  };
+  const SimulationSummary pd = Run(config("  type: pd\n"));
+  const SimulationSummary adaptive =
+      Run(config("  type: slotine_li\n  gamma_inv: 1\n  initial_estimates: {fraction: 0.5}\n"));
+  EXPECT_LT(WindowRms(adaptive), 0.5 * WindowRms(pd));
+  for (double a : adaptive.final_estimates) EXPECT_LT(std::abs(a), 100.0);
+  RecordProperty("rms_pd_rad", std::to_string(WindowRms(pd)));
+  RecordProperty("rms_adaptive_rad", std::to_string(WindowRms(adaptive)));
+}
+
+// The autodiff Jacobian of the linearised chain loop against central differences of its double
+// closed loop (lin.f, built from the runtime plant and controller), PD and adaptive; the PD loop
+// of the arm at rest is stable.
+TEST_F(SerialChainLoopTest, LinearisationAgreesWithFiniteDifferences) {
+  const SimulationConfig c = LoadSimulationConfig(
+      TwoLink("  type: slotine_li\n  model: serial_chain\n  gains: {Kd: [20, 10], Lambda: [5, 5]}\n"
+              "  gamma_inv: 0.5\n",
+              "  friction: {q1: {kind: coulomb_viscous, offset: false, Fc: 0, Fv: 0.5}, q2: {kind: "
+              "none}}\n"));
+  for (auto mode : {LinearisationOptions::kPd, LinearisationOptions::kAdaptive}) {
+    LinearisationOptions o;
+    o.t_s = 0.3;
+    o.mode = mode;
+    const Linearisation lin = Linearise(c, o);
+    const int nz = static_cast<int>(lin.z_star.size());
+    ASSERT_EQ(nz,
+              mode == LinearisationOptions::kPd ? 4 : 4 + c.chain_controller_model->NumParams());
+    double worst = 0.0;
+    for (int k = 0; k < nz; ++k) {
+      std::vector<double> zp(lin.z_star.data(), lin.z_star.data() + nz), zm = zp;
+      const double h = 1e-6 * std::max(1.0, std::abs(zp[k]));
+      zp[k] += h;
+      zm[k] -= h;
+      std::vector<double> fp(nz), fm(nz);
+      lin.f(zp.data(), fp.data());
+      lin.f(zm.data(), fm.data());
+      for (int r = 0; r < nz; ++r)
+        worst = std::max(worst, std::abs((fp[r] - fm[r]) / (2 * h) - lin.A(r, k)) /
+                                    std::max(1.0, std::abs(lin.A(r, k))));
+    }
+    EXPECT_LT(worst, 1e-6) << ModeName(mode);
+    if (mode == LinearisationOptions::kPd) {
+      const Eigen::VectorXcd ev = lin.A.eigenvalues();
+      for (int k = 0; k < ev.size(); ++k) EXPECT_LT(ev[k].real(), 0.0);
+    }
+  }
+}
+
+// The identified Panda: identify's base parameters + friction load as plant parameters whose
+// base parameters are the identified ones, and the arm goes through simulate and poles.
+TEST_F(SerialChainLoopTest, IdentifiedPandaLoadsSimulatesAndHasPoles) {
+  const fs::path data = fs::path(ADAPTUNE_SHARED_DATA_DIR) / "franka-panda-gaz2019";
+  if (!fs::exists(data / "exciting_traj_positions.txt")) GTEST_SKIP() << "no " << data;
+  const std::string fit = (dir_ / "panda_fit.yaml").string();
+  const auto id = RunBinary(
+      "identify " + kSource + "/data/examples/identify_panda_idim.yaml -o " + fit +
+          " --set runs.0.text_files.0.file=" + (data / "exciting_traj_time.txt").string() +
+          " --set runs.0.text_files.1.file=" + (data / "exciting_traj_positions.txt").string() +
+          " --set runs.0.text_files.2.file=" + (data / "exciting_traj_torques.txt").string(),
+      true);
+  ASSERT_EQ(id.code, 0) << id.out;
+  const std::string config =
+      Write("panda_identified.yaml",
+            "plant:\n  model: serial_chain\n  chain: " + kSource +
+                "/data/robots/panda.urdf\n  parameters_file: " + fit +
+                "\ncontroller:\n  type: pd\n  model: serial_chain\n  gains: {Kd: 10, Lambda: 5}\n"
+                "  friction_compensation: 1\n"
+                "trajectory:\n  type: constant\n  q: [0, 0, 0, -1.6, 0, 1.6, 0.8]\n"
+                "  duration_s: 1\nsampling: {mode: sampled, period_s: 0.001}\n");
+  const SimulationConfig c = LoadSimulationConfig(config);
+  // K p_plant = the file's base parameters.
+  const Field root = LoadYamlFile(fit, {});
+  const auto& base = c.chain_controller_model->parameters;
+  const std::vector<double> beta =
+      c.chain_controller_model->BaseOf(ChainFullParameters(*c.plant, c.plant_parameters));
+  double worst = 0.0;
+  for (std::size_t k = 0; k < base.size(); ++k) {
+    const double given = root["parameters"][base[k].name]["value"].AsDouble();
+    worst = std::max(worst, std::abs(beta[k] - given) / std::max(1.0, std::abs(given)));
+  }
+  EXPECT_LT(worst, 1e-10);
+  const auto sim = RunBinary("simulate " + config, true);
+  EXPECT_EQ(sim.code, 0) << sim.out;
+  const auto poles = RunBinary("poles " + config + " --at 0.5", true);
+  EXPECT_EQ(poles.code, 0) << poles.out;
+}
+
+TEST_F(SerialChainLoopTest, BadChainConfigsAreNamed) {
+  auto message = [&](const std::string& plant_extra, const std::string& controller) {
+    const std::string path = Write(
+        "bad.yaml", "plant:\n  model: serial_chain\n" + plant_extra + "controller:\n" + controller +
+                        "trajectory: {type: constant, q: [0, 0], duration_s: 1}\n");
+    try {
+      LoadSimulationConfig(path);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string pd = "  type: pd\n  model: serial_chain\n  gains: {Kd: 1, Lambda: 1}\n";
+  const std::string chain = "  chain: " + kSource + "/data/robots/two_link_dh.yaml\n";
+  EXPECT_NE(message("", pd).find("model serial_chain needs chain: PATH"), std::string::npos);
+  EXPECT_NE(message("  chain: nope.urdf\n", pd).find("cannot read the chain file"),
+            std::string::npos);
+  Write("fit.yaml", "parameters:\n  m_1: {value: 1}\n");
+  EXPECT_NE(message(chain + "  parameters_file: fit.yaml\n", pd)
+                .find("m_1: not a base parameter of the chain two_link"),
+            std::string::npos);
+  EXPECT_NE(message("  chain: " + kSource +
+                        "/data/robots/two_link_dh.yaml\n  base_parameters: "
+                        "{samples: 0}\n",
+                    pd)
+                .find("samples"),
+            std::string::npos);
+  const std::string rt =
+      Write("rt.yaml", "plant: {model: rt_robot}\ncontroller:\n" + pd +
+                           "trajectory: {type: constant, q: [0.3, 0], duration_s: 1}\n");
+  try {
+    LoadSimulationConfig(rt);
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.model = serial_chain; expected a plant of "
+                                         "model serial_chain"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace adaptune
