@@ -48,6 +48,9 @@ SerialChainControllerModel::SerialChainControllerModel(std::shared_ptr<const Ser
                                 std::to_string(chain->NumParameters()) +
                                 " (the rigid body and friction columns of the chain)");
   for (int k : base.independent) friction.push_back(k >= chain->NumInertialParameters());
+  const Eigen::MatrixXd& K = base.K;
+  k_pinv = K.transpose() *
+           (K * K.transpose()).ldlt().solve(Eigen::MatrixXd::Identity(K.rows(), K.rows()));
 }
 
 std::vector<double> SerialChainControllerModel::BaseOf(const Eigen::VectorXd& p) const {

@@ -3,8 +3,13 @@
 //   Y(q, q', q_r', q_r'') a = M(q) q_r'' + C(q, q') q_r' + g(q) + tau_f(q'),
 // C the Coriolis matrix with M' - 2C skew-symmetric (SerialChain::ReferenceDynamics), in the
 // parameterisation identification reports: the chain's base parameters plus friction
-// (models/base_parameters.h; a = beta, Y = Y_b = Y(:, base.independent)). PD is the frozen case
-// (adapt = false, a_hat = the friction-compensation estimates or zero).
+// (models/base_parameters.h; a = beta). The regressor in beta is Y_b = Y K^+ (K^+ = K^T (K
+// K^T)^-1): the identification's Y(:, independent) is not enough here, because the C of this
+// factorisation, unlike M, g and C q', also depends on standard-parameter directions the base
+// parameters do not see (Y(q, q', q_r', q_r'') pi is not a function of K pi when q_r' != q');
+// Y K^+ a is the law of the standard parameters pi = K^+ a, which have the base parameters a,
+// so M, g and C q' are the plant's and the Lyapunov argument holds (docs/serial_chain.md).
+// PD is the frozen case (adapt = false, a_hat = the friction-compensation estimates or zero).
 #pragma once
 
 #include <Eigen/Dense>
@@ -26,6 +31,8 @@ struct SerialChainControllerModel {
   BaseParameters base;
   ParameterList parameters;    // base.parameters (names "Izz_1R", ..., "fv_1", ...)
   std::vector<bool> friction;  // per base parameter: a friction column
+  // K^+ = K^T (K K^T)^-1 (P x r): standard parameters of base parameters, pi = K^+ beta.
+  Eigen::MatrixXd k_pinv;
   int NumAxes() const { return chain->NumJoints(); }
   int NumParams() const { return base.rank; }
   // Base parameters of the chain's standard + friction vector p (13 n): K p.
@@ -54,19 +61,27 @@ void SerialChainSlotineLiLaw(const SerialChainControllerModel& model, const T* q
   }
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> Y;
   model.chain->Regressor(q, qd, qr_d.data(), qr_dd.data(), &Y);
-  const std::vector<int>& col = model.base.independent;
+  // pi_hat = K^+ a_hat (the minimum-norm standard parameters of the estimates); tau = Y pi_hat.
+  const Eigen::MatrixXd& Kp = model.k_pinv;
+  const int P = static_cast<int>(Kp.rows());
+  std::vector<T> pi_hat(P, T(0)), w(P, T(0));
+  for (int p = 0; p < P; ++p)
+    for (int k = 0; k < m; ++k) pi_hat[p] += T(Kp(p, k)) * a_hat[k];
   for (int i = 0; i < n; ++i) {
     T acc(0);
-    for (int k = 0; k < m; ++k) acc += Y(i, col[k]) * a_hat[k];
+    for (int p = 0; p < P; ++p) acc += Y(i, p) * pi_hat[p];
     tau[i] = acc - T(Kd[i]) * s[i];
   }
+  if (!adapt) {
+    for (int k = 0; k < m; ++k) a_hat_dot[k] = T(0);
+    return;
+  }
+  // a_hat' = -Gamma (Y K^+)^T s = -Gamma K^+^T (Y^T s).
+  for (int p = 0; p < P; ++p)
+    for (int i = 0; i < n; ++i) w[p] += Y(i, p) * s[i];
   for (int k = 0; k < m; ++k) {
-    if (!adapt) {
-      a_hat_dot[k] = T(0);
-      continue;
-    }
     T acc(0);
-    for (int i = 0; i < n; ++i) acc += Y(i, col[k]) * s[i];
+    for (int p = 0; p < P; ++p) acc += T(Kp(p, k)) * w[p];
     a_hat_dot[k] = -T(gamma_inv[k]) * acc;
   }
 }

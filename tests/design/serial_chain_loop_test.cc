@@ -9,8 +9,10 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,7 @@
 #include "data/sim_config.h"
 #include "design/linearise.h"
 #include "models/plant_registry.h"
+#include "models/serial_chain_controller.h"
 #include "models/serial_chain_plant.h"
 #include "tests/run_binary.h"
 #include "tests/temp_cleanup.h"
@@ -64,7 +67,7 @@ double WindowRms(const SimulationSummary& s) {
   return std::sqrt(sum);
 }
 
-SimulationSummary Run(const std::string& path) {
+SimulationSummary RunConfig(const std::string& path) {
   const SimulationConfig c = LoadSimulationConfig(path);
   SimulationSummary s = Simulate(c.Problem(), c.options);
   EXPECT_TRUE(s.IsUsable()) << s.message;
@@ -73,8 +76,9 @@ SimulationSummary Run(const std::string& path) {
 
 // V = 1/2 s^T M(q) s + 1/2 sum (a_hat - a)^2 / gamma_k has V' = -s^T Kd s along the continuous
 // loop (M' - 2C skew, Y_b a exact): integrated with RK4 at 0.5 ms, V never rises by more than
-// the integration error. Coulomb friction off (its sign switch is not smooth for RK4).
-TEST_F(SerialChainLoopTest, LyapunovFunctionDecreasesOnTheTwoLinkArm) {
+// the integration error and V(T) - V(0) = -int s^T Kd s dt. Coulomb friction off in the plant
+// and its estimates frozen at the true 0 (a sign switch is not smooth for RK4).
+TEST_F(SerialChainLoopTest, LyapunovFunctionFollowsMinusSKdSOnTheTwoLinkArm) {
   const SimulationConfig c = LoadSimulationConfig(
       TwoLink("  type: slotine_li\n  model: serial_chain\n  gains: {Kd: [20, 10], Lambda: [5, 5]}\n"
               "  gamma_inv: 0.5\n  initial_estimates: {fraction: 0.5}\n",
@@ -85,38 +89,48 @@ TEST_F(SerialChainLoopTest, LyapunovFunctionDecreasesOnTheTwoLinkArm) {
   const int n = 2, nx = plant.NumStates(), m = model.NumParams();
   ASSERT_EQ(nx, 4);
   const std::vector<double> a_true = c.controller_model_parameters;
-  const std::vector<double>& gamma = c.controller_options.gamma_inv;
-  ASSERT_EQ(static_cast<int>(gamma.size()), m);
+  SlotineLiOptions law = c.controller_options;
+  for (int k = 0; k < m; ++k)
+    if (model.parameters[k].name.rfind("fc_", 0) == 0) {
+      law.gamma_inv[k] = 0.0;
+      law.a_hat0[k] = a_true[k];  // 0
+    }
+  const auto controller = MakeSerialChainSlotineLi(law, c.chain_controller_model);
   const Eigen::VectorXd p_full = ChainFullParameters(plant, c.plant_parameters);
+  const std::vector<double>& Kd = law.gains.Kd;
   auto f = [&](double t, const std::vector<double>& z, std::vector<double>* dz) {
     std::vector<double> qd(n), qdd(n), qddd(n), tau(n);
     c.trajectory->Evaluate(t, qd.data(), qdd.data(), qddd.data());
     const ControllerSignals sig{z.data(), z.data() + n, qd.data(), qdd.data(), qddd.data()};
     dz->assign(z.size(), 0.0);
-    c.controller->Compute(sig, z.data() + nx, tau.data(), dz->data() + nx);
+    controller->Compute(sig, z.data() + nx, tau.data(), dz->data() + nx);
     plant.Derivatives(t, z.data(), tau.data(), c.plant_parameters.data(), dz->data());
   };
-  auto V = [&](double t, const std::vector<double>& z) {
+  // V and s^T Kd s at (t, z).
+  auto V = [&](double t, const std::vector<double>& z, double* dissipation) {
     std::vector<double> q_d(n), qd_d(n), qdd_d(n);
     c.trajectory->Evaluate(t, q_d.data(), qd_d.data(), qdd_d.data());
     Eigen::VectorXd s(n);
-    for (int i = 0; i < n; ++i)
-      s[i] = (z[n + i] - qd_d[i]) + c.controller_options.gains.Lambda[i] * (z[i] - q_d[i]);
+    for (int i = 0; i < n; ++i) s[i] = (z[n + i] - qd_d[i]) + law.gains.Lambda[i] * (z[i] - q_d[i]);
+    *dissipation = 0.0;
+    for (int i = 0; i < n; ++i) *dissipation += Kd[i] * s[i] * s[i];
     Eigen::MatrixXd M;
     model.chain->MassMatrix(z.data(), p_full.data(), &M);
     double v = 0.5 * s.dot(M * s);
     for (int k = 0; k < m; ++k) {
+      if (law.gamma_inv[k] == 0.0) continue;
       const double d = z[nx + k] - a_true[k];
-      v += 0.5 * d * d / gamma[k];
+      v += 0.5 * d * d / law.gamma_inv[k];
     }
     return v;
   };
   std::vector<double> z = plant.RestState({0.7, 0.7});
   z[0] += 0.1;  // start off the trajectory
-  for (double a : c.controller_options.a_hat0) z.push_back(a);
+  for (double a : law.a_hat0) z.push_back(a);
   const double h = 5e-4;
-  const double v0 = V(0.0, z);
-  double v_prev = v0, worst_rise = 0.0;
+  double d_prev = 0.0;
+  const double v0 = V(0.0, z, &d_prev);
+  double v_prev = v0, worst_rise = 0.0, dissipated = 0.0;
   std::vector<double> k1, k2, k3, k4, tmp(z.size());
   for (int step = 0; step < 8000; ++step) {
     const double t = step * h;
@@ -130,24 +144,29 @@ TEST_F(SerialChainLoopTest, LyapunovFunctionDecreasesOnTheTwoLinkArm) {
     f(t + h, axpy(k3, h), &k4);
     for (std::size_t i = 0; i < z.size(); ++i)
       z[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    const double v = V(t + h, z);
+    double d = 0.0;
+    const double v = V(t + h, z, &d);
+    dissipated += 0.5 * h * (d + d_prev);  // trapezoid
     worst_rise = std::max(worst_rise, v - v_prev);
     v_prev = v;
+    d_prev = d;
   }
   EXPECT_LT(worst_rise, 1e-9 * v0);
-  EXPECT_LT(v_prev, 0.5 * v0);
+  EXPECT_LT(v_prev, v0);
+  EXPECT_NEAR(v0 - v_prev, dissipated, 1e-4 * dissipated);
   RecordProperty("V0", std::to_string(v0));
   RecordProperty("V_end", std::to_string(v_prev));
+  RecordProperty("dissipated", std::to_string(dissipated));
 }
 
 // From 50 % estimates, Slotine–Li tracks the two-link arm far better than PD with the same Kd,
 // Lambda (PD: the estimates frozen at zero), and its estimates stay bounded.
 TEST_F(SerialChainLoopTest, AdaptiveTracksBetterThanPdOnTheTwoLinkArm) {
   const std::string gains = "  gains: {Kd: [20, 10], Lambda: [5, 5]}\n";
-  const SimulationSummary pd = Run(TwoLink("  type: pd\n  model: serial_chain\n" + gains));
+  const SimulationSummary pd = RunConfig(TwoLink("  type: pd\n  model: serial_chain\n" + gains));
   const SimulationSummary adaptive =
-      Run(TwoLink("  type: slotine_li\n  model: serial_chain\n" + gains +
-                  "  gamma_inv: 2\n  initial_estimates: {fraction: 0.5}\n"));
+      RunConfig(TwoLink("  type: slotine_li\n  model: serial_chain\n" + gains +
+                        "  gamma_inv: 2\n  initial_estimates: {fraction: 0.5}\n"));
   EXPECT_LT(WindowRms(adaptive), 0.2 * WindowRms(pd));
   for (double a : adaptive.final_estimates) EXPECT_LT(std::abs(a), 100.0);
   RecordProperty("rms_pd_rad", std::to_string(WindowRms(pd)));
@@ -173,9 +192,9 @@ TEST_F(SerialChainLoopTest, AdaptiveTracksBetterThanPdOnThePanda) {
                      "sampling: {mode: sampled, period_s: 0.001}\n"
                      "duration_s: 8\nmetrics: {window_s: [6, 8]}\n");
   };
-  const SimulationSummary pd = Run(config("  type: pd\n"));
-  const SimulationSummary adaptive =
-      Run(config("  type: slotine_li\n  gamma_inv: 1\n  initial_estimates: {fraction: 0.5}\n"));
+  const SimulationSummary pd = RunConfig(config("  type: pd\n"));
+  const SimulationSummary adaptive = RunConfig(
+      config("  type: slotine_li\n  gamma_inv: 1\n  initial_estimates: {fraction: 0.5}\n"));
   EXPECT_LT(WindowRms(adaptive), 0.5 * WindowRms(pd));
   for (double a : adaptive.final_estimates) EXPECT_LT(std::abs(a), 100.0);
   RecordProperty("rms_pd_rad", std::to_string(WindowRms(pd)));
@@ -221,42 +240,72 @@ TEST_F(SerialChainLoopTest, LinearisationAgreesWithFiniteDifferences) {
 }
 
 // The identified Panda: identify's base parameters + friction load as plant parameters whose
-// base parameters are the identified ones, and the arm goes through simulate and poles.
+// base parameters are the identified ones, and the arm goes through simulate and poles. The
+// physically feasible fit's base parameters (report JSON, serial_chain.feasible) are used: the
+// OLS ones give link 7 a negative Izz_7, so M(q) is not positive definite there.
 TEST_F(SerialChainLoopTest, IdentifiedPandaLoadsSimulatesAndHasPoles) {
   const fs::path data = fs::path(ADAPTUNE_SHARED_DATA_DIR) / "franka-panda-gaz2019";
   if (!fs::exists(data / "exciting_traj_positions.txt")) GTEST_SKIP() << "no " << data;
-  const std::string fit = (dir_ / "panda_fit.yaml").string();
+  const std::string report = (dir_ / "panda_report.json").string();
   const auto id = RunBinary(
-      "identify " + kSource + "/data/examples/identify_panda_idim.yaml -o " + fit +
-          " --set runs.0.text_files.0.file=" + (data / "exciting_traj_time.txt").string() +
-          " --set runs.0.text_files.1.file=" + (data / "exciting_traj_positions.txt").string() +
-          " --set runs.0.text_files.2.file=" + (data / "exciting_traj_torques.txt").string(),
-      true);
-  ASSERT_EQ(id.code, 0) << id.out;
+      "identify " + kSource + "/data/examples/identify_panda_idim.yaml" +
+      " --set runs.0.text_files.0.file=" + (data / "exciting_traj_time.txt").string() +
+      " --set runs.0.text_files.1.file=" + (data / "exciting_traj_positions.txt").string() +
+      " --set runs.0.text_files.2.file=" + (data / "exciting_traj_torques.txt").string() +
+      " --json > " + report);
+  ASSERT_EQ(id.code, 0);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(report));
+  const nlohmann::json& feasible = j.at("serial_chain").at("feasible").at("base_parameters");
+  std::string fit = "parameters:\n";
+  for (const auto& [name, value] : feasible.items())
+    fit += "  " + name + ": {value: " + value.dump() + "}\n";
+  Write("panda_feasible.yaml", fit);
   const std::string config =
       Write("panda_identified.yaml",
             "plant:\n  model: serial_chain\n  chain: " + kSource +
-                "/data/robots/panda.urdf\n  parameters_file: " + fit +
-                "\ncontroller:\n  type: pd\n  model: serial_chain\n  gains: {Kd: 10, Lambda: 5}\n"
+                "/data/robots/panda.urdf\n  parameters_file: panda_feasible.yaml\n"
+                "controller:\n  type: pd\n  model: serial_chain\n  gains: {Kd: 10, Lambda: 5}\n"
                 "  friction_compensation: 1\n"
                 "trajectory:\n  type: constant\n  q: [0, 0, 0, -1.6, 0, 1.6, 0.8]\n"
                 "  duration_s: 1\nsampling: {mode: sampled, period_s: 0.001}\n");
   const SimulationConfig c = LoadSimulationConfig(config);
   // K p_plant = the file's base parameters.
-  const Field root = LoadYamlFile(fit, {});
   const auto& base = c.chain_controller_model->parameters;
+  ASSERT_EQ(feasible.size(), base.size());
   const std::vector<double> beta =
       c.chain_controller_model->BaseOf(ChainFullParameters(*c.plant, c.plant_parameters));
   double worst = 0.0;
   for (std::size_t k = 0; k < base.size(); ++k) {
-    const double given = root["parameters"][base[k].name]["value"].AsDouble();
+    const double given = feasible.at(base[k].name).get<double>();
     worst = std::max(worst, std::abs(beta[k] - given) / std::max(1.0, std::abs(given)));
   }
   EXPECT_LT(worst, 1e-10);
   const auto sim = RunBinary("simulate " + config, true);
   EXPECT_EQ(sim.code, 0) << sim.out;
-  const auto poles = RunBinary("poles " + config + " --at 0.5", true);
+  const auto poles = RunBinary("poles " + config + " --at 0.5 --mode pd", true);
   EXPECT_EQ(poles.code, 0) << poles.out;
+  EXPECT_NE(poles.out.find("stable"), std::string::npos) << poles.out;
+  EXPECT_EQ(poles.out.find("UNSTABLE"), std::string::npos) << poles.out;
+}
+
+// design on the chain plant: the two-link PD gains example runs end to end, the optimum lowers
+// the objective below the baseline's and the designed config simulates.
+TEST_F(SerialChainLoopTest, DesignTunesTheTwoLinkGains) {
+  const std::string out = (dir_ / "designed.yaml").string();
+  const auto r =
+      RunBinary("design " + kSource + "/data/examples/design_two_link_pd.yaml -o " + out, true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::size_t at = r.out.find("objective: ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  double baseline = 0.0, optimum = 0.0;
+  ASSERT_EQ(
+      std::sscanf(r.out.c_str() + at, "objective: %lf (baseline) -> %lf", &baseline, &optimum), 2)
+      << r.out.substr(at, 80);
+  EXPECT_LT(optimum, 0.5 * baseline);
+  // The designed config names the chain relative to the examples folder.
+  const auto sim = test::RunShell(
+      "cd '" + kSource + "/data/examples' && '" ADAPTUNE_CLI_PATH "' simulate " + out + " 2>&1");
+  EXPECT_EQ(sim.code, 0) << sim.out;
 }
 
 TEST_F(SerialChainLoopTest, BadChainConfigsAreNamed) {

@@ -179,9 +179,10 @@ TEST(SerialChainPlantTest, StandardFromBaseReproducesTheBaseParametersAndTheTorq
   EXPECT_LT(worst, 1e-10);
 }
 
-// The controller law with a_hat = beta: tau + Kd s = Y_b(q, q', q_r', q_r'') beta must equal
-// M q_r'' + C q_r' + g + tau_f from MassMatrix, CoriolisMatrix and the gravity torque; and
-// a_hat' = -Gamma^-1 Y_b^T s.
+// The controller law with a_hat = beta: tau + Kd s = Y(q, q', q_r', q_r'') K^+ beta must equal
+// M q_r'' + C q_r' + g + tau_f of pi_hat = K^+ beta from MassMatrix, CoriolisMatrix and the
+// gravity torque (M(pi_hat) = M(truth): same base parameters), M' - 2C skew, and
+// a_hat' = -Gamma (Y K^+)^T s.
 TEST(SerialChainPlantTest, LawRegressorIsMqrddPlusCqrdPlusGravityAndFriction) {
   const auto chain = Load("panda_dh.yaml");
   auto model =
@@ -192,7 +193,7 @@ TEST(SerialChainPlantTest, LawRegressorIsMqrddPlusCqrdPlusGravityAndFriction) {
   truth << RandomInertials(7, &rng), RandomVector(21, 0.5, &rng);
   const std::vector<double> beta = model->BaseOf(truth);
   const std::vector<double> Kd(n, 3.0), Lambda(n, 7.0), gamma(m, 0.5);
-  double worst_tau = 0.0, worst_skew = 0.0, worst_adot = 0.0;
+  double worst_tau = 0.0, worst_skew = 0.0, worst_adot = 0.0, worst_mass = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
     const VectorXd q = RandomVector(n, 2.0, &rng), qd = RandomVector(n, 2.0, &rng);
     const VectorXd q_d = RandomVector(n, 2.0, &rng), qd_d = RandomVector(n, 2.0, &rng);
@@ -203,22 +204,27 @@ TEST(SerialChainPlantTest, LawRegressorIsMqrddPlusCqrdPlusGravityAndFriction) {
                                     gamma.data(), true, tau.data(), adot.data());
     const VectorXd e = q - q_d, ed = qd - qd_d;
     const VectorXd s = ed + 7.0 * e, qr_d = qd_d - 7.0 * e, qr_dd = qdd_d - 7.0 * ed;
-    MatrixXd M, C;
-    chain->MassMatrix(q.data(), truth.data(), &M);
-    chain->CoriolisMatrix(q.data(), qd.data(), truth.data(), &C);
+    // pi_hat = K^+ beta: the truth's base parameters, hence its M and g (checked), with the
+    // minimum-norm standard parameters.
+    const VectorXd pi_hat = model->k_pinv * Eigen::Map<const VectorXd>(beta.data(), m);
+    MatrixXd M, C, M_truth;
+    chain->MassMatrix(q.data(), pi_hat.data(), &M);
+    chain->MassMatrix(q.data(), truth.data(), &M_truth);
+    worst_mass = std::max(worst_mass, (M - M_truth).cwiseAbs().maxCoeff());
+    chain->CoriolisMatrix(q.data(), qd.data(), pi_hat.data(), &C);
     VectorXd g(n), zero = VectorXd::Zero(n);
-    chain->Bias(q.data(), zero.data(), truth.data(), g.data());
+    chain->Bias(q.data(), zero.data(), pi_hat.data(), g.data());
     VectorXd f(n);
     for (int j = 0; j < n; ++j)
-      f[j] = truth[70 + 3 * j] * qd[j] + truth[71 + 3 * j] * std::copysign(1.0, qd[j]) +
-             truth[72 + 3 * j];
+      f[j] = pi_hat[70 + 3 * j] * qd[j] + pi_hat[71 + 3 * j] * std::copysign(1.0, qd[j]) +
+             pi_hat[72 + 3 * j];
     const VectorXd expected = M * qr_dd + C * qr_d + g + f;
     const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
     worst_tau = std::max(worst_tau, (tau + 3.0 * s - expected).cwiseAbs().maxCoeff() / scale);
     // a_hat' against the base regressor built from the full one.
     MatrixXd Y;
     chain->Regressor(q.data(), qd.data(), qr_d.data(), qr_dd.data(), &Y);
-    const VectorXd adot_expected = -0.5 * (model->base.BaseRegressor(Y).transpose() * s);
+    const VectorXd adot_expected = -0.5 * ((Y * model->k_pinv).transpose() * s);
     worst_adot = std::max(worst_adot, (adot - adot_expected).cwiseAbs().maxCoeff() /
                                           std::max(1.0, adot_expected.cwiseAbs().maxCoeff()));
     // M' by a one-direction Jet along q' (dM/dt = sum_k dM/dq_k q'_k): M' - 2C skew.
@@ -228,7 +234,7 @@ TEST(SerialChainPlantTest, LawRegressorIsMqrddPlusCqrdPlusGravityAndFriction) {
       qj[j] = Jet(q[j]);
       qj[j].v[0] = qd[j];
     }
-    for (int k = 0; k < 70; ++k) pj[k] = Jet(truth[k]);
+    for (int k = 0; k < 70; ++k) pj[k] = Jet(pi_hat[k]);
     Eigen::Matrix<Jet, Eigen::Dynamic, Eigen::Dynamic> Mj;
     chain->MassMatrix(qj.data(), pj.data(), &Mj);
     MatrixXd Mdot(n, n);
@@ -240,6 +246,7 @@ TEST(SerialChainPlantTest, LawRegressorIsMqrddPlusCqrdPlusGravityAndFriction) {
   EXPECT_LT(worst_tau, 1e-12) << "relative to max(1 N m, |tau|)";
   EXPECT_LT(worst_skew, 1e-12);
   EXPECT_LT(worst_adot, 1e-12);
+  EXPECT_LT(worst_mass, 1e-12);
   RecordProperty("max_tau_error", std::to_string(worst_tau));
   RecordProperty("max_skew_error", std::to_string(worst_skew));
 }
