@@ -1589,11 +1589,26 @@ std::string FittedParametersYaml(const IdentifySpec& spec, const IdentificationR
     o << "  - {file: " << Quoted(r.file)
       << ", role: " << (r.validation ? "validation" : "estimation") << ", sha256: " << r.sha256
       << "}\n";
+  // A serial chain whose feasible fit ran and passed: its parameters are the model a simulation
+  // can run (the OLS ones may give a link a negative inertia); the OLS estimates stay beside them.
+  const FeasibleChainFit& feasible = res.feasible;
+  const auto& fitted = res.Fit().parameters;
+  const bool use_feasible = !oe && spec.chain.regressor && feasible.ran && feasible.AllFeasible() &&
+                            feasible.base.size() == static_cast<Eigen::Index>(fitted.size());
+  if (use_feasible)
+    o << "# parameters: the physically feasible fit (log-Cholesky, every link feasible); value is\n"
+         "# its estimate, ols_value the least-squares one, sigma that of the least-squares "
+         "estimate\n"
+         "# (the feasible fit has no covariance of its own).\n"
+         "parameter_set: feasible\n";
   o << "parameters:\n";
-  for (const auto& p : res.Fit().parameters) {
-    o << "  " << p.name << ": {value: " << Yd(p.value) << ", sigma: " << Yd(p.sigma)
-      << ", sigma_pct: " << Yd(p.SigmaPercent()) << ", unit: " << Quoted(p.unit)
-      << ", lower: " << Yd(p.lower) << ", upper: " << Yd(p.upper)
+  for (std::size_t i = 0; i < fitted.size(); ++i) {
+    const FittedParameter& p = fitted[i];
+    const double value = use_feasible ? feasible.base(static_cast<Eigen::Index>(i)) : p.value;
+    o << "  " << p.name << ": {value: " << Yd(value);
+    if (use_feasible) o << ", ols_value: " << Yd(p.value);
+    o << ", sigma: " << Yd(p.sigma) << ", sigma_pct: " << Yd(p.SigmaPercent())
+      << ", unit: " << Quoted(p.unit) << ", lower: " << Yd(p.lower) << ", upper: " << Yd(p.upper)
       << ", fixed: " << (p.fixed ? "true" : "false")
       << ", identifiable: " << (p.identifiable ? "true" : "false") << "}\n";
   }
@@ -1729,7 +1744,7 @@ std::string SerialChainBrief(const IdentifySpec& spec, const IdentificationResul
 std::vector<ExpectedParameter> LoadExpectedParameters(const std::string& path, double cli_rtol) {
   const Field root = LoadYamlFile(path, {});
   root.CheckKeys({"description", "rtol", "atol", "parameters", "method", "model", "regressor",
-                  "plant", "excitation", "initial", "spec", "status", "inputs"});
+                  "plant", "excitation", "initial", "spec", "status", "inputs", "parameter_set"});
   const double file_rtol = root.Double("rtol", 1e-3);
   const double file_atol = root.Double("atol", 0.0);
   if (!(file_rtol >= 0.0)) root["rtol"].Fail(">= 0");
@@ -1747,9 +1762,10 @@ std::vector<ExpectedParameter> LoadExpectedParameters(const std::string& path, d
     if (e.IsScalar()) {
       x.value = e.AsDouble();
     } else {
-      e.CheckKeys({"value", "rtol", "atol", "sigma", "sigma_pct", "unit", "lower", "upper", "fixed",
-                   "identifiable"});
-      x.value = e["value"].AsDouble();
+      e.CheckKeys({"value", "ols_value", "rtol", "atol", "sigma", "sigma_pct", "unit", "lower",
+                   "upper", "fixed", "identifiable"});
+      // A fitted file of a feasible chain fit: --expect checks the least-squares estimate.
+      x.value = (e["ols_value"].IsDefined() ? e["ols_value"] : e["value"]).AsDouble();
       x.rtol = e.Double("rtol", x.rtol);
       x.atol = e.Double("atol", x.atol);
       if (!(x.rtol >= 0.0)) e["rtol"].Fail(">= 0");

@@ -110,8 +110,12 @@ TEST(Examples, EveryExampleLoadsAndRuns) {
     if (name.rfind("pipeline_", 0) == 0) continue;
     // excite_*.yaml are `adaptune excite` specs (tests/cli/excite_cli_test.cc).
     if (name.rfind("excite_", 0) == 0) continue;
-    ++count;
     const std::string path = entry.path().string();
+    // Examples that read the shared data set beside the project run only where it is.
+    if (ReadText(path).find("/shared/data/") != std::string::npos &&
+        !std::filesystem::exists(ADAPTUNE_SHARED_DATA_DIR))
+      continue;
+    ++count;
     CliResult r;
     const nlohmann::json j = SimulateJson({path}, &r);
     EXPECT_TRUE(r.code == kExitOk || r.code == kExitFailure) << path << ": " << r.code << "\n"

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -239,10 +240,11 @@ TEST_F(SerialChainLoopTest, LinearisationAgreesWithFiniteDifferences) {
   }
 }
 
-// The identified Panda: identify's base parameters + friction load as plant parameters whose
-// base parameters are the identified ones, and the arm goes through simulate and poles. The
-// physically feasible fit's base parameters (report JSON, serial_chain.feasible) are used: the
-// OLS ones give link 7 a negative Izz_7, so M(q) is not positive definite there.
+// The identified Panda: the fitted file `identify -o` writes loads as plant parameters whose
+// base parameters are the identified ones, and the arm goes through simulate and poles. With the
+// feasible fit enabled (as in the example) the file holds the feasible fit's base parameters
+// (report JSON, serial_chain.feasible): the OLS ones give link 7 a negative Izz_7, so M(q) is
+// not positive definite there.
 TEST_F(SerialChainLoopTest, IdentifiedPandaLoadsSimulatesAndHasPoles) {
   const fs::path data = fs::path(ADAPTUNE_SHARED_DATA_DIR) / "franka-panda-gaz2019";
   if (!fs::exists(data / "exciting_traj_positions.txt")) GTEST_SKIP() << "no " << data;
@@ -251,15 +253,15 @@ TEST_F(SerialChainLoopTest, IdentifiedPandaLoadsSimulatesAndHasPoles) {
       "identify " + kSource + "/data/examples/identify_panda_idim.yaml" +
       " --set runs.0.text_files.0.file=" + (data / "exciting_traj_time.txt").string() +
       " --set runs.0.text_files.1.file=" + (data / "exciting_traj_positions.txt").string() +
-      " --set runs.0.text_files.2.file=" + (data / "exciting_traj_torques.txt").string() +
-      " --json > " + report);
+      " --set runs.0.text_files.2.file=" + (data / "exciting_traj_torques.txt").string() + " -o " +
+      (dir_ / "panda_feasible.yaml").string() + " --json > " + report);
   ASSERT_EQ(id.code, 0);
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(report));
   const nlohmann::json& feasible = j.at("serial_chain").at("feasible").at("base_parameters");
-  std::string fit = "parameters:\n";
-  for (const auto& [name, value] : feasible.items())
-    fit += "  " + name + ": {value: " + value.dump() + "}\n";
-  Write("panda_feasible.yaml", fit);
+  std::ifstream fitted_in(dir_ / "panda_feasible.yaml");
+  const std::string fitted((std::istreambuf_iterator<char>(fitted_in)),
+                           std::istreambuf_iterator<char>());
+  EXPECT_NE(fitted.find("parameter_set: feasible"), std::string::npos) << fitted;
   const std::string config =
       Write("panda_identified.yaml",
             "plant:\n  model: serial_chain\n  chain: " + kSource +
