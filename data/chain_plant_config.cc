@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 
+#include "data/config_values.h"
 #include "data/serial_chain_io.h"
 
 namespace adaptune {
@@ -83,14 +84,7 @@ Eigen::VectorXd ChainFullParameters(const Plant& plant, const std::vector<double
 std::vector<double> ChainParametersFromFile(const Field& field, const std::string& base_dir,
                                             const ChainPlantConfig& config, const Plant& plant,
                                             std::vector<double> values) {
-  std::string file = field.AsString();
-  if (!std::filesystem::path(file).is_absolute() && !base_dir.empty())
-    file = (std::filesystem::path(base_dir) / file).string();
-  if (!std::filesystem::exists(file))
-    field.FailMessage("cannot read the parameter file " + file + ": no such file");
-  const Field root = LoadYamlFile(file, {});
-  const Field pf = root["parameters"];
-  if (!pf.IsMap()) pf.Fail("a map {NAME: {value: ...}} of fitted base parameters");
+  const Field pf = ParameterFileEntries(field, base_dir, "base parameters");
   const ParameterList& base = config.model->parameters;
   std::map<std::string, double> given;
   for (const auto& key : pf.Keys()) {
@@ -99,8 +93,7 @@ std::vector<double> ChainParametersFromFile(const Field& field, const std::strin
                           " (plant.base_parameters decides the base set; it must match the "
                           "identification's model.serial_chain.base_parameters); known: " +
                           ParameterNames(base));
-    const Field e = pf[key];
-    given[key] = e.IsMap() ? e["value"].AsDouble() : e.AsDouble();
+    given[key] = ParameterFileValue(pf[key]);
   }
   Eigen::VectorXd beta(base.size());
   for (std::size_t k = 0; k < base.size(); ++k) {

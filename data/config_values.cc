@@ -27,25 +27,33 @@ std::vector<double> NamedValues(const Field& f, const ParameterList& names,
 // Values of a fitted-parameter file (written by `adaptune identify`, docs/identify.md):
 // `parameters: {NAME: {value: V, ...}}` (or NAME: V). Entries whose NAME is in `names` replace
 // `values`; with `strict`, any other name is an error. `field` is the config key naming the file.
-std::vector<double> ParametersFromFile(const Field& field, const std::string& base_dir,
-                                       const ParameterList& names, std::vector<double> values,
-                                       bool strict) {
+Field ParameterFileEntries(const Field& field, const std::string& base_dir,
+                           const std::string& what) {
   std::string file = field.AsString();
   if (!std::filesystem::path(file).is_absolute() && !base_dir.empty())
     file = (std::filesystem::path(base_dir) / file).string();
   if (!std::filesystem::exists(file))
     field.FailMessage("cannot read the parameter file " + file + ": no such file");
-  const Field root = LoadYamlFile(file, {});
-  const Field pf = root["parameters"];
-  if (!pf.IsMap()) pf.Fail("a map {NAME: {value: ...}} of fitted parameters");
+  const Field pf = LoadYamlFile(file, {})["parameters"];
+  if (!pf.IsMap()) pf.Fail("a map {NAME: {value: ...}} of fitted " + what);
+  return pf;
+}
+
+double ParameterFileValue(const Field& entry) {
+  return entry.IsMap() ? entry["value"].AsDouble() : entry.AsDouble();
+}
+
+std::vector<double> ParametersFromFile(const Field& field, const std::string& base_dir,
+                                       const ParameterList& names, std::vector<double> values,
+                                       bool strict) {
+  const Field pf = ParameterFileEntries(field, base_dir, "parameters");
   for (const auto& key : pf.Keys()) {
     const int i = FindParameter(names, key);
     if (i < 0) {
       if (strict) pf[key].FailMessage("unknown parameter; known: " + ParameterNames(names));
       continue;
     }
-    const Field e = pf[key];
-    values[static_cast<std::size_t>(i)] = e.IsMap() ? e["value"].AsDouble() : e.AsDouble();
+    values[static_cast<std::size_t>(i)] = ParameterFileValue(pf[key]);
   }
   return values;
 }

@@ -52,13 +52,7 @@ void SerialChainSlotineLiLaw(const SerialChainControllerModel& model, const T* q
                              bool adapt, T* tau, T* a_hat_dot) {
   const int n = model.NumAxes(), m = model.NumParams();
   std::vector<T> s(n), qr_d(n), qr_dd(n);
-  for (int i = 0; i < n; ++i) {
-    const T e = q[i] - q_d[i];
-    const T ed = qd[i] - qd_d[i];
-    s[i] = ed + T(Lambda[i]) * e;
-    qr_d[i] = qd_d[i] - T(Lambda[i]) * e;
-    qr_dd[i] = qdd_d[i] - T(Lambda[i]) * ed;
-  }
+  SlotineLiReference(n, q, qd, q_d, qd_d, qdd_d, Lambda, s.data(), qr_d.data(), qr_dd.data());
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> Y;
   model.chain->Regressor(q, qd, qr_d.data(), qr_dd.data(), &Y);
   // pi_hat = K^+ a_hat (the minimum-norm standard parameters of the estimates); tau = Y pi_hat.

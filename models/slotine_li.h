@@ -56,12 +56,11 @@ ControllerSignalList EstimateStates(const ParameterList& info);
 // q_r'' = q_d'' - Lambda q~', tau = Y a_hat - Kd s, a_hat' = -Gamma^-1 Y^T s.
 // G: the gains' scalar type (double; or T, for derivatives with respect to the gains, as the
 // exact design gradients take them, design/design_gradient.h).
-template <class Regressor, typename T, typename G = double>
-void SlotineLiLaw(const T* q, const T* qd, const T* q_d, const T* qd_d, const T* qdd_d,
-                  const T* a_hat, const G* Kd, const G* Lambda, const G* gamma_inv, bool adapt,
-                  T* tau, T* a_hat_dot) {
-  constexpr int n = Regressor::kAxes, m = Regressor::kParams;
-  T s[n], qr_d[n], qr_dd[n], Y[n * m];
+// The Slotine-Li reference signals of n axes: s = q~' + Lambda q~, q_r' = q_d' - Lambda q~,
+// q_r'' = q_d'' - Lambda q~' with q~ = q - q_d.
+template <typename T, typename G>
+void SlotineLiReference(int n, const T* q, const T* qd, const T* q_d, const T* qd_d, const T* qdd_d,
+                        const G* Lambda, T* s, T* qr_d, T* qr_dd) {
   for (int i = 0; i < n; ++i) {
     const T e = q[i] - q_d[i];
     const T ed = qd[i] - qd_d[i];
@@ -69,6 +68,15 @@ void SlotineLiLaw(const T* q, const T* qd, const T* q_d, const T* qd_d, const T*
     qr_d[i] = qd_d[i] - T(Lambda[i]) * e;
     qr_dd[i] = qdd_d[i] - T(Lambda[i]) * ed;
   }
+}
+
+template <class Regressor, typename T, typename G = double>
+void SlotineLiLaw(const T* q, const T* qd, const T* q_d, const T* qd_d, const T* qdd_d,
+                  const T* a_hat, const G* Kd, const G* Lambda, const G* gamma_inv, bool adapt,
+                  T* tau, T* a_hat_dot) {
+  constexpr int n = Regressor::kAxes, m = Regressor::kParams;
+  T s[n], qr_d[n], qr_dd[n], Y[n * m];
+  SlotineLiReference(n, q, qd, q_d, qd_d, qdd_d, Lambda, s, qr_d, qr_dd);
   Regressor::Compute(q, qd, qr_d, qr_dd, Y);
   for (int i = 0; i < n; ++i) {
     T acc(0);

@@ -18,6 +18,7 @@
 #include "models/base_parameters.h"
 #include "models/plant_registry.h"
 #include "models/serial_chain_controller.h"
+#include "tests/serial_chain_test_util.h"
 
 namespace adaptune {
 namespace {
@@ -29,21 +30,6 @@ const std::string kRobots = std::string(ADAPTUNE_SOURCE_DIR) + "/data/robots/";
 
 std::shared_ptr<const SerialChain> Load(const std::string& file) {
   return std::make_shared<const SerialChain>(LoadDhChain(kRobots + file));
-}
-
-// Random physical link parameters (mass 0.5..4 kg, com within 0.1 m, PD inertia at the com).
-VectorXd RandomInertials(int n, std::mt19937* rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  VectorXd pi(10 * n);
-  for (int i = 0; i < n; ++i) {
-    const double m = 2.25 + 1.75 * u(*rng);
-    const Eigen::Vector3d c(0.1 * u(*rng), 0.1 * u(*rng), 0.1 * u(*rng));
-    Eigen::Matrix3d A;
-    for (int k = 0; k < 9; ++k) A.data()[k] = 0.1 * u(*rng);
-    pi.segment<10>(10 * i) =
-        InertialFromCom(m, c, A * A.transpose() + 0.01 * Eigen::Matrix3d::Identity());
-  }
-  return pi;
 }
 
 VectorXd RandomVector(int n, double scale, std::mt19937* rng) {

@@ -19,6 +19,7 @@
 
 #include "models/base_parameters.h"
 #include "tests/models/test_util.h"
+#include "tests/serial_chain_test_util.h"
 
 namespace adaptune {
 namespace {
@@ -62,22 +63,6 @@ SerialChainDescription PandaDh() {
   SetModifiedDh(dh[7][0], dh[7][2], dh[7][1], 0.0, &flange);
   b.AddFixed(flange.rotation, flange.translation, InertialParameters::Zero());
   return b.Finish();
-}
-
-// Physically consistent random link parameters: mass in [0.5, 4] kg, centre of mass within
-// 0.1 m of the origin, a positive definite inertia about it.
-VectorXd RandomInertials(int n, std::mt19937* rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  VectorXd pi(10 * n);
-  for (int i = 0; i < n; ++i) {
-    const double m = 2.25 + 1.75 * u(*rng);
-    const Eigen::Vector3d c(0.1 * u(*rng), 0.1 * u(*rng), 0.1 * u(*rng));
-    Eigen::Matrix3d A;
-    for (int k = 0; k < 9; ++k) A.data()[k] = 0.1 * u(*rng);
-    const Eigen::Matrix3d Ic = A * A.transpose() + 0.01 * Eigen::Matrix3d::Identity();
-    pi.segment<10>(10 * i) = InertialFromCom(m, c, Ic);
-  }
-  return pi;
 }
 
 struct State {
