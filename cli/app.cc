@@ -11,6 +11,7 @@
 #include "cli/observer.h"
 #include "cli/pipeline.h"
 #include "cli/poles.h"
+#include "cli/schema.h"
 #include "cli/simulate.h"
 #include "data/yaml_reader.h"
 #include "design/optimizer.h"
@@ -77,6 +78,11 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "pipeline", "logged run -> identify -> design -> emit and poles, in one reproducible run");
   SetupPipeline(*pipeline_cmd, pipeline);
 
+  SchemaOptions schema_options;
+  CLI::App* schema_cmd = app.add_subcommand(
+      "schema", "the schema of a config file: JSON Schema for editors, or the reference page");
+  SetupSchema(*schema_cmd, schema_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -100,6 +106,7 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (identify_cmd->parsed()) return RunIdentify(identify, out, err);
     if (pipeline_cmd->parsed()) return RunPipeline(pipeline, out, err);
     if (excite_cmd->parsed()) return RunExcite(excite, out, err);
+    if (schema_cmd->parsed()) return RunSchema(schema_options, out, err);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

@@ -6,6 +6,7 @@
 
 #include "data/config_values.h"
 #include "data/serial_chain_io.h"
+#include "data/sim_config_schema.h"
 
 namespace adaptune {
 namespace {
@@ -49,7 +50,7 @@ ChainPlantConfig ParseChainPlant(const Field& pf, const std::string& base_dir) {
     throw ConfigError(cf.Where() + ": " + e.what());
   }
   const Field bf = pf["base_parameters"];
-  bf.CheckKeys({"samples", "seed", "rank_tolerance"});
+  schema::CheckKeys(bf, SimulateConfigSchema().base_parameters);
   BaseParameterOptions bo;
   bo.num_samples = bf.Int("samples", bo.num_samples);
   bo.seed = static_cast<unsigned>(bf.Int("seed", 1));

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "data/config_values.h"
+#include "data/sim_config_schema.h"
 #include "models/controller_model.h"
 
 namespace adaptune {
@@ -54,11 +55,11 @@ KinematicBlockOptions ParseKinematicBlock(const Field& f, int axes) {
     return RequiredPerAxis(f, key, axes, strict, "", type);
   };
   if (type == "third_order_pid") {
-    f.CheckKeys({"type", "Lambda"});
+    schema::CheckKeys(f, SimulateConfigSchema().kinematic);
     k.kind = KinematicBlockOptions::Kind::kThirdOrderPid;
     k.Lambda = per_axis("Lambda", true);
   } else if (type == "pid") {
-    f.CheckKeys({"type", "P", "D", "I"});
+    schema::CheckKeys(f, SimulateConfigSchema().kinematic);
     k.kind = KinematicBlockOptions::Kind::kPid;
     k.P = per_axis("P", false);
     k.D = per_axis("D", false);
@@ -120,15 +121,8 @@ double Positive(const Field& f, double fallback, const std::string& unit) {
 
 }  // namespace
 
-RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir,
-                             const std::set<std::string>& extra_keys) {
-  std::set<std::string> keys = {
-      "type",      "model",       "model_parameters", "model_parameters_file",
-      "kinematic", "deformation", "squash",           "K",
-      "B",         "A",           "deform_axes",      "warmup_cycles",
-      "tuning"};
-  keys.insert(extra_keys.begin(), extra_keys.end());
-  cf.CheckKeys(keys);
+RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir) {
+  schema::CheckKeys(cf, SimulateConfigSchema().controller);
   RfptOptions o;
   const CommonPart common = ParseCommon(cf, plant, base_dir);
   const int axes = common.axes;
@@ -158,7 +152,7 @@ RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::str
   const Field t = cf["tuning"];
   if (t.IsDefined()) {
     if (!t.IsMap()) t.Fail("a map {alpha_per_s, wait_cycles, eps_goal}");
-    t.CheckKeys({"alpha_per_s", "wait_cycles", "eps_goal", "eps_denominator"});
+    schema::CheckKeys(t, SimulateConfigSchema().tuning);
     o.tune_A = true;
     o.alpha_per_s = t.Double("alpha_per_s", o.alpha_per_s);
     if (!(o.alpha_per_s > 0) || !std::isfinite(o.alpha_per_s)) t["alpha_per_s"].Fail("> 0 [1/s]");
@@ -175,9 +169,7 @@ RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::str
 
 RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
                                      const std::string& base_dir) {
-  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "kinematic",
-                "rough_inertia", "adaptive", "step", "K", "C_cut", "alpha_max", "grid", "reduction",
-                "beta"});
+  schema::CheckKeys(cf, SimulateConfigSchema().controller);
   RfptMimoOptions o;
   const CommonPart common = ParseCommon(cf, plant, base_dir);
   o.model = common.model;
@@ -205,7 +197,7 @@ RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
   const Field g = cf["grid"];
   if (g.IsDefined()) {
     if (!g.IsMap()) g.Fail("a map {axes, nodes, range, periodic, gamma}");
-    g.CheckKeys({"axes", "nodes", "range", "periodic", "gamma"});
+    schema::CheckKeys(g, SimulateConfigSchema().grid);
     if (g["axes"].IsDefined()) {
       const Field a = g["axes"];
       if (!a.IsSequence() || a.Size() != 2) a.Fail("two axis indices");
@@ -230,7 +222,7 @@ RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
   const Field red = cf["reduction"];
   if (red.IsDefined()) {
     if (!red.IsMap()) red.Fail("a map {xi_a_shape, eps1, eps2}");
-    red.CheckKeys({"xi_a_shape", "eps1", "eps2"});
+    schema::CheckKeys(red, SimulateConfigSchema().reduction);
     o.xi_a_shape = red.Double("xi_a_shape", o.xi_a_shape);
     if (!(o.xi_a_shape >= 0) || !std::isfinite(o.xi_a_shape))
       red["xi_a_shape"].Fail(">= 0 (0 = off)");
@@ -246,11 +238,11 @@ RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
 RfptUnderactuatedOptions ParseRfptUnderactuatedOptions(const Field& cf, const Plant& plant,
                                                        const std::string& base_dir) {
   RfptUnderactuatedOptions o;
-  o.rfpt = ParseRfptOptions(cf, plant, base_dir, {"safe_region"});
+  o.rfpt = ParseRfptOptions(cf, plant, base_dir);
   const Field sr = cf["safe_region"];
   if (sr.IsDefined()) {
     if (!sr.IsMap()) sr.Fail("a map {C_per_s, q1_range_rad, target_rad}");
-    sr.CheckKeys({"C_per_s", "q1_range_rad", "target_rad"});
+    schema::CheckKeys(sr, SimulateConfigSchema().safe_region);
     o.C_per_s = Positive(sr["C_per_s"], o.C_per_s, "1/s");
     if (sr["q1_range_rad"].IsDefined()) {
       const auto r = sr["q1_range_rad"].AsDoubles();
@@ -269,13 +261,7 @@ MracOptions ParseMracOptions(const Field& cf, const Plant& plant, const std::str
   const std::string type = cf.String("type", "rfpt_mrac");
   MracOptions o;
   o.law = type == "mrac_lyapunov" ? MracOptions::Law::kLyapunov : MracOptions::Law::kRfpt;
-  if (o.law == MracOptions::Law::kRfpt)
-    cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "kinematic",
-                  "deformation", "squash", "K", "B", "A", "warmup_cycles", "output",
-                  "approximate_parameters", "report_after_s"});
-  else
-    cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "kinematic",
-                  "Lambda", "Gamma", "alpha", "report_after_s"});
+  schema::CheckKeys(cf, SimulateConfigSchema().controller);
   const CommonPart common = ParseCommon(cf, plant, base_dir);
   o.model = common.model;
   o.model_parameters = common.model_parameters;

@@ -12,16 +12,15 @@
 #include "models/plant.h"
 #include "models/rfpt.h"
 #include "models/rfpt_mimo.h"
-#include "models/rfpt_underactuated.h"
 #include "models/rfpt_mrac.h"
+#include "models/rfpt_underactuated.h"
 
 namespace adaptune {
 
 // Reads the section into RfptOptions (axis names and units from the plant's outputs); throws
 // ConfigError naming the file, line, field, value and rule.
-// `extra_keys`: further keys the section may hold (the types built on the SISO law).
-RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir,
-                             const std::set<std::string>& extra_keys = {});
+// The keys a section of each type holds come from the schema (data/sim_config_schema.h).
+RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::string& base_dir);
 
 // Type rfpt_underactuated: the SISO options plus `safe_region: {C_per_s, q1_range_rad,
 // target_rad}`.
@@ -36,8 +35,9 @@ RfptMimoOptions ParseRfptMimoOptions(const Field& cf, const Plant& plant,
 // (the traditional Lyapunov MRAC), docs/rfpt.md.
 MracOptions ParseMracOptions(const Field& cf, const Plant& plant, const std::string& base_dir);
 
-// Types rfpt, rfpt_mimo, rfpt_underactuated, rfpt_mrac and mrac_lyapunov: parses the section and builds the controller;
-// `model_parameters` receives the (inverse / approximate) model's parameters.
+// Types rfpt, rfpt_mimo, rfpt_underactuated, rfpt_mrac and mrac_lyapunov: parses the section and
+// builds the controller; `model_parameters` receives the (inverse / approximate) model's
+// parameters.
 std::unique_ptr<Controller> ParseRfptController(const Field& cf, const Plant& plant,
                                                 const std::string& base_dir,
                                                 std::vector<double>* model_parameters);

@@ -14,15 +14,14 @@
 #include "data/config_values.h"
 #include "data/logged_run.h"
 #include "data/rfpt_config.h"
+#include "data/sim_config_schema.h"
 #include "models/serial_chain_plant.h"
 
 namespace adaptune {
 namespace {
 
 FrictionSpec ParseFriction(const Field& f, FrictionSpec spec) {
-  f.CheckKeys({"kind", "shape", "smooth_sign_width", "Fc", "Fv", "Fc_neg", "Fv_neg", "Fs", "vs",
-               "sigma0", "sigma1", "harmonic", "Fh", "harmonic_period", "harmonic_phase", "offset",
-               "Fo"});
+  schema::CheckKeys(f, SimulateConfigSchema().friction);
   if (f["kind"].IsDefined()) {
     const FrictionKind kind = [&] {
       try {
@@ -166,8 +165,7 @@ std::vector<std::vector<double>> MatrixField(const Field& f, const std::string& 
 // gen_params-style table (2n rows x L: rows 1..n hold a_{1..L,j}, rows n+1..2n b_{1..L,j}), q0 as
 // a list or from a file of n numbers.
 FourierOptions ParseFourier(const Field& f, const std::string& base_dir) {
-  f.CheckKeys({"type", "omega_f_rad_s", "duration_s", "q0_is", "q0_rad", "q0_file", "a_rad_s",
-               "b_rad_s", "coefficients_file", "cycles"});
+  schema::CheckKeys(f, SimulateConfigSchema().trajectory);
   FourierOptions o;
   if (!f["omega_f_rad_s"].IsDefined()) f["omega_f_rad_s"].Fail("the fundamental in rad/s, > 0");
   o.omega_f_rad_s = f["omega_f_rad_s"].AsDouble();
@@ -223,21 +221,20 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
     }
   };
   if (type == "rt_robot_3_10") {
-    f.CheckKeys({"type", "duration_s", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     return wrap([&] { return RtRobotTrajectory(f.Double("duration_s", 1.4)); });
   }
   if (type == "xy_table_4_8") {
-    f.CheckKeys({"type", "duration_s", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     return wrap([&] { return XyTable48Trajectory(f.Double("duration_s", 1.0)); });
   }
   if (type == "xy_table_5_18") {
-    f.CheckKeys({"type", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     // One 4 s cycle; ParseTrajectory repeats it `cycles` times.
     return wrap([&] { return SineTrajectory(XyTable518SineOptions()); });
   }
   if (type == "circle" || type == "xy_table_4_12") {
-    f.CheckKeys({"type", "center", "radius", "period_s", "phase_rad", "counterclockwise",
-                 "duration_s", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     CircleOptions o;
     if (f["center"].IsDefined()) {
       const auto c = f["center"].AsDoubles();
@@ -253,13 +250,13 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
     return wrap([&] { return CircleTrajectory(o); });
   }
   if (type == "sine") {
-    f.CheckKeys({"type", "axes", "duration_s", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     SineOptions o;
     const Field axes = f["axes"];
     if (!axes.IsSequence() || axes.Size() == 0) axes.Fail("a list with one entry per axis");
     for (std::size_t i = 0; i < axes.Size(); ++i) {
       const Field a = axes.At(i);
-      a.CheckKeys({"offset", "amplitude", "frequency_hz", "phase_rad", "waveform"});
+      schema::CheckKeys(a, SimulateConfigSchema().sine_axis);
       SineAxis s;
       s.offset = a.Double("offset", s.offset);
       s.amplitude = a.Double("amplitude", s.amplitude);
@@ -278,7 +275,7 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
     return wrap([&] { return SineTrajectory(o); });
   }
   if (type == "quintic") {
-    f.CheckKeys({"type", "q0", "q1", "duration_s", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     QuinticOptions o;
     o.q0 = f["q0"].AsDoubles();
     o.q1 = f["q1"].AsDoubles();
@@ -286,12 +283,12 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
     return wrap([&] { return QuinticTrajectory(o); });
   }
   if (type == "constant") {
-    f.CheckKeys({"type", "q", "duration_s", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     return wrap(
         [&] { return ConstantTrajectory(f["q"].AsDoubles(), f.Double("duration_s", 1.0)); });
   }
   if (type == "piecewise") {
-    f.CheckKeys({"type", "segments", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     const Field segs = f["segments"];
     if (!segs.IsSequence() || segs.Size() == 0) segs.Fail("a non-empty list of trajectories");
     std::vector<std::unique_ptr<Trajectory>> parts;
@@ -300,7 +297,7 @@ std::unique_ptr<Trajectory> ParseTrajectoryBody(const Field& f, const std::strin
     return wrap([&] { return PiecewiseTrajectory(std::move(parts)); });
   }
   if (type == "csv" || type == "table") {
-    f.CheckKeys({"type", "file", "time", "axes", "velocities", "accelerations", "cycles"});
+    schema::CheckKeys(f, SimulateConfigSchema().trajectory);
     std::string file = f["file"].AsString();
     if (!std::filesystem::path(file).is_absolute() && !base_dir.empty())
       file = (std::filesystem::path(base_dir) / file).string();
@@ -365,7 +362,7 @@ namespace {
 ObserverConfig ParseObserver(const Field& f, const Plant& plant, const std::vector<double>& inertia,
                              const SimulationOptions& o) {
   if (!f.IsMap()) f.Fail("a map {type, estimate, axes}");
-  f.CheckKeys({"type", "estimate", "axes"});
+  schema::CheckKeys(f, SimulateConfigSchema().observer);
   ObserverConfig oc;
   const std::string type = f["type"].AsString();
   if (type == "kalman_one_step")
@@ -662,7 +659,7 @@ LengthUnits ParseUnits(const Field& f) {
   LengthUnits u;
   if (!f.IsDefined()) return u;
   if (!f.IsMap()) f.Fail("a map {length: m | mm, force: N | mN}");
-  f.CheckKeys({"length", "force"});
+  schema::CheckKeys(f, SimulateConfigSchema().units);
   const std::string length = f.String("length", "m");
   if (length == "mm")
     u.length = 1e-3;
@@ -893,9 +890,7 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
                               const std::string& base_dir,
                               const std::shared_ptr<const SerialChainControllerModel>& chain_model,
                               SimulationConfig& c) {
-  cf.CheckKeys({"type", "model", "model_parameters", "model_parameters_file", "gains", "gamma_inv",
-                "initial_estimates", "friction_compensation", "motor_weight",
-                "end_effector_weight"});
+  schema::CheckKeys(cf, SimulateConfigSchema().controller);
   SlotineLiOptions& so = c.controller_options;
   so.model = cf["model"].AsString();
   const ControllerModelView view = ResolveControllerModel(cf, model, chain_model, c);
@@ -914,7 +909,7 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
   const Field gf = cf["gains"];
   if (!gf.IsMap())
     gf.Fail("a map: {omega0_rad_s, beta, working_point} or {Kd, Lambda} or {Kp, Kd}");
-  gf.CheckKeys({"omega0_rad_s", "beta", "working_point", "Kp", "Kd", "Lambda"});
+  schema::CheckKeys(gf, SimulateConfigSchema().gains);
   // One gains form only (a field of another form would be ignored), entries checked here so that
   // the message points at the field.
   auto form = [&](const std::set<std::string>& fields) {
@@ -1046,13 +1041,9 @@ void ParseSlotineLiController(const Field& cf, const std::string& model,
 }  // namespace
 
 SimulationConfig ParseSimulationConfig(const Field& root) {
-  std::set<std::string> top = {"description", "plant",      "controller", "trajectory",  "sampling",
-                               "integrator",  "duration_s", "seed",       "divergence",  "metrics",
-                               "log",         "observer",   "units",      "disturbances"};
-  // `design`: the provenance block `adaptune design` writes into a designed config (ignored);
-  // known only in files that carry one.
-  if (root.IsMap() && root.Node()["design"]) top.insert("design");
-  root.CheckKeys(top);
+  // The whole document against the schema first: unknown keys, types, ranges and choices
+  // (data/sim_config_schema.h); what follows reads the values and checks what depends on the plant.
+  schema::Validate(root, SimulateConfigSchema().root);
   SimulationConfig c;
   c.source = root.File();
   const LengthUnits units = ParseUnits(root["units"]);
@@ -1066,10 +1057,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   if (!pf.IsMap()) pf.Fail("a map with at least `model`");
   const std::string model = pf["model"].AsString();
   const bool is_chain = model == "serial_chain";
-  std::set<std::string> plant_keys = {"model",     "parameters", "parameters_file", "friction",
-                                      "actuators", "sensors",    "initial_state"};
-  if (is_chain) plant_keys.insert({"chain", "gravity_m_s2", "base_parameters"});
-  pf.CheckKeys(plant_keys);
+  schema::CheckKeys(pf, SimulateConfigSchema().plant);
   ChainPlantConfig chain;
   PlantOptions popt;
   if (is_chain) {
@@ -1111,7 +1099,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
       const int i = IndexByName(probe->Inputs(), key);
       if (i < 0) af[key].FailMessage("unknown input; known: " + NameList(probe->Inputs()));
       const Field a = af[key];
-      a.CheckKeys({"lag", "omega_rad_s", "zeta", "saturation"});
+      schema::CheckKeys(a, SimulateConfigSchema().actuator);
       ActuatorSpec& s = popt.actuators[i];
       s.lag = a.Bool("lag", s.lag);
       s.omega_rad_s = a.Double("omega_rad_s", s.omega_rad_s);
@@ -1163,7 +1151,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
       if (j < 0)
         sf[key].FailMessage("unknown coordinate; known: " + NameList(c.plant->Coordinates()));
       const Field s = sf[key];
-      s.CheckKeys({"resolution", "noise_std", "velocity_noise_std"});
+      schema::CheckKeys(s, SimulateConfigSchema().sensor);
       SensorSpec& sn = c.options.sensors[j];
       sn.resolution = s.Double("resolution", 0.0);
       sn.noise_std = s.Double("noise_std", 0.0);
@@ -1213,7 +1201,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   o.duration_s = root.Double("duration_s", c.trajectory->Duration());
   if (!(o.duration_s > 0) || !std::isfinite(o.duration_s)) root["duration_s"].Fail("> 0 s, finite");
   const Field sf = root["sampling"];
-  sf.CheckKeys({"mode", "period_s", "rate_hz", "velocity"});
+  schema::CheckKeys(sf, SimulateConfigSchema().sampling);
   const std::string mode = sf.String("mode", "sampled");
   if (mode == "sampled")
     o.mode = ControlMode::kSampled;
@@ -1235,7 +1223,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   else if (vel != "state")
     sf["velocity"].Fail("state (measured) or difference (of positions)");
   const Field inf = root["integrator"];
-  inf.CheckKeys({"method", "substeps", "step_s", "rel_tol", "abs_tol"});
+  schema::CheckKeys(inf, SimulateConfigSchema().integrator);
   const std::string method = inf.String("method", "rk4");
   if (method == "rk4")
     o.integrator = IntegratorKind::kRk4;
@@ -1272,13 +1260,13 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
   if (seed < 0) root["seed"].Fail(">= 0");
   o.seed = static_cast<std::uint64_t>(seed);
   const Field df = root["divergence"];
-  df.CheckKeys({"error_bound", "state_bound"});
+  schema::CheckKeys(df, SimulateConfigSchema().divergence);
   o.error_bound = df.Double("error_bound", o.error_bound);
   o.state_bound = df.Double("state_bound", o.state_bound);
   if (!(o.error_bound > 0)) df["error_bound"].Fail("> 0 (output unit)");
   if (!(o.state_bound > 0)) df["state_bound"].Fail("> 0");
   const Field mf = root["metrics"];
-  mf.CheckKeys({"window_s", "inter_sample"});
+  schema::CheckKeys(mf, SimulateConfigSchema().metrics);
   // Sampled mode: the error between the control instants too (default on).
   o.inter_sample_metrics = mf.Bool("inter_sample", o.mode == ControlMode::kSampled);
   if (o.inter_sample_metrics && o.mode != ControlMode::kSampled)
@@ -1290,7 +1278,7 @@ SimulationConfig ParseSimulationConfig(const Field& root) {
     o.window_end_s = w[1];
   }
   const Field lf = root["log"];
-  lf.CheckKeys({"every"});
+  schema::CheckKeys(lf, SimulateConfigSchema().log);
   o.log_every = lf.Int("every", 1);
   if (o.log_every < 1) lf["every"].Fail(">= 1");
   o.disturbances = ParseDisturbances(root["disturbances"], *c.plant, units.IsSi());

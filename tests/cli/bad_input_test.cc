@@ -54,7 +54,7 @@ TEST_F(BadInput, UnknownTopLevelFieldNamesFieldKnownFieldsAndLine) {
   ExpectBad(r);
   EXPECT_TRUE(Has(r.err, At("controler:") + ": unknown field controler;"));
   EXPECT_TRUE(Has(r.err,
-                  "known fields of the top level: controller, description, disturbances, "
+                  "known fields of the top level: controller, description, design, disturbances, "
                   "divergence, duration_s, integrator, log, metrics, observer, plant, sampling, "
                   "seed, trajectory, units"));
 }
@@ -101,7 +101,7 @@ TEST_F(BadInput, NonPositiveGainEntry) {
 TEST_F(BadInput, UnknownPlantModelListsKnownModels) {
   const CliResult r = RunEdited("w1_rt_sim.yaml", "  model: rt_robot\n", "  model: rt_robt\n");
   ExpectBad(r);
-  EXPECT_TRUE(Has(r.err, At("rt_robt") + ": plant.model = 'rt_robt'; expected one of rt_robot, "
+  EXPECT_TRUE(Has(r.err, At("rt_robt") + ": plant.model = rt_robt; expected one of rt_robot, "
                                          "xy_table_flexible, xy_table, xy_table_rig, emps, "
                                          "cart_two_pendulums"));
 }
@@ -116,8 +116,9 @@ TEST_F(BadInput, UnknownControllerModelListsRegressors) {
 TEST_F(BadInput, UnknownTrajectoryType) {
   const CliResult r = RunEdited("w1_rt_sim.yaml", "type: rt_robot_3_10", "type: rt_robot_3_11");
   ExpectBad(r);
-  EXPECT_TRUE(Has(r.err, At("rt_robot_3_11") + ": trajectory.type = rt_robot_3_11; expected one of "
-                                               "rt_robot_3_10, xy_table_4_8, circle"));
+  EXPECT_TRUE(Has(r.err, At("rt_robot_3_11") +
+                             ": trajectory.type = rt_robot_3_11; expected one of "
+                             "rt_robot_3_10, xy_table_4_8, xy_table_5_18, circle"));
 }
 
 TEST_F(BadInput, TrajectoryWithWrongAxisCount) {
@@ -138,7 +139,7 @@ TEST_F(BadInput, NegativeSamplingPeriod) {
 TEST_F(BadInput, UnknownFrictionKindListsKinds) {
   const CliResult r = RunEdited("w1_rt_sim.yaml", "kind: coulomb_viscous", "kind: viscous");
   ExpectBad(r);
-  EXPECT_TRUE(Has(r.err, At("viscous}") + ": plant.friction.r.kind = 'viscous'; expected one of "
+  EXPECT_TRUE(Has(r.err, At("viscous}") + ": plant.friction.r.kind = viscous; expected one of "
                                           "none, coulomb, coulomb_viscous, asymmetric, stribeck, "
                                           "lugre"));
 }
@@ -178,7 +179,7 @@ TEST_F(BadInput, PdRejectsAdaptationFields) {
   const CliResult r = RunEdited("rt_robot_ch3_case1_pd.yaml", "  friction_compensation: 0.5",
                                 "  gamma_inv: [1, 1, 1, 1, 1]");
   ExpectBad(r);
-  EXPECT_TRUE(Has(r.err, "gamma_inv and initial_estimates belong to type slotine_li, not pd"));
+  EXPECT_TRUE(Has(r.err, "controller.gamma_inv: belongs to type slotine_li, not pd"));
   EXPECT_TRUE(Has(r.err, path_ + ":"));
 }
 

@@ -164,11 +164,13 @@ TEST(RfptConfig, BadValuesNameTheFieldAndTheRule) {
            {"controller.B=-1", "the sign rule sign(B K) = -1"},
            {"controller.K=0", "controller.K = 0; expected finite and != 0"},
            {"controller.A=-1e-4", "controller.A = -1e-4; expected > 0"},
-           {"controller.deformation=svd", "controller.deformation = svd; expected siso"},
+           {"controller.deformation=svd",
+            "controller.deformation = svd; expected one of siso, none"},
            {"controller.kinematic.type=pd", "controller.kinematic.type = pd; expected"},
            {"controller.kinematic.P=[1, 2]", "controller.kinematic.P = [1, 2]; expected 3 values"},
            {"controller.tuning.wait_cycles=2", "controller.tuning.wait_cycles = 2; expected >= 3"},
-           {"controller.gains={Kd: 1}", "unknown field controller.gains"},
+           {"controller.gains={Kd: 1}",
+            "controller.gains: belongs to type slotine_li or pd, not rfpt"},
        }) {
     const CliResult r = RunCli({"simulate", Example("agv_rfpt_adaptive.yaml"), "--set", c.set});
     EXPECT_EQ(r.code, kExitBadInput) << c.set;

@@ -117,15 +117,20 @@ TEST(RfptMracConfig, BadValuesNameTheFieldAndTheRule) {
            {rfpt, "controller.B=-1", "the sign rule sign(B K) = -1"},
            {rfpt, "controller.K=0", "controller.K = 0; expected finite and != 0"},
            {rfpt, "controller.A=-1e-5", "controller.A = -1e-5; expected > 0"},
-           {rfpt, "controller.deformation=siso", "controller.deformation = siso; expected rfpt"},
-           {rfpt, "controller.output=foo", "controller.output = foo; expected direct"},
+           {rfpt, "controller.deformation=siso",
+            "controller.deformation = siso; expected one of rfpt, none"},
+           {rfpt, "controller.output=foo",
+            "controller.output = foo; expected one of direct, approximate_model"},
            {rfpt, "controller.output=approximate_model", "missing `approximate_parameters`"},
-           {rfpt, "controller.Gamma=1", "unknown field controller.Gamma"},
+           {rfpt, "controller.Gamma=1",
+            "controller.Gamma: belongs to type mrac_lyapunov, not rfpt_mrac"},
            {rfpt, "controller.model=agv_omni", "a model with 1 axes for plant"},
            {lyap, "controller.Gamma=-1", "controller.Gamma = -1; expected >= 0"},
            {lyap, "controller.Lambda=[1, 2]", "controller.Lambda = [1, 2]; expected 1 value"},
            {lyap, "controller.alpha=0", "controller.alpha = 0; expected > 0"},
-           {lyap, "controller.K=-1e4", "unknown field controller.K"},
+           {lyap, "controller.K=-1e4",
+            "controller.K: belongs to type rfpt, rfpt_underactuated, rfpt_mimo or rfpt_mrac, not "
+            "mrac_lyapunov"},
        }) {
     const CliResult r = RunCli({"simulate", Example(c.config), "--set", c.set});
     EXPECT_EQ(r.code, kExitBadInput) << c.set;

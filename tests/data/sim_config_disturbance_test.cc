@@ -84,8 +84,8 @@ TEST(SimConfigDisturbanceTest, BadInputNamesFileLineFieldAndRule) {
   EXPECT_NE(typo.find("d.yaml:9:"), std::string::npos) << typo;
   EXPECT_NE(typo.find("end_s"), std::string::npos) << typo;
   EXPECT_EQ(ErrorOf("disturbances: {input: Fx}"),
-            "d.yaml:9:15: disturbances = {input: Fx}; expected a list of {input, shape, ...} "
-            "entries");
+            "d.yaml:9:15: disturbances = {input: Fx}; expected a list of maps "
+            "(disturbances (entry))");
   EXPECT_EQ(ErrorOf("units: {length: mm, force: mN}\n"
                     "disturbances: [{input: Fx, shape: constant, force_N: 1}]"),
             "d.yaml:10:15: disturbances: disturbance values are SI (force_N, torque_N_m); not "
