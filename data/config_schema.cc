@@ -41,7 +41,7 @@ std::string TypeText(const FieldDef& f) {
     case Type::kStrings:
       return "name or list";
     case Type::kSection:
-      return "map";
+      return f.or_name ? "name or map" : "map";
     case Type::kMapOf:
       return "map: " + f.key_doc + " →";
     case Type::kListOf:
@@ -102,6 +102,10 @@ void ValidateScalar(const Field& v, const FieldDef& f, Type type) {
 void ValidateValue(const Field& v, const FieldDef& f) {
   switch (f.type) {
     case Type::kSection:
+      if (f.or_name && v.IsScalar()) {
+        v.AsString();
+        return;
+      }
       Validate(v, *f.section);
       return;
     case Type::kMapOf:
@@ -344,7 +348,8 @@ class JsonSchemaWriter {
         j = Scalar(f, f.type);
     }
     // A $ref with siblings is ignored by draft-07 readers: wrap it.
-    if (j.contains("$ref")) j = {{"allOf", {j}}};
+    if (j.contains("$ref")) j = {{f.or_name ? "anyOf" : "allOf", {j}}};
+    if (f.or_name) j["anyOf"].push_back({{"type", "string"}});
     j["description"] = Description(f);
     AddDefault(j, f);
     return j;
@@ -426,6 +431,10 @@ std::string Range::Text(const std::string& unit) const {
 
 FieldDef&& FieldDef::Default(std::string text) && {
   default_text = std::move(text);
+  return std::move(*this);
+}
+FieldDef&& FieldDef::OrName() && {
+  or_name = true;
   return std::move(*this);
 }
 FieldDef&& FieldDef::Required() && {

@@ -58,10 +58,12 @@ struct FieldDef {
   Type item = Type::kAny;            // for kMapOf without a section: the value type
   std::string key_doc;               // for kMapOf: what the keys are ("coordinate name")
   bool required = false;
+  bool or_name = false;  // kSection: a name (text) is accepted instead of the map
 
   // Modifiers, for declarations that read as one line each.
   FieldDef&& Default(std::string text) &&;
   FieldDef&& Required() &&;
+  FieldDef&& OrName() &&;
   FieldDef&& AtLeast(double v) &&;
   FieldDef&& Above(double v) &&;
   FieldDef&& AtMost(double v) &&;

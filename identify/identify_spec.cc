@@ -14,6 +14,8 @@
 
 #include "data/logged_run.h"
 #include "data/sha256.h"
+#include "data/sim_config_schema.h"
+#include "identify/identify_spec_schema.h"
 #include "models/plant.h"
 
 namespace adaptune {
@@ -223,7 +225,7 @@ void ReadSigmaCovariance(const Field& f, SigmaCovariance* covariance, HacOptions
 
 // `residual_analysis: {max_lags, confidence}` of the idim section or the oe options.
 void ReadResidualAnalysis(const Field& raf, ResidualAnalysisOptions* o) {
-  raf.CheckKeys({"max_lags", "confidence"});
+  schema::CheckKeys(raf, IdentifySpecSchema().residual_analysis);
   o->max_lags = raf.Int("max_lags", 25);
   if (o->max_lags < 1) raf["max_lags"].Fail(">= 1");
   o->confidence = raf.Double("confidence", 0.99);
@@ -237,15 +239,14 @@ nlohmann::json SigmaCovarianceJson(SigmaCovariance covariance, const HacOptions&
 }
 
 OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
-  f.CheckKeys({"plant", "initial", "excitation", "cascade", "channels", "sample_period_s",
-               "initial_state", "estimate_initial_state", "estimate", "options"});
+  schema::CheckKeys(f, IdentifySpecSchema().oe);
   if (!f.IsMap()) f.Fail("a map {plant, initial, excitation, channels, estimate, ...}");
   OeSpec oe;
 
   // --- plant -----------------------------------------------------------------------------------
   const Field pf = f["plant"];
   if (!pf.IsMap()) pf.Fail("a map {model, parameters, friction, actuators}");
-  pf.CheckKeys({"model", "parameters", "friction", "actuators"});
+  schema::CheckKeys(pf, IdentifySpecSchema().oe_plant);
   oe.plant_model = pf["model"].AsString();
   try {
     oe.plant_options = DefaultPlantOptions(oe.plant_model);
@@ -263,8 +264,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
       if (j < 0)
         ff[key].FailMessage("unknown coordinate; known: " + NameList(probe->Coordinates()));
       const Field e = ff[key];
-      e.CheckKeys({"kind", "names", "smooth_sign_width", "Fc", "Fv", "Fc_neg", "Fv_neg", "Fs", "vs",
-                   "sigma0", "sigma1"});
+      schema::CheckKeys(e, IdentifySpecSchema().oe_friction);
       FrictionSpec& fr = oe.plant_options.friction[static_cast<std::size_t>(j)];
       if (e["kind"].IsDefined()) {
         FrictionKind kind;
@@ -307,7 +307,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
         if (probe->Inputs()[k].name == key) i = static_cast<int>(k);
       if (i < 0) af[key].FailMessage("unknown input; known: " + NameList(probe->Inputs()));
       const Field a = af[key];
-      a.CheckKeys({"lag", "omega_rad_s", "zeta", "saturation"});
+      schema::CheckKeys(a, SimulateConfigSchema().actuator);
       ActuatorSpec& as = oe.plant_options.actuators[static_cast<std::size_t>(i)];
       as.lag = a.Bool("lag", as.lag);
       as.omega_rad_s = a.Double("omega_rad_s", as.omega_rad_s);
@@ -360,7 +360,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
                          " has " + std::to_string(plant->NumInputs()) + ")");
   const Field gf = f["cascade"];
   if (gf.IsDefined() && !closed) gf.Fail("absent unless excitation: emps_cascade");
-  gf.CheckKeys({"kp", "kv", "gtau", "saturation_V"});
+  schema::CheckKeys(gf, IdentifySpecSchema().cascade);
   ReadGain(gf["kp"], &oe.kp, &oe.kp_scalar);
   ReadGain(gf["kv"], &oe.kv, &oe.kv_scalar);
   ReadGain(gf["gtau"], &oe.gtau, &oe.gtau_scalar);
@@ -371,7 +371,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   // --- channels ----------------------------------------------------------------------------------
   const Field cf = f["channels"];
   if (!cf.IsMap()) cf.Fail("a map {outputs, inputs | reference, command}");
-  cf.CheckKeys({"outputs", "inputs", "reference", "command"});
+  schema::CheckKeys(cf, IdentifySpecSchema().oe_channels);
   std::vector<std::string> output_names, input_names;
   for (const auto& o : plant->Outputs()) output_names.push_back(o.name);
   for (const auto& i : plant->Inputs()) input_names.push_back(i.name);
@@ -450,7 +450,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
                           "; known: " + ParameterNames(params));
     const Field e = ef[key];
     if (e.IsDefined() && !e.IsMap()) e.Fail("a map {initial, lower, upper} (or {} / null)");
-    e.CheckKeys({"initial", "lower", "upper"});
+    schema::CheckKeys(e, IdentifySpecSchema().oe_estimate);
     const auto& info = params[static_cast<std::size_t>(i)];
     OutputErrorParameter p;
     p.name = key;
@@ -477,10 +477,7 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
 
   // --- options -----------------------------------------------------------------------------------
   const Field of = f["options"];
-  of.CheckKeys({"substeps", "residual_stride", "command_weight", "max_iterations",
-                "function_tolerance", "gradient_tolerance", "parameter_tolerance", "num_threads",
-                "compute_covariance", "null_space_tolerance", "covariance", "hac_bandwidth_samples",
-                "residual_analysis"});
+  schema::CheckKeys(of, IdentifySpecSchema().oe_options);
   OutputErrorOptions& o = oe.options;
   o.substeps = of.Int("substeps", o.substeps);
   o.residual_stride = of.Int("residual_stride", o.residual_stride);
@@ -1173,7 +1170,7 @@ std::vector<InterleavedTextFile> ReadTextFiles(const Field& f, const std::string
   for (std::size_t i = 0; i < f.Size(); ++i) {
     const Field e = f.At(i);
     if (!e.IsMap()) e.Fail("a map {file, channels, unit}");
-    e.CheckKeys({"file", "channels", "unit"});
+    schema::CheckKeys(e, IdentifySpecSchema().text_file);
     InterleavedTextFile t;
     try {
       t.path = ResolveDataPath(e["file"].AsString(), spec_dir, e["file"].Path());
@@ -1191,8 +1188,9 @@ std::vector<InterleavedTextFile> ReadTextFiles(const Field& f, const std::string
 }  // namespace
 
 IdentifySpec ParseIdentifySpec(const Field& root) {
-  root.CheckKeys({"description", "method", "model", "runs", "channels", "preprocessing", "idim",
-                  "oe", "parameters"});
+  // The whole spec against the schema first (identify/identify_spec_schema.h): unknown keys,
+  // types, ranges and choices; what follows reads the values and checks what depends on the model.
+  schema::Validate(root, IdentifySpecSchema().root);
   IdentifySpec s;
   s.source = root.File();
   s.description = root.String("description", "");
@@ -1219,7 +1217,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   for (std::size_t i = 0; i < rf.Size(); ++i) {
     const Field r = rf.At(i);
     if (!r.IsMap()) r.Fail("a map {file, label, role, weight, window_s}");
-    r.CheckKeys({"file", "text_files", "label", "role", "weight", "window_s"});
+    schema::CheckKeys(r, IdentifySpecSchema().run);
     RunSpec run;
     if (r["text_files"].IsDefined()) {
       if (r["file"].IsDefined()) r["file"].Fail("absent with text_files (one of them)");
@@ -1255,7 +1253,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   // --- channels ------------------------------------------------------------------------------
   const Field cf = root["channels"];
   if (!s.has_idim_model) {
-    cf.CheckKeys({"time", "axes"});
+    schema::CheckKeys(cf, IdentifySpecSchema().channels);
     s.channels.time = cf["time"].IsDefined() ? cf["time"].AsString() : "t";
     if (cf["axes"].IsDefined())
       cf["axes"].Fail("absent without `model:` (the idim channel map of oe.initial: idim)");
@@ -1267,7 +1265,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
     return s;
   }
   if (!cf.IsMap()) cf.Fail("a map {time, axes: [{position, force, ...}]}");
-  cf.CheckKeys({"time", "axes"});
+  schema::CheckKeys(cf, IdentifySpecSchema().channels);
   s.channels.time = cf["time"].IsDefined() ? cf["time"].AsString() : "t";
   const Field af = cf["axes"];
   if (!af.IsSequence()) af.Fail("a list with one entry per axis of model " + s.model.name);
@@ -1276,8 +1274,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   for (std::size_t j = 0; j < af.Size(); ++j) {
     const Field a = af.At(j);
     if (!a.IsMap()) a.Fail("a map {position, force, position_scale, force_scale, unit}");
-    a.CheckKeys({"position", "force", "position_scale", "force_scale", "unit", "velocity",
-                 "velocity_scale"});
+    schema::CheckKeys(a, IdentifySpecSchema().axis);
     AxisChannels ax;
     ax.position = a["position"].AsString();
     ax.velocity = a.String("velocity", "");
@@ -1293,13 +1290,12 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
 
   // --- preprocessing -------------------------------------------------------------------------
   const Field pf = root["preprocessing"];
-  pf.CheckKeys({"sample_period_s", "lowpass", "force_lowpass", "trim", "decimate", "sign_deadband",
-                "zoh_force_average", "drop_repeated_samples", "snap_time_s", "resample_s"});
+  schema::CheckKeys(pf, IdentifySpecSchema().preprocessing);
   PreprocessOptions& pre = s.preprocess;
   pre.sample_period_s = pf.Double("sample_period_s", 0.0);
   if (!(pre.sample_period_s >= 0.0)) pf["sample_period_s"].Fail(">= 0 (0 = from the time channel)");
   const Field lf = pf["lowpass"];
-  lf.CheckKeys({"enabled", "order", "cutoff_hz", "cutoff_normalised"});
+  schema::CheckKeys(lf, IdentifySpecSchema().lowpass);
   pre.lowpass = lf.Bool("enabled", true);
   pre.lowpass_order = lf.Int("order", 4);
   if (pre.lowpass_order < 1 || pre.lowpass_order > 20) lf["order"].Fail("1..20");
@@ -1315,7 +1311,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
   // The force/torque low-pass: present = on (enabled: true), its order and cut-off defaulting
   // to the position low-pass's.
   const Field ff = pf["force_lowpass"];
-  ff.CheckKeys({"enabled", "order", "cutoff_hz", "cutoff_normalised"});
+  schema::CheckKeys(ff, IdentifySpecSchema().force_lowpass);
   if (ff.IsDefined() && !ff.IsMap())
     ff.Fail("a map {enabled, order, cutoff_hz | cutoff_normalised}");
   pre.force_lowpass = ff.IsDefined() && ff.Bool("enabled", true);
@@ -1336,7 +1332,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
       ff["cutoff_normalised"].Fail("in (0, 1)");
   }
   const Field tf = pf["trim"];
-  tf.CheckKeys({"start_samples", "end_samples"});
+  schema::CheckKeys(tf, IdentifySpecSchema().trim);
   pre.trim_start = tf.Int("start_samples", 0);
   pre.trim_end = tf.Int("end_samples", 0);
   if (pre.trim_start < 0) tf["start_samples"].Fail(">= 0");
@@ -1356,8 +1352,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
 
   // --- idim ----------------------------------------------------------------------------------
   const Field idf = root["idim"];
-  idf.CheckKeys({"loss", "loss_scale", "noise_variance", "rank_tolerance", "residual_blocks",
-                 "max_iterations", "covariance", "hac_bandwidth_samples", "residual_analysis"});
+  schema::CheckKeys(idf, IdentifySpecSchema().idim);
   const std::string loss = idf.String("loss", "squared");
   if (loss == "squared")
     s.idim.loss = IdimLoss::kSquared;
@@ -1403,7 +1398,7 @@ IdentifySpec ParseIdentifySpec(const Field& root) {
         prf[key].FailMessage("unknown parameter of model " + s.model.name +
                              "; known: " + ParameterNames(s.model.parameters));
       const Field e = prf[key];
-      e.CheckKeys({"initial", "lower", "upper", "fixed"});
+      schema::CheckKeys(e, IdentifySpecSchema().parameter);
       ParameterSetup& ps = s.parameters[static_cast<std::size_t>(i)];
       ps.initial = e.Double("initial", ps.initial);
       ps.lower = e.Double("lower", ps.lower);

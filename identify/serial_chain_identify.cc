@@ -11,6 +11,7 @@
 
 #include "data/serial_chain_io.h"
 #include "identify/identify_spec.h"
+#include "identify/identify_spec_schema.h"
 
 namespace adaptune {
 namespace {
@@ -139,10 +140,10 @@ void SerialChainRegressor::Compute(const double* q, const double* qd, const doub
 
 SerialChainModelSpec ParseSerialChainModel(const Field& root, const std::string& spec_dir,
                                            IdentifyModel* model) {
-  root.CheckKeys({"serial_chain"});
+  schema::CheckKeys(root, IdentifySpecSchema().model);
   const Field f = root["serial_chain"];
   if (!f.IsMap()) f.Fail("a map {urdf: PATH | dh: PATH, tip_link, base_parameters, feasible}");
-  f.CheckKeys({"urdf", "dh", "tip_link", "base_parameters", "feasible"});
+  schema::CheckKeys(f, IdentifySpecSchema().serial_chain);
   SerialChainModelSpec s;
   const bool urdf = f["urdf"].IsDefined(), dh = f["dh"].IsDefined();
   if (urdf == dh) f.Fail("exactly one of urdf: PATH or dh: PATH");
@@ -167,7 +168,7 @@ SerialChainModelSpec ParseSerialChainModel(const Field& root, const std::string&
     throw ConfigError(file.Where() + ": " + e.what());
   }
   const Field bf = f["base_parameters"];
-  bf.CheckKeys({"samples", "seed", "rank_tolerance"});
+  schema::CheckKeys(bf, IdentifySpecSchema().base_parameters);
   s.base_options.num_samples = bf.Int("samples", s.base_options.num_samples);
   s.base_options.seed = static_cast<unsigned>(bf.Int("seed", 1));
   s.base_options.rank_tolerance = bf.Double("rank_tolerance", s.base_options.rank_tolerance);
@@ -175,7 +176,7 @@ SerialChainModelSpec ParseSerialChainModel(const Field& root, const std::string&
   std::string why;
   if (!s.base_options.IsValid(&why)) bf.FailMessage(why);
   const Field ff = f["feasible"];
-  ff.CheckKeys({"enabled", "regularisation", "start_eigenvalue_floor", "max_iterations"});
+  schema::CheckKeys(ff, IdentifySpecSchema().feasible);
   s.feasible.enabled = ff.Bool("enabled", false);
   s.feasible.regularisation = ff.Double("regularisation", s.feasible.regularisation);
   s.feasible.start_eigenvalue_floor =

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "data/sim_config_schema.h"
+#include "identify/identify_spec_schema.h"
 
 namespace adaptune {
 
@@ -13,6 +14,11 @@ const std::vector<ConfigSchemaEntry>& ConfigSchemas() {
        "every file against (`adaptune schema simulate --format markdown`; do not edit by hand). "
        "docs/config.md explains the sections with examples.",
        &SimulateConfigSchema().root},
+      {"identify", "adaptune identify spec",
+       "The fields of an `identify` spec file, generated from the schema the reader checks every "
+       "spec against (`adaptune schema identify --format markdown`; do not edit by hand). "
+       "docs/identify.md explains the methods and the sections with examples.",
+       &IdentifySpecSchema().root},
   };
   return entries;
 }

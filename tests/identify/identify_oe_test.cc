@@ -219,7 +219,7 @@ TEST(IdentifyOeTest, BadOeSectionsNameFileLineAndRule) {
   ExpectInvalid([&] { LoadIdentifySpec(spec, {"oe.initial_state.v=0"}); },
                 {"oe.initial_state.v", "unknown state of plant emps; known: q, q_dot"});
   ExpectInvalid([&] { LoadIdentifySpec(spec, {"oe.excitation=closed"}); },
-                {"oe.excitation = closed", "open_loop or emps_cascade"});
+                {"oe.excitation = closed", "one of open_loop, emps_cascade"});
   ExpectInvalid([&] { LoadIdentifySpec(spec, {"oe.excitation=emps_cascade"}); },
                 {"oe.channels.inputs", "absent with excitation: emps_cascade"});
   ExpectInvalid([&] { LoadIdentifySpec(spec, {"oe.initial=idim"}); },

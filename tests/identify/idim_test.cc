@@ -514,7 +514,7 @@ TEST(IdentifySpecTest, BadSpecsNameFileLineAndRule) {
   ExpectInvalid([&] { LoadIdentifySpec(dir + "identify_emps_idim.yaml", {"methd=idim"}); },
                 {"identify_emps_idim.yaml", "methd", "unknown"});
   ExpectInvalid([&] { LoadIdentifySpec(dir + "identify_emps_idim.yaml", {"method=ls"}); },
-                {"method = ls", "expected idim or oe"});
+                {"method = ls", "expected one of idim, oe"});
   ExpectInvalid([&] { LoadIdentifySpec(dir + "identify_emps_idim.yaml", {"method=oe"}); },
                 {"identify_emps_idim.yaml", "expected an `oe:` section"});
   ExpectInvalid(
@@ -688,14 +688,14 @@ TEST(IdimUncertaintyTest, BadUncertaintyAndFilterKeysNameTheRule) {
     LoadIdentifySpec(dir + "identify_rt_robot_idim.yaml", {file, set});
   };
   ExpectInvalid([&] { load("idim.covariance=sandwich"); },
-                {"idim.covariance = sandwich", "expected classical or hac"});
+                {"idim.covariance = sandwich", "expected one of hac, classical"});
   ExpectInvalid([&] { load("idim.hac_bandwidth_samples=-1"); },
                 {"idim.hac_bandwidth_samples", "auto or a number >= 0"});
   ExpectInvalid([&] { load("idim.residual_analysis={max_lags: 0}"); }, {"max_lags", ">= 1"});
   ExpectInvalid([&] { load("idim.residual_analysis={confidence: 1}"); },
                 {"confidence", "in (0, 1)"});
   ExpectInvalid([&] { load("preprocessing.force_lowpass={order: 0}"); },
-                {"preprocessing.force_lowpass.order", "1..20"});
+                {"preprocessing.force_lowpass.order", "within [1, 20]"});
   ExpectInvalid([&] { load("preprocessing.force_lowpass={cuttoff_hz: 5}"); }, {"cuttoff_hz"});
   const IdentifySpec on = LoadIdentifySpec(dir + "identify_rt_robot_idim.yaml",
                                            {file, "preprocessing.force_lowpass={}"});

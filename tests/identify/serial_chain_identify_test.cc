@@ -503,7 +503,7 @@ TEST(SerialChainIdentify, SpecBadInput) {
   ExpectSpecError("model: {serial_chain: {dh: " + robots + "nope.yaml}}\n" + tail, "no such file");
   ExpectSpecError("model: {serial_chain: {dh: " + robots +
                       "panda_dh.yaml, feasible: {regularisation: 1}}}\n" + tail,
-                  "feasible.regularisation = 1; expected in [0, 1e-2]");
+                  "feasible.regularisation = 1; expected within [0, 0.01]");
   ExpectSpecError("model: {serial_chain: {dh: " + robots + "panda_dh.yaml}}\n" + tail,
                   "7 entries (axes of model serial_chain:panda)");
   ExpectSpecError(
