@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -369,7 +370,9 @@ class JsonSchemaWriter {
     ordered_json j = {{"type", "object"}};
     j["properties"] = Properties(s.Fields(variant), &required);
     j["properties"][s.discriminator]["const"] = variant;
-    if (discriminator_required) required.push_back(s.discriminator);
+    if (discriminator_required &&
+        std::find(required.begin(), required.end(), s.discriminator) == required.end())
+      required.push_back(s.discriminator);
     if (!required.empty()) j["required"] = required;
     j["additionalProperties"] = false;
     return j;
