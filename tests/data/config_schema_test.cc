@@ -152,6 +152,10 @@ TEST(SimulateSchema, JsonSchemaPropertiesAreTheAcceptedKeys) {
         ASSERT_EQ(ref.rfind("#/definitions/", 0), 0u);
         EXPECT_TRUE(defs.contains(ref.substr(14))) << ref;
       }
+      if (n.contains("required")) {  // draft-07: unique entries
+        const std::vector<std::string> req = n["required"];
+        EXPECT_EQ(std::set<std::string>(req.begin(), req.end()).size(), req.size()) << n.dump();
+      }
       for (const auto& [k, v] : n.items()) walk(v);
     } else if (n.is_array()) {
       for (const auto& v : n) walk(v);
