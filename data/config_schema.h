@@ -5,7 +5,7 @@
 //    "FILE:LINE:COL: PATH = VALUE; expected RULE" built from the declaration;
 //  - the key set a parser accepts for a section (`Keys`), so that the parser and the schema
 //    cannot disagree on which fields exist;
-//  - the reference documentation (`Markdown`) and a JSON Schema (`JsonSchema`, draft 2020-12) for
+//  - the reference documentation (`Markdown`) and a JSON Schema (`JsonSchema`, draft-07) for
 //    editors' YAML language servers (`adaptune schema simulate|identify|design|pipeline`).
 // The parsers (sim_config.cc, identify_spec.cc, design_problem.cc, ...) then read the values into
 // their structs and check what a schema cannot state (a field that depends on another, names
@@ -131,7 +131,7 @@ void CheckKeys(const Field& f, const Section& section);
 
 // Reference documentation of a schema: one table per section, in the order they are reached.
 std::string Markdown(const Section& root, const std::string& title, const std::string& intro);
-// JSON Schema (draft 2020-12) of a schema, pretty-printed.
+// JSON Schema (draft-07: what YAML language servers read) of a schema, pretty-printed.
 std::string JsonSchema(const Section& root, const std::string& id, const std::string& title);
 
 // "a, b or c".

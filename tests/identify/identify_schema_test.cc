@@ -1,7 +1,5 @@
 // The schema of identify specs (identify/identify_spec_schema.h): every shipped spec passes it,
 // its documented defaults are the parser's, and a bad value is reported from the declaration.
-#include "identify/identify_spec_schema.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,6 +8,7 @@
 #include <string>
 
 #include "identify/identify_spec.h"
+#include "identify/identify_spec_schema.h"
 #include "tests/temp_cleanup.h"
 
 namespace adaptune {
