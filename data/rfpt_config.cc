@@ -163,6 +163,10 @@ RfptOptions ParseRfptOptions(const Field& cf, const Plant& plant, const std::str
     o.eps_denominator = t.Double("eps_denominator", o.eps_denominator);
     if (!(o.eps_denominator >= 0) || !std::isfinite(o.eps_denominator))
       t["eps_denominator"].Fail(">= 0");
+    o.eps_estimator = t.String("estimator", "input_ratio") == "sensitivity"
+                          ? RfptOptions::EpsEstimator::kSensitivity
+                          : RfptOptions::EpsEstimator::kInputRatio;  // choices: the schema
+    o.sensitivity_window_s = t.Double("sensitivity_window_s", o.sensitivity_window_s);
   }
   return o;
 }

@@ -185,6 +185,14 @@ SimulateSchema::SimulateSchema() {
               .Above(-1)
               .Below(0),
           Number("eps_denominator", "", "regularisation of the estimate's denominator").AtLeast(0),
+          Choice("estimator", {"input_ratio", "sensitivity"},
+                 "eps_est from the ratio of input differences (the reconstruction), or the slope "
+                 "of the deformation with the measured plant sensitivity")
+              .Default("input_ratio"),
+          Number("sensitivity_window_s", "s",
+                 "forgetting time of the sensitivity estimate (estimator: sensitivity)")
+              .Default("2")
+              .Above(0),
       }};
   safe_region = {"controller.safe_region",
                  "The underactuated cart + pendulums' safe-region logic (rfpt.md §5.4).",

@@ -25,6 +25,7 @@ void CheckOptions(const RfptOptions& o, int n, const std::string& field) {
   finite("alpha_per_s", o.alpha_per_s, o.alpha_per_s > 0, "> 0");
   finite("eps_goal", o.eps_goal, o.eps_goal > -1 && o.eps_goal < 0, "in (-1, 0)");
   finite("eps_denominator", o.eps_denominator, o.eps_denominator >= 0, ">= 0");
+  finite("sensitivity_window_s", o.sensitivity_window_s, o.sensitivity_window_s > 0, "> 0");
   if (o.warmup_cycles < 1)
     Fail(field + ".warmup_cycles = " + std::to_string(o.warmup_cycles) + "; expected >= 1");
   if (o.tune_wait_cycles < 3)
@@ -102,7 +103,7 @@ class RfptController final : public Controller {
 
 double RfptAxisCycle(const RfptOptions& o, int i, bool deform_axis, long cycle, double Ts,
                      const ControllerSignals& s, double* st, double* dg) {
-  enum { kEInt, kQdPrev, kR, kRPrev, kA, kNLast };
+  enum { kEInt, kQdPrev, kR, kRPrev, kA, kNLast, kQddPrev, kSxy, kSxx };
   enum { kQddDes, kQdd, kSigmaEps, kGEst };
   // 1. The response of the previous cycle and the kinematic block.
   const double response = cycle == 0 ? 0.0 : (s.qd[i] - st[kQdPrev]) / Ts;
@@ -117,8 +118,18 @@ double RfptAxisCycle(const RfptOptions& o, int i, bool deform_axis, long cycle, 
   // 3. The contraction estimate and the tuning of A.
   if (deform && cycle >= o.warmup_cycles + 2) {
     const double den = st[kR] - st[kRPrev];
-    if (std::abs(den) > o.eps_denominator * (std::abs(st[kR]) + std::abs(o.K))) {
-      const double eps = (r - st[kR]) / den - 1.0;
+    const bool sensitivity = o.eps_estimator == RfptOptions::EpsEstimator::kSensitivity;
+    if (sensitivity) {  // the plant's slope d response / d r, least squares with forgetting
+      const double l = std::exp(-Ts / o.sensitivity_window_s);
+      st[kSxy] = l * st[kSxy] + den * (response - st[kQddPrev]);
+      st[kSxx] = l * st[kSxx] + den * den;
+    }
+    const double floor = o.eps_denominator * (std::abs(st[kR]) + std::abs(o.K));
+    if (sensitivity ? st[kSxx] > floor * floor : std::abs(den) > floor) {
+      const double eps = sensitivity ? RfptDeformSlope(st[kR], response, qdd_des, o.K, o.B, st[kA],
+                                                       o.squash, st[kSxy] / st[kSxx]) -
+                                           1.0
+                                     : (r - st[kR]) / den - 1.0;
       dg[kGEst] = eps + 1.0;
       dg[kSigmaEps] = RfptSigmoid(eps);
       if (o.tune_A && cycle - static_cast<long>(st[kNLast]) >= o.tune_wait_cycles) {
@@ -133,6 +144,7 @@ double RfptAxisCycle(const RfptOptions& o, int i, bool deform_axis, long cycle, 
   st[kRPrev] = st[kR];
   st[kR] = r;
   st[kQdPrev] = s.qd[i];
+  st[kQddPrev] = response;
   return r;
 }
 
@@ -146,6 +158,10 @@ void DeclareRfptAxis(const std::string& ax, const std::string& u, ControllerSign
   states->push_back({"r_prev_" + ax, acc, "", "deformed input r(n-1)"});
   states->push_back({"A_" + ax, u.empty() ? "s^2" : "s^2/" + u, "", "Actrl (tuned or fixed)"});
   states->push_back({"n_tune_" + ax, "1", "", "cycle of the last tuning act of A"});
+  states->push_back({"qdd_prev_" + ax, acc, "", "response of the previous cycle"});
+  states->push_back(
+      {"s_xy_" + ax, acc + " " + acc, "", "sensitivity estimate: sum of l^k dr d(response)"});
+  states->push_back({"s_xx_" + ax, acc + " " + acc, "", "sensitivity estimate: sum of l^k dr^2"});
   diagnostics->push_back({"qdd_des_" + ax, acc, "", "desired acceleration (kinematic block)"});
   diagnostics->push_back({"qdd_" + ax, acc, "", "response of the previous cycle"});
   diagnostics->push_back({"sigma_eps_" + ax, "1", "", "sigma(eps_est), eps_est = G' - 1"});

@@ -82,6 +82,18 @@ struct RfptOptions {
   double eps_goal = -0.5;    // the goal of eps = G' - 1, in (-1, 0)
   // eps_est is skipped when |r(n-1) - r(n-2)| <= eps_denominator * (|r(n-1)| + |K|) [-].
   double eps_denominator = 1e-12;
+  // How eps_est = G' - 1 is estimated from past data (rfpt.md §2.3, docs/rfpt.md):
+  //  kInputRatio: [r(n) - r(n-1)] / [r(n-1) - r(n-2)] - 1 (the reconstruction; on a smoothly
+  //    moving fixed point the ratio tends to 1, eps to 0, whatever G' is);
+  //  kSensitivity: the derivative of the deformation at r(n-1),
+  //    G' = 1 + B S(A h) + (r(n-1) + K) B A S'(A h) f'_est, h = response - qdd_Des, with the
+  //    plant's sensitivity f'_est = s_xy / s_xx, the least-squares slope of the response
+  //    differences on the input differences with forgetting over `sensitivity_window_s` (s_xy = l
+  //    s_xy + dr dq, s_xx = l s_xx + dr^2, l = exp(-T_s / window)); the drift of the fixed point
+  //    excites it.
+  enum class EpsEstimator { kInputRatio, kSensitivity };
+  EpsEstimator eps_estimator = EpsEstimator::kInputRatio;
+  double sensitivity_window_s = 2.0;  // > 0 [s]
 };
 
 // sigma(x) = x / (1 + |x|), the bounded squashing of rfpt.md §2.1/§2.3.
@@ -95,11 +107,27 @@ inline double RfptDeform(double r_prev, double response, double target, double K
   return (r_prev + K) * (1.0 + B * s) - K;
 }
 
+// dG/dr of that step at r_prev, with the plant's sensitivity d response / d r = `slope`.
+inline double RfptDeformSlope(double r_prev, double response, double target, double K, double B,
+                              double A, RfptOptions::Squash squash, double slope) {
+  const double arg = A * (response - target);
+  double s, ds;
+  if (squash == RfptOptions::Squash::kTanh) {
+    s = std::tanh(arg);
+    ds = 1.0 - s * s;
+  } else {
+    s = RfptSigmoid(arg);
+    ds = 1.0 / ((1.0 + std::abs(arg)) * (1.0 + std::abs(arg)));
+  }
+  return 1.0 + B * s + (r_prev + K) * B * A * ds * slope;
+}
+
 // The per-axis SISO machinery of one control cycle (steps 1-3 above) for axis i, on the axis's
-// block of discrete states `st` (kRfptAxisStates: e_int, qd_prev, r, r_prev, A, n_tune) and
+// block of discrete states `st` (kRfptAxisStates: e_int, qd_prev, r, r_prev, A, n_tune, qdd_prev,
+// s_xy, s_xx) and
 // diagnostics `dg` (kRfptAxisDiagnostics: qdd_des, qdd, sigma_eps, G_est); returns r(n).
 // `deform_axis` false: r = qdd_Des. Shared by the controllers of the RFPT family.
-constexpr int kRfptAxisStates = 6, kRfptAxisDiagnostics = 4, kRfptA = 4;
+constexpr int kRfptAxisStates = 9, kRfptAxisDiagnostics = 4, kRfptA = 4;
 double RfptAxisCycle(const RfptOptions& o, int i, bool deform_axis, long cycle, double Ts,
                      const ControllerSignals& s, double* st, double* dg);
 // Declares the axis block's states and diagnostics (names suffixed _<ax>, units from the

@@ -21,9 +21,12 @@ controller:
   B: 1
   A: 2.0e-5                                                   # s^2/m
   safe_region: {C_per_s: 10}
-  # eps_denominator: a dead zone; with the default 1e-12 the estimate follows the fixed point's
-  # drift on this smooth motion and A grows until the loop oscillates (docs/rfpt.md).
-  tuning: {alpha_per_s: 6, wait_cycles: 3, eps_goal: -0.5, eps_denominator: 1.0e-7}
+  # estimator: sensitivity: eps_est = G'(r) - 1 from the slope of the deformation and a
+  # least-squares estimate of the plant's sensitivity over 2 s. The ratio of input differences
+  # (estimator: input_ratio, the reconstruction) follows the fixed point's drift on this smooth
+  # motion and A grows until the loop oscillates (docs/rfpt.md).
+  tuning: {alpha_per_s: 6, wait_cycles: 3, eps_goal: -0.5, estimator: sensitivity,
+           sensitivity_window_s: 2.0}
 trajectory:
   type: sine                  # q1 = q2 = pi/2 (set points of the safe-region logic), q3 = 0.1 sin t
   axes:

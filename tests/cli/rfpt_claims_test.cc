@@ -3,12 +3,14 @@
 // (poles: its sampled-loop map; emit and continuous mode: exit 2, saying why).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "data/logged_run.h"
 #include "tests/cli/cli_test_util.h"
 
 namespace adaptune::cli::testing {
@@ -88,11 +90,56 @@ TEST(RfptUnderactuated, AdaptiveBeatsNonAdaptiveOnQ3AndEulerAgreesWithDormandPri
     EXPECT_NEAR(WindowMaxError(dp, out), WindowMaxError(a, out),
                 kIntegratorRelTol * WindowMaxError(a, out))
         << out;
-  // The tuned variant stays usable (A kept near its start-up value by the dead zone).
-  const nlohmann::json t = RunOk({Example("cart_two_pendulums_underactuated_rfpt_tuned.yaml")});
-  EXPECT_LT(WindowMaxError(t, "q3"), WindowMaxError(b, "q3"));
   // Q3 is never commanded.
   EXPECT_EQ(a["peak_command"]["Q3"].get<double>(), 0.0);
+}
+
+// A.6.4 with the tuning of A (rfpt.md §2.3, Fig. A.6.3.7): with the sensitivity estimator
+// sigma(eps_est) stays in [-0.5, 0] and settles near sigma(eps_goal) = -1/3 after the start
+// (2-20 s), q3 tracks far better than the baseline, and the Euler program and Dormand-Prince
+// agree within 10 %. The reconstruction's ratio of input differences does not settle there on
+// this smooth motion (docs/rfpt.md).
+TEST(RfptUnderactuated, TuningOfASettlesSigmaNearMinusOneThird) {
+  constexpr double kIntegratorRelTol = 0.10;  // [-]
+  const std::string tuned = Example("cart_two_pendulums_underactuated_rfpt_tuned.yaml");
+  const auto dir = TestDir();
+  auto sigma = [&](const std::vector<std::string>& extra, nlohmann::json* j) {
+    const std::string log = (dir / "run.csv").string();
+    std::vector<std::string> args = {tuned, "-o", log};
+    args.insert(args.end(), extra.begin(), extra.end());
+    *j = RunOk(args);
+    const LoggedRun run = ReadLoggedRun(log);
+    const std::vector<double>& t = run.Find("t")->values;
+    const std::vector<double>& s = run.Find("sigma_eps_q3")->values;
+    std::vector<double> after;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= 2.0) after.push_back(s[k]);
+    return after;
+  };
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  auto inside = [](const std::vector<double>& v) {
+    double n = 0;
+    for (double x : v) n += (x >= -0.5 && x <= 0.0);
+    return n / static_cast<double>(v.size());
+  };
+  nlohmann::json t, ratio, dp;
+  const std::vector<double> s = sigma({}, &t);
+  EXPECT_NEAR(median(s), -1.0 / 3.0, 0.03);
+  EXPECT_GE(inside(s), 0.95);
+  const nlohmann::json b = RunOk({Example("cart_two_pendulums_underactuated_rfpt_baseline.yaml")});
+  EXPECT_LT(WindowMaxError(t, "q3"), 0.01 * WindowMaxError(b, "q3"));
+  const std::vector<double> s_dp = sigma({"--set", "integrator.method=dopri5"}, &dp);
+  EXPECT_NEAR(WindowMaxError(dp, "q3"), WindowMaxError(t, "q3"),
+              kIntegratorRelTol * WindowMaxError(t, "q3"));
+  EXPECT_NEAR(median(s_dp), -1.0 / 3.0, 0.03);
+  // The ratio of input differences on the same run: A grows until the loop oscillates.
+  const std::vector<double> s_ratio =
+      sigma({"--set", "controller.tuning.estimator=input_ratio"}, &ratio);
+  EXPECT_LT(inside(s_ratio), 0.5);
+  EXPECT_GT(WindowMaxError(ratio, "q3"), 100 * WindowMaxError(t, "q3"));
 }
 
 // A.6.3 (cart-beam-hamper, the placeholder model of rfpt.md §5.2), with LuGre friction and an

@@ -165,13 +165,31 @@ TEST(RfptControllerTest, IsADiscreteTimeLawWithDeclaredStates) {
   EXPECT_EQ(c->Family(), "rfpt");
   EXPECT_TRUE(c->IsDiscreteTime());
   EXPECT_EQ(c->NumContinuousStates(), 0);
-  EXPECT_EQ(c->NumDiscreteStates(), 1 + 3 * 6);
+  EXPECT_EQ(c->NumDiscreteStates(), 1 + 3 * kRfptAxisStates);
   EXPECT_EQ(c->NumDiagnostics(), 3 * 4);
   EXPECT_EQ(c->DiscreteStates()[Find(c->DiscreteStates(), "r_q3")].unit, "rad/s^2");
   EXPECT_EQ(c->DiscreteStates()[Find(c->DiscreteStates(), "A_x")].unit, "s^2/m");
   const double q[3] = {0, 0, 0};
   double tau[3];
   EXPECT_THROW(c->Compute({q, q, q, q, q}, nullptr, tau, nullptr), std::logic_error);
+}
+
+// The sensitivity estimator's slope (rfpt.md §2.3): dG/dr of one deformation step on a plant
+// whose response is f(r) = c r, against central differences of RfptDeform, for both squashing
+// functions, at and away from the fixed point; at the fixed point it is 1 + B A (r + K) c.
+TEST(RfptDeformSlopeTest, MatchesTheDerivativeOfTheDeformationStep) {
+  const double K = -4000, B = 1, A = 1e-4, c = 0.8, target = 2.0;
+  for (auto squash : {RfptOptions::Squash::kTanh, RfptOptions::Squash::kSigmoid}) {
+    for (double r : {target / c, target / c + 300.0, -150.0}) {
+      const double h = 1e-3;
+      auto g = [&](double x) { return RfptDeform(x, c * x, target, K, B, A, squash); };
+      const double numeric = (g(r + h) - g(r - h)) / (2 * h);
+      EXPECT_NEAR(RfptDeformSlope(r, c * r, target, K, B, A, squash, c), numeric, 1e-7) << r;
+    }
+  }
+  const double r_star = target / c;
+  EXPECT_NEAR(RfptDeformSlope(r_star, target, target, K, B, A, RfptOptions::Squash::kTanh, c),
+              1.0 + B * A * (r_star + K) * c, 1e-15);
 }
 
 // --- the MIMO FPT/SVD controller ---------------------------------------------------------------
