@@ -2,6 +2,7 @@
 
 #include <ceres/jet.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -15,10 +16,39 @@
 namespace adaptune {
 namespace {
 
-constexpr int kMaxStates = 32;  // Jet dimension: >= states of every built-in closed loop
+// Jet dimension: the state directions seeded in one pass of the Jacobian. A loop with more
+// states (the adaptive Panda: 14 + 64) takes several passes (JetJacobian).
+constexpr int kMaxStates = 32;
 using Jet = ceres::Jet<double, kMaxStates>;
 
 [[noreturn]] void Fail(const std::string& msg) { throw std::invalid_argument(msg); }
+
+// The Jacobian J = df/dz (rows: f's size, columns: z's) and the value f(z) by forward-mode Jets,
+// in column blocks: pass b seeds the directions z_k, k in [b block, (b + 1) block), the other
+// entries are constants. A Jet's derivative parts do not mix (every operation acts on each part
+// alone, with branches on the value), so each column is the same to the last bit whatever the
+// block; a loop of at most `block` states takes the single pass it always took.
+// f(const Jet* z, Jet* out) evaluates the function.
+template <class F>
+void JetJacobian(const std::vector<double>& z, int rows, int block, const F& f,
+                 Eigen::VectorXd* value, Eigen::MatrixXd* J) {
+  const int nz = static_cast<int>(z.size());
+  std::vector<Jet> zj(nz), fj(rows);
+  J->resize(rows, nz);
+  int offset = 0;
+  do {
+    const int end = std::min(nz, offset + block);
+    for (int k = 0; k < nz; ++k) zj[k] = k >= offset && k < end ? Jet(z[k], k - offset) : Jet(z[k]);
+    f(zj.data(), fj.data());
+    if (offset == 0 && value) {
+      value->resize(rows);
+      for (int r = 0; r < rows; ++r) (*value)[r] = fj[r].a;
+    }
+    for (int r = 0; r < rows; ++r)
+      for (int k = offset; k < end; ++k) (*J)(r, k) = fj[r].v[k - offset];
+    offset = end;
+  } while (offset < nz);
+}
 
 // Everything the closed-loop function needs, resolved from config + options.
 struct Setup {
@@ -206,6 +236,9 @@ bool LinearisationOptions::IsValid(std::string* why) const {
   for (double a : a_star)
     if (!std::isfinite(a))
       return bad("a_star = " + FormatValues(a_star) + "; expected finite entries");
+  if (jacobian_block < 0 || jacobian_block > kMaxStates)
+    return bad("jacobian_block = " + std::to_string(jacobian_block) + "; expected 0 (= " +
+               std::to_string(kMaxStates) + ") to " + std::to_string(kMaxStates));
   if (!std::isfinite(pd_friction_compensation))
     return bad("pd_friction_compensation = " + std::to_string(pd_friction_compensation) +
                "; expected finite (< 0: from the config, >= 0: fraction of a*)");
@@ -346,24 +379,28 @@ Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOption
     }
   }
   const int nz = static_cast<int>(z.size());
-  if (nz > kMaxStates)
-    Fail("linearisation: " + std::to_string(nz) + " closed-loop states; at most " +
-         std::to_string(kMaxStates) + " supported");
+  const int block = o.jacobian_block > 0 ? o.jacobian_block : kMaxStates;
 
   // --- Jacobian by automatic differentiation ------------------------------------------
-  std::vector<Jet> zj(nz), fj(nz);
-  for (int k = 0; k < nz; ++k) zj[k] = Jet(z[k], k);
   // Captures a copy of the setup: the std::function outlives this call.
   auto shared = std::make_shared<Setup>(s);
   if (o.design_model_plant) {
-    DesignLoop<Law, Jet>(law, s, zj.data(), fj.data(), nullptr);
+    JetJacobian(
+        z, nz, block,
+        [&](const Jet* zj, Jet* fj) { DesignLoop<Law, Jet>(law, s, zj, fj, nullptr); },
+        &lin.zdot_star, &lin.A);
     lin.f = [shared, law](const double* zz, double* dz) {
       DesignLoop<Law, double>(law, *shared, zz, dz, nullptr);
     };
   } else {
     VisitPlant(*s.plant, [&](const auto& concrete) {
       using P = std::decay_t<decltype(concrete)>;
-      PlantLoop<P, Law, Jet>(concrete, law, s, zj.data(), fj.data(), nullptr);
+      JetJacobian(
+          z, nz, block,
+          [&](const Jet* zj, Jet* fj) {
+            PlantLoop<P, Law, Jet>(concrete, law, s, zj, fj, nullptr);
+          },
+          &lin.zdot_star, &lin.A);
     });
     // The double closed loop from the runtime interfaces (virtual Plant, Controller).
     SlotineLiOptions law_options = s.law;
@@ -390,22 +427,19 @@ Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOption
     for (int i = 0; i < nxp / 2; ++i) lin.plant_A(i, nxp / 2 + i) = 1.0;  // qc' integrates
   } else {
     VisitPlant(*s.plant, [&](const auto& concrete) {
-      std::vector<Jet> xj(nxp), dxj(nxp), uj, pj;
-      for (int k = 0; k < nxp; ++k) xj[k] = Jet(z[k], k);
+      std::vector<Jet> uj, pj;
       for (double u : lin.tau_star) uj.push_back(Jet(u));
       for (double v : s.p) pj.push_back(Jet(v));
-      concrete.DerivativesT(Jet(s.t), xj.data(), uj.data(), pj.data(), dxj.data());
-      for (int r = 0; r < nxp; ++r)
-        for (int k = 0; k < nxp; ++k) lin.plant_A(r, k) = dxj[r].v[k];
+      const std::vector<double> x(z.begin(), z.begin() + nxp);
+      JetJacobian(
+          x, nxp, block,
+          [&](const Jet* xj, Jet* dxj) {
+            concrete.DerivativesT(Jet(s.t), xj, uj.data(), pj.data(), dxj);
+          },
+          nullptr, &lin.plant_A);
     });
   }
   lin.z_star = Eigen::Map<const Eigen::VectorXd>(z.data(), nz);
-  lin.zdot_star.resize(nz);
-  lin.A.resize(nz, nz);
-  for (int r = 0; r < nz; ++r) {
-    lin.zdot_star[r] = fj[r].a;
-    for (int k = 0; k < nz; ++k) lin.A(r, k) = fj[r].v[k];
-  }
 
   // --- classification basis: undriven DOFs as deflections from a driven DOF --------------
   lin.basis = Eigen::MatrixXd::Identity(nz, nz);

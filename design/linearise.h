@@ -1,7 +1,8 @@
 // Frozen-time linearisation of a closed loop (plant + Slotine-Li/PD law + adaptation law) at a
 // point on the desired trajectory (slotine-li.md §0): z' = f(z, t), A = df/dz at z*, t frozen.
 // The Jacobian is exact (ceres::Jet automatic differentiation through
-// MechanicalPlant<Model>::DerivativesT and SlotineLiLaw<Regressor, T>); d sign(v)/dv = 0.
+// MechanicalPlant<Model>::DerivativesT and SlotineLiLaw<Regressor, T>); d sign(v)/dv = 0. It is
+// computed in column blocks of 32 states, so a loop of any size works (the adaptive Panda's 78).
 #pragma once
 
 #include <Eigen/Dense>
@@ -47,6 +48,10 @@ struct LinearisationOptions {
   // friction_compensation), all zero for a slotine_li config (slotine-li.md §0: PD = the law with
   // a_hat = 0). >= 0: a_hat = this fraction of the friction entries of a*, zero elsewhere.
   double pd_friction_compensation = -1.0;
+  // State directions seeded per pass of the autodiff Jacobian, 1..32; 0 = 32. Any state count
+  // works (a loop of more states takes several passes); every block gives the same Jacobian to
+  // the last bit, so this is only for tests of the blocked path.
+  int jacobian_block = 0;
   // Returns false and explains in *why (if not null) when a field is out of its domain.
   bool IsValid(std::string* why) const;
 };

@@ -2,7 +2,7 @@
 #   adaptune poles data/examples/poles_panda.yaml --at 0 --mode pd
 # At rest at q_wp = (0, 0, 0, -1.6, 0, 1.6, 0.8) rad the loop is M(q_wp) e'' + Kd e' + Kp e = 0
 # linearised with gravity's stiffness dg/dq: 14 poles. The adaptive loop (14 + 64 states) is
-# beyond the linearisation's 32 states; use --mode pd or adaptation-off on the Panda.
+# data/examples/poles_panda_adaptive.yaml (a slotine_li controller with Gamma).
 description: "Panda PD poles at rest at a working point"
 plant:
   model: serial_chain

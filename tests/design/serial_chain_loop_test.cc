@@ -202,9 +202,42 @@ TEST_F(SerialChainLoopTest, AdaptiveTracksBetterThanPdOnThePanda) {
   RecordProperty("rms_adaptive_rad", std::to_string(WindowRms(adaptive)));
 }
 
+// The worst relative difference between the autodiff Jacobian lin.A and central differences
+// (h = 1e-6, relative) of its double closed loop lin.f (built from the runtime plant and
+// controller, independently of the Jets).
+double WorstJacobianError(const Linearisation& lin) {
+  const int nz = static_cast<int>(lin.z_star.size());
+  double worst = 0.0;
+  for (int k = 0; k < nz; ++k) {
+    std::vector<double> zp(lin.z_star.data(), lin.z_star.data() + nz), zm = zp;
+    const double h = 1e-6 * std::max(1.0, std::abs(zp[k]));
+    zp[k] += h;
+    zm[k] -= h;
+    std::vector<double> fp(nz), fm(nz);
+    lin.f(zp.data(), fp.data());
+    lin.f(zm.data(), fm.data());
+    for (int r = 0; r < nz; ++r)
+      worst = std::max(worst, std::abs((fp[r] - fm[r]) / (2 * h) - lin.A(r, k)) /
+                                  std::max(1.0, std::abs(lin.A(r, k))));
+  }
+  return worst;
+}
+
+// The Jacobian in column blocks of `block` state directions equals the one of the default
+// block to the last bit (A, f(z*), the plant's own A).
+void ExpectSameForBlock(const SimulationConfig& c, LinearisationOptions o, int block) {
+  const Linearisation whole = Linearise(c, o);
+  o.jacobian_block = block;
+  const Linearisation blocked = Linearise(c, o);
+  EXPECT_TRUE(blocked.A == whole.A) << "block " << block;
+  EXPECT_TRUE(blocked.zdot_star == whole.zdot_star) << "block " << block;
+  EXPECT_TRUE(blocked.plant_A == whole.plant_A) << "block " << block;
+}
+
 // The autodiff Jacobian of the linearised chain loop against central differences of its double
 // closed loop (lin.f, built from the runtime plant and controller), PD and adaptive; the PD loop
-// of the arm at rest is stable.
+// of the arm at rest is stable. The two-link loop (4 and 18 states) fits one Jet pass; seeding
+// fewer directions per pass gives the same Jacobian to the last bit.
 TEST_F(SerialChainLoopTest, LinearisationAgreesWithFiniteDifferences) {
   const SimulationConfig c = LoadSimulationConfig(
       TwoLink("  type: slotine_li\n  model: serial_chain\n  gains: {Kd: [20, 10], Lambda: [5, 5]}\n"
@@ -219,25 +252,37 @@ TEST_F(SerialChainLoopTest, LinearisationAgreesWithFiniteDifferences) {
     const int nz = static_cast<int>(lin.z_star.size());
     ASSERT_EQ(nz,
               mode == LinearisationOptions::kPd ? 4 : 4 + c.chain_controller_model->NumParams());
-    double worst = 0.0;
-    for (int k = 0; k < nz; ++k) {
-      std::vector<double> zp(lin.z_star.data(), lin.z_star.data() + nz), zm = zp;
-      const double h = 1e-6 * std::max(1.0, std::abs(zp[k]));
-      zp[k] += h;
-      zm[k] -= h;
-      std::vector<double> fp(nz), fm(nz);
-      lin.f(zp.data(), fp.data());
-      lin.f(zm.data(), fm.data());
-      for (int r = 0; r < nz; ++r)
-        worst = std::max(worst, std::abs((fp[r] - fm[r]) / (2 * h) - lin.A(r, k)) /
-                                    std::max(1.0, std::abs(lin.A(r, k))));
-    }
-    EXPECT_LT(worst, 1e-6) << ModeName(mode);
+    EXPECT_LT(WorstJacobianError(lin), 1e-6) << ModeName(mode);
+    for (int block : {1, 3, 5}) ExpectSameForBlock(c, o, block);
     if (mode == LinearisationOptions::kPd) {
       const Eigen::VectorXcd ev = lin.A.eigenvalues();
       for (int k = 0; k < ev.size(); ++k) EXPECT_LT(ev[k].real(), 0.0);
     }
   }
+}
+
+// The adaptive Panda loop: 14 plant states + 64 estimates = 78, beyond one 32-direction Jet
+// pass, so the Jacobian takes three passes; it agrees with central differences of the double
+// loop on the moving trajectory of panda_slotine_li.yaml, and other blocks give the same bits.
+// The shipped poles_panda_adaptive.yaml goes through `poles --mode adaptive`.
+TEST_F(SerialChainLoopTest, AdaptivePandaLinearisationTakesSeveralJetPasses) {
+  const SimulationConfig c = LoadSimulationConfig(kSource + "/data/examples/panda_slotine_li.yaml");
+  LinearisationOptions o;
+  o.t_s = 0.7;
+  o.mode = LinearisationOptions::kAdaptive;
+  const Linearisation lin = Linearise(c, o);
+  ASSERT_EQ(lin.z_star.size(), 14 + 64);
+  EXPECT_EQ(lin.num_estimates, 64);
+  EXPECT_LT(WorstJacobianError(lin), 1e-6);
+  ExpectSameForBlock(c, o, 13);
+  LinearisationOptions bad = o;
+  bad.jacobian_block = 33;
+  EXPECT_THROW(Linearise(c, bad), std::invalid_argument);
+  const auto poles = RunBinary(
+      "poles " + kSource + "/data/examples/poles_panda_adaptive.yaml --at 0 --mode adaptive", true);
+  EXPECT_EQ(poles.code, 0) << poles.out;
+  EXPECT_NE(poles.out.find("78 poles"), std::string::npos) << poles.out;
+  EXPECT_EQ(poles.out.find("UNSTABLE"), std::string::npos) << poles.out;
 }
 
 // The identified Panda: the fitted file `identify -o` writes loads as plant parameters whose
