@@ -68,32 +68,93 @@ struct Pass {
   std::vector<JointLimitUsage> usage;
 };
 
-Pass Sweep(const SerialChain& chain, const BaseParameters& base, const Trajectory& traj,
-           const std::vector<double>& instants, const Eigen::VectorXd& beta) {
-  const int n = chain.NumJoints();
-  const auto& joints = chain.Description().joints;
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(base.rank, base.rank);
-  Eigen::MatrixXd Y, Yb(n, base.rank);
-  Eigen::VectorXd q(n), qd(n), qdd(n), tau(n);
-  Pass p;
-  p.usage.assign(static_cast<size_t>(n), {});
-  for (double t : instants) {
+// One instant of a trajectory: q, q', q'', the base regressor Y_b and tau = Y_b beta.
+struct Sample {
+  Eigen::VectorXd q, qd, qdd, tau;
+  Eigen::MatrixXd Y, Yb;
+  void At(const SerialChain& chain, const BaseParameters& base, const Trajectory& traj, double t,
+          const Eigen::VectorXd& beta) {
+    const int n = chain.NumJoints();
+    q.resize(n), qd.resize(n), qdd.resize(n), Yb.resize(n, base.rank);
     traj.Evaluate(t, q.data(), qd.data(), qdd.data());
     chain.Regressor(q.data(), qd.data(), qdd.data(), &Y);
     for (int k = 0; k < base.rank; ++k) Yb.col(k) = Y.col(base.independent[static_cast<size_t>(k)]);
-    G.noalias() += Yb.transpose() * Yb;
     tau.noalias() = Yb * beta;
-    for (int j = 0; j < n; ++j) {
-      const JointLimits& l = joints[static_cast<size_t>(j)].limits;
-      JointLimitUsage& u = p.usage[static_cast<size_t>(j)];
-      u.position = std::max(u.position, PositionUsage(q(j), l));
-      u.velocity = std::max(u.velocity, Usage(qd(j), l.velocity));
-      u.acceleration = std::max(u.acceleration, Usage(qdd(j), l.acceleration));
-      u.torque = std::max(u.torque, Usage(tau(j), l.effort));
-    }
+  }
+};
+
+// The Gram matrix over `instants` and the usages over them and over `constraint_only` (the
+// instants added by refinement).
+Pass Sweep(const SerialChain& chain, const BaseParameters& base, const Trajectory& traj,
+           const std::vector<double>& instants, const Eigen::VectorXd& beta,
+           const std::vector<double>& constraint_only = {}) {
+  const int n = chain.NumJoints();
+  const auto& joints = chain.Description().joints;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(base.rank, base.rank);
+  Sample x;
+  Pass p;
+  p.usage.assign(static_cast<size_t>(n), {});
+  auto add_usage = [&] {
+    for (int j = 0; j < n; ++j)
+      AddUsage(joints[static_cast<size_t>(j)].limits, x.q(j), x.qd(j), x.qdd(j), x.tau(j),
+               &p.usage[static_cast<size_t>(j)]);
+  };
+  for (double t : instants) {
+    x.At(chain, base, traj, t, beta);
+    G.noalias() += x.Yb.transpose() * x.Yb;
+    add_usage();
+  }
+  for (double t : constraint_only) {
+    x.At(chain, base, traj, t, beta);
+    add_usage();
   }
   p.cond = Condition(G, static_cast<int>(instants.size()));
   return p;
+}
+
+// The usage / margin ratios of every joint and limit (4 per joint: position, velocity,
+// acceleration, torque; torque 0 when not constrained) at every instant, channel-major.
+std::vector<std::vector<double>> UsageRatios(const SerialChain& chain, const BaseParameters& base,
+                                             const Trajectory& traj,
+                                             const std::vector<double>& instants,
+                                             const Eigen::VectorXd& beta,
+                                             const ExcitationOptions& o) {
+  const int n = chain.NumJoints();
+  std::vector<std::vector<double>> r(static_cast<size_t>(4 * n),
+                                     std::vector<double>(instants.size()));
+  Sample x;
+  for (size_t k = 0; k < instants.size(); ++k) {
+    x.At(chain, base, traj, instants[k], beta);
+    for (int j = 0; j < n; ++j) {
+      JointLimitUsage u;
+      AddUsage(chain.Description().joints[static_cast<size_t>(j)].limits, x.q(j), x.qd(j), x.qdd(j),
+               x.tau(j), &u);
+      const size_t c = static_cast<size_t>(4 * j);
+      r[c][k] = u.position / o.position_margin;
+      r[c + 1][k] = u.velocity / o.velocity_margin;
+      r[c + 2][k] = u.acceleration / o.acceleration_margin;
+      r[c + 3][k] = o.torque_limits ? u.torque / o.torque_margin : 0.0;
+    }
+  }
+  return r;
+}
+
+// The instants of the local maxima of `ratios` above 1 + tol (any channel), sorted, and the
+// largest ratio.
+std::vector<double> ExceedingPeaks(const std::vector<std::vector<double>>& ratios,
+                                   const std::vector<double>& instants, double tol,
+                                   double* max_ratio) {
+  std::vector<double> t;
+  *max_ratio = 0.0;
+  for (const auto& r : ratios)
+    for (size_t k = 0; k < r.size(); ++k) {
+      *max_ratio = std::max(*max_ratio, r[k]);
+      const bool peak = (k == 0 || r[k] >= r[k - 1]) && (k + 1 == r.size() || r[k] >= r[k + 1]);
+      if (peak && r[k] > 1.0 + tol) t.push_back(instants[k]);
+    }
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
 }
 
 ExcitationMetrics Metrics(const Pass& p, int num_samples, ExcitationColumnScaling scaling) {
@@ -220,11 +281,21 @@ std::vector<double> Constraints(const Pass& p, const ExcitationOptions& o) {
 
 }  // namespace
 
-double ExcitationMetrics::MaxUsage() const {
+void AddUsage(const JointLimits& l, double q, double qd, double qdd, double tau,
+              JointLimitUsage* u) {
+  u->position = std::max(u->position, PositionUsage(q, l));
+  u->velocity = std::max(u->velocity, Usage(qd, l.velocity));
+  u->acceleration = std::max(u->acceleration, Usage(qdd, l.acceleration));
+  u->torque = std::max(u->torque, Usage(tau, l.effort));
+}
+
+double MaxUsage(const std::vector<JointLimitUsage>& usage) {
   double m = 0.0;
   for (const auto& u : usage) m = std::max({m, u.position, u.velocity, u.acceleration, u.torque});
   return m;
 }
+
+double ExcitationMetrics::MaxUsage() const { return adaptune::MaxUsage(usage); }
 
 bool ExcitationOptions::IsValid(int num_joints, std::string* why) const {
   auto fail = [&](const std::string& field, double v, const std::string& rule) {
@@ -238,6 +309,12 @@ bool ExcitationOptions::IsValid(int num_joints, std::string* why) const {
     return fail("duration_s", duration_s, "> 0 and finite");
   if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz))
     return fail("sample_rate_hz", sample_rate_hz, "> 0 and finite");
+  if (refine_rounds < 0) return fail("refine_rounds", refine_rounds, ">= 0");
+  if (!(refine_rate_hz > 0.0) || !std::isfinite(refine_rate_hz))
+    return fail("refine_rate_hz", refine_rate_hz, "> 0 and finite");
+  if (refine_evaluations < 1) return fail("refine_evaluations", refine_evaluations, ">= 1");
+  if (!(refine_initial_step > 0.0) || !std::isfinite(refine_initial_step))
+    return fail("refine_initial_step", refine_initial_step, "> 0 and finite");
   if (!q0.empty() && static_cast<int>(q0.size()) != num_joints)
     return fail("q0.size()", static_cast<double>(q0.size()),
                 std::to_string(num_joints) + " (one per joint) or 0 (default)");
@@ -264,7 +341,7 @@ std::string ExcitationSummary::BriefReport() const {
   std::string s = "excitation: cond " + Num(optimised.condition_number);
   if (has_baseline) s += " (baseline " + Num(baseline.condition_number) + ")";
   s += ", max limit usage " + Num(100.0 * optimised.MaxUsage()) + " %, " +
-       std::to_string(optimizer.num_evaluations) + " evaluations, " + Num(time_s) + " s; " +
+       std::to_string(total_evaluations) + " evaluations, " + Num(time_s) + " s; " +
        optimizer.BriefReport();
   return s;
 }
@@ -337,12 +414,13 @@ ExcitationSummary DesignExcitation(const SerialChain& chain, const BaseParameter
       for (int j = 0; j < chain.NumJoints(); ++j)
         problem.x0[static_cast<size_t>(problem.num_variables - chain.NumJoints() + j)] = 0.0;
   }
+  std::vector<double>& added = s.constraint_instants;  // by refinement
   problem.evaluate_batch = [&](const std::vector<std::vector<double>>& points,
                                std::vector<Evaluation>* out) {
     out->resize(points.size());
     for (size_t i = 0; i < points.size(); ++i) {
       const FourierTrajectory traj(coords.ToOptions(points[i]));
-      const Pass p = Sweep(chain, base, traj, instants, beta);
+      const Pass p = Sweep(chain, base, traj, instants, beta, added);
       Evaluation& e = (*out)[i];
       e.constraints = Constraints(p, options);
       e.ok = p.cond.ok;
@@ -352,11 +430,44 @@ ExcitationSummary DesignExcitation(const SerialChain& chain, const BaseParameter
     }
   };
 
-  // Solve, then evaluate the best point.
+  // Solve; refine the constraint instants where the trajectory exceeds a margin between them and
+  // solve again from the last point; then evaluate the best point.
   s.optimizer = Minimize(problem, options.optimizer);
-  s.coefficients = coords.ToOptions(s.optimizer.x_best.empty() ? problem.x0 : s.optimizer.x_best);
+  s.total_evaluations = s.optimizer.num_evaluations;
+  auto best_x = [&] { return s.optimizer.x_best.empty() ? problem.x0 : s.optimizer.x_best; };
+  if (options.refine_rounds > 0) {
+    const std::vector<double> fine = SampleInstants(options.duration_s, options.refine_rate_hz);
+    const double tol = options.optimizer.constraint_tol;
+    for (int round = 0;; ++round) {
+      const FourierTrajectory traj(coords.ToOptions(best_x()));
+      double ratio = 0.0;
+      const std::vector<double> peaks =
+          ExceedingPeaks(UsageRatios(chain, base, traj, fine, beta, options), fine, tol, &ratio);
+      s.refined_max_usage_ratio = ratio;
+      if (peaks.empty() || round == options.refine_rounds || !s.optimizer.IsSolutionUsable()) break;
+      ExcitationRefinement r;
+      r.max_usage_ratio = ratio;
+      for (double t : peaks)
+        if (!std::binary_search(added.begin(), added.end(), t)) ++r.added_instants;
+      added.insert(added.end(), peaks.begin(), peaks.end());
+      std::sort(added.begin(), added.end());
+      added.erase(std::unique(added.begin(), added.end()), added.end());
+      problem.x0 = best_x();
+      const size_t num_ab = 2 * static_cast<size_t>(chain.NumJoints() * options.num_harmonics);
+      for (size_t i = 0; i < num_ab; ++i) problem.x0[i] /= ratio;
+      OptimizerOptions ro = options.optimizer;
+      ro.max_evaluations = options.refine_evaluations;
+      ro.num_starts = 1;
+      ro.initial_step.assign(problem.x0.size(), options.refine_initial_step);
+      s.optimizer = Minimize(problem, ro);
+      r.num_evaluations = s.optimizer.num_evaluations;
+      s.total_evaluations += r.num_evaluations;
+      s.refinements.push_back(r);
+    }
+  }
+  s.coefficients = coords.ToOptions(best_x());
   const FourierTrajectory best(s.coefficients);
-  s.optimised = Metrics(Sweep(chain, base, best, instants, beta), N, options.scaling);
+  s.optimised = Metrics(Sweep(chain, base, best, instants, beta, added), N, options.scaling);
   if (!options.torque_limits)  // not a constraint: not part of the usage either
     for (auto* m : {&s.optimised, &s.baseline})
       for (auto& u : m->usage) u.torque = 0.0;

@@ -47,6 +47,13 @@ struct JointLimitUsage {
   double torque = 0.0;
 };
 
+// The largest entry of `usage` (0 when empty).
+double MaxUsage(const std::vector<JointLimitUsage>& usage);
+
+// Raises the usages in *u to those of one sample (q, q', q'', tau) of a joint with limits l.
+void AddUsage(const JointLimits& l, double q, double qd, double qdd, double tau,
+              JointLimitUsage* u);
+
 // The figures of one trajectory on one set of instants.
 struct ExcitationMetrics {
   int num_samples = 0;                 // N instants
@@ -77,6 +84,19 @@ struct ExcitationOptions {
   Eigen::VectorXd torque_parameters;
   ExcitationObjective objective = ExcitationObjective::kConditionNumber;
   ExcitationColumnScaling scaling = ExcitationColumnScaling::kUnitNorm;
+  // Constraint refinement (docs/serial_chain.md, "Constraints between the instants"): after a
+  // solve the trajectory is evaluated on the instants k / refine_rate_hz; each local maximum
+  // there of a usage above its margin (by more than optimizer.constraint_tol) adds its instant to
+  // the constraint instants (constraints only: the objective stays on the sample instants) and
+  // the problem is solved again from the last point with refine_evaluations evaluations, up to
+  // refine_rounds times (0 = off).
+  int refine_rounds = 0;           // >= 0
+  double refine_rate_hz = 1000.0;  // > 0
+  int refine_evaluations = 500;    // per round; > 0
+  // The initial step of a round's solve in the optimiser's coordinates ([-1, 1] per variable);
+  // > 0. A round starts from the last point shrunk towards q0 (a and b divided by the largest
+  // usage / margin on the refinement grid), which is within the margins there to first order.
+  double refine_initial_step = 0.02;
   // The optimiser (cobyla: constraints native). max_evaluations is the total over all starts.
   OptimizerOptions optimizer = [] {
     OptimizerOptions o;
@@ -90,10 +110,22 @@ struct ExcitationOptions {
   bool IsValid(int num_joints, std::string* why) const;
 };
 
+// One round of constraint refinement.
+struct ExcitationRefinement {
+  int added_instants = 0;      // constraint instants added before this round's solve
+  double max_usage_ratio = 0;  // before it: max usage / margin on the refinement grid [-]
+  int num_evaluations = 0;     // of its solve
+};
+
 struct ExcitationSummary {
-  OptimizerSummary optimizer;   // the optimiser's own summary (status, evaluations, time)
-  FourierOptions coefficients;  // the designed trajectory
-  ExcitationMetrics optimised;  // on the design instants
+  OptimizerSummary optimizer;  // the last solve's own summary (status, evaluations, time)
+  int total_evaluations = 0;   // over the first solve and every refinement round
+  std::vector<ExcitationRefinement> refinements;  // the rounds that ran
+  std::vector<double> constraint_instants;        // added by refinement [s], sorted
+  double refined_max_usage_ratio = 0;             // after the last solve: max usage / margin on the
+                                                  // refinement grid (0 when refinement is off) [-]
+  FourierOptions coefficients;                    // the designed trajectory
+  ExcitationMetrics optimised;                    // on the design instants
   bool has_baseline = false;
   FourierOptions baseline_coefficients;
   ExcitationMetrics baseline;  // the baseline on the same instants (when given)

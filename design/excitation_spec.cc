@@ -151,10 +151,33 @@ void ParseBaseline(const Field& f, const std::string& spec_dir, ExcitationSpec* 
   s->baseline = fourier->Options();
 }
 
+// `closed_loop: {config: PATH, set: [KEY=VALUE, ...], max_usage}`: the simulate config of the
+// closed-loop check, overrides applied to it, the largest usage of a limit it may reach.
+void ParseClosedLoop(const Field& f, const std::string& spec_dir, ExcitationSpec* s) {
+  if (!f.IsDefined()) return;
+  if (!f.IsMap()) f.Fail("a map {config: PATH, set: [KEY=VALUE, ...], max_usage}");
+  f.CheckKeys({"config", "set", "max_usage"});
+  if (!f["config"].IsDefined()) f["config"].Fail("a simulate config (plant.model serial_chain)");
+  s->closed_loop_config = ResolveSpecPath(f["config"], spec_dir);
+  if (f["set"].IsDefined()) s->closed_loop_overrides = f["set"].AsStrings();
+  s->closed_loop_max_usage = Positive(f["max_usage"], s->closed_loop_max_usage);
+}
+
+// `constraint_refinement: {rounds, evaluations}` on the check grid (check_rate_hz).
+void ParseRefinement(const Field& f, ExcitationOptions* o) {
+  if (!f.IsDefined()) return;
+  if (!f.IsMap()) f.Fail("a map {rounds, evaluations}");
+  f.CheckKeys({"rounds", "evaluations"});
+  o->refine_rounds = f.Int("rounds", o->refine_rounds);
+  if (o->refine_rounds < 0) f["rounds"].Fail(">= 0 (0 = off)");
+  o->refine_evaluations = f.Int("evaluations", o->refine_evaluations);
+  if (o->refine_evaluations < 1) f["evaluations"].Fail(">= 1 (per round)");
+}
+
 ExcitationSpec ParseExcitationSpec(const Field& root, const std::string& source) {
   root.CheckKeys({"description", "chain", "trajectory", "sample_rate_hz", "check_rate_hz",
                   "output_rate_hz", "limits", "objective", "column_scaling", "optimizer",
-                  "baseline"});
+                  "baseline", "closed_loop", "constraint_refinement"});
   ExcitationSpec s;
   s.source = source;
   const std::string dir = fs::path(source).parent_path().string();
@@ -165,6 +188,8 @@ ExcitationSpec ParseExcitationSpec(const Field& root, const std::string& source)
   ParseTrajectoryShape(root["trajectory"], n, &o);
   o.sample_rate_hz = Positive(root["sample_rate_hz"], o.sample_rate_hz);
   s.check_rate_hz = Positive(root["check_rate_hz"], 10.0 * o.sample_rate_hz);
+  o.refine_rate_hz = s.check_rate_hz;
+  ParseRefinement(root["constraint_refinement"], &o);
   s.output_rate_hz = Positive(root["output_rate_hz"], 1000.0);
   ParseLimits(root["limits"], dir, &s);
   const std::string objective = root.String("objective", "condition_number");
@@ -183,6 +208,7 @@ ExcitationSpec ParseExcitationSpec(const Field& root, const std::string& source)
     root["column_scaling"].Fail("unit_norm (columns of W scaled to norm 1) or none");
   ParseOptimizer(root["optimizer"], &o.optimizer);
   ParseBaseline(root["baseline"], dir, &s);
+  ParseClosedLoop(root["closed_loop"], dir, &s);
   std::string why;
   if (!o.IsValid(n, &why)) throw ConfigError(source + ": " + why);
   return s;
@@ -237,19 +263,23 @@ std::string ExcitationCsv(const SerialChain& chain, const FourierOptions& coeffi
   return FormatCsv(run);
 }
 
+std::string FourierTrajectoryYaml(const FourierOptions& c, const std::string& indent) {
+  std::string s = indent + "type: fourier\n";
+  s += indent + "omega_f_rad_s: " + G17(c.omega_f_rad_s) + "\n";
+  s += indent + "duration_s: " + G17(c.duration_s) + "\n";
+  s += indent + "q0_is: " + (c.offset == FourierOffset::kStart ? "start" : "mean") + "\n";
+  s += indent + "q0_rad: " + Row(c.q0) + "\n";
+  for (const auto& [key, m] : {std::pair{"a_rad_s", &c.a}, std::pair{"b_rad_s", &c.b}}) {
+    s += indent + key + ":\n";
+    for (const auto& row : *m) s += indent + "  - " + Row(row) + "\n";
+  }
+  return s;
+}
+
 std::string FourierYaml(const FourierOptions& c, const std::vector<std::string>& comment) {
   std::string s;
   for (const auto& line : comment) s += "# " + line + "\n";
-  s += "trajectory:\n  type: fourier\n";
-  s += "  omega_f_rad_s: " + G17(c.omega_f_rad_s) + "\n";
-  s += "  duration_s: " + G17(c.duration_s) + "\n";
-  s += std::string("  q0_is: ") + (c.offset == FourierOffset::kStart ? "start" : "mean") + "\n";
-  s += "  q0_rad: " + Row(c.q0) + "\n";
-  for (const auto& [key, m] : {std::pair{"a_rad_s", &c.a}, std::pair{"b_rad_s", &c.b}}) {
-    s += std::string("  ") + key + ":\n";
-    for (const auto& row : *m) s += "    - " + Row(row) + "\n";
-  }
-  return s;
+  return s + "trajectory:\n" + FourierTrajectoryYaml(c, "  ");
 }
 
 }  // namespace adaptune

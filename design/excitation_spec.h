@@ -27,6 +27,10 @@ struct ExcitationSpec {
   std::optional<FourierOptions> baseline;  // the `baseline:` trajectory (type fourier)
   double check_rate_hz = 0.0;              // the fine grid of the limit check [Hz]
   double output_rate_hz = 0.0;             // rows of the CSV table [Hz]
+  // `closed_loop:` the closed-loop check (design/excitation_check.h); config "" = none.
+  std::string closed_loop_config;                  // a simulate config, resolved
+  std::vector<std::string> closed_loop_overrides;  // `set:` KEY=VALUE applied to it
+  double closed_loop_max_usage = 1.0;  // the largest usage of any limit it may reach [-]
 };
 
 // Reads and validates a spec (with `--set KEY=VALUE` overrides applied first). Relative paths are
@@ -40,6 +44,10 @@ ExcitationSpec LoadExcitationSpec(const std::string& path,
 // trajectory with velocities and accelerations).
 std::string ExcitationCsv(const SerialChain& chain, const FourierOptions& coefficients,
                           double rate_hz);
+
+// The map of a `type: fourier` trajectory (17 significant digits), every line prefixed with
+// `indent`: what follows `trajectory:` in FourierYaml, and a `--set trajectory=...` value.
+std::string FourierTrajectoryYaml(const FourierOptions& coefficients, const std::string& indent);
 
 // `trajectory: {type: fourier, ...}` YAML of the coefficients (17 significant digits), loadable by
 // ParseTrajectory; `comment` lines are written first, each prefixed with "# ".

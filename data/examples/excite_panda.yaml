@@ -11,6 +11,13 @@
 # root); override with --set baseline.coefficients_file=PATH --set baseline.q0_file=PATH.
 #
 #   adaptune excite data/examples/excite_panda.yaml -o traj.csv --coefficients excitation.yaml
+#
+# Every limit is checked three ways: as constraints at the design instants (10 Hz) and at the
+# instants the refinement adds where the trajectory exceeds a margin between them; on the 1 kHz
+# check grid; and in the closed loop: the Panda plant tracking the design under adaptive
+# Slotine-Li (panda_slotine_li_excitation.yaml with its trajectory replaced by the design),
+# its simulated q, q', q'' and commanded torques against the datasheet limits. Exit 1 when a
+# limit is exceeded on the grid or in the loop.
 description: "Panda excitation: min cond of the base regressor within the datasheet limits"
 chain:
   dh: ../robots/panda_dh.yaml       # the URDF has no acceleration limits; the DH table has them
@@ -33,6 +40,16 @@ limits:
   # torque_parameters_file: fitted.yaml  # an `adaptune identify` result is given
 objective: condition_number           # or neg_log_det
 column_scaling: unit_norm             # or none (raw SI columns)
+constraint_refinement:                # where the check grid exceeds a margin between the design
+  rounds: 3                           # instants, those peaks become constraint instants and the
+  evaluations: 500                    # design is solved again (evaluations per round); 0 = off
+closed_loop:
+  config: panda_slotine_li_excitation.yaml   # simulate config: plant, controller, sampling
+  # Overrides of that config: the estimates start at the plant's values (the model the torque
+  # limits use). From its 50 % the adaptation transient alone exceeds joint 2's acceleration
+  # limit (docs/serial_chain.md, "Closed-loop check").
+  set: ["controller.initial_estimates.fraction=1"]
+  max_usage: 1.0                      # the usage of any limit the simulated loop may reach
 optimizer:
   algorithm: cobyla
   max_evaluations: 3000
