@@ -90,11 +90,15 @@ SimulationConfig LoadClosedLoopConfig(const std::string& path, const FourierOpti
   std::vector<std::string> all = {"trajectory=" + FourierTrajectoryYaml(coefficients, ""),
                                   "duration_s=" + G17(coefficients.duration_s)};
   all.insert(all.end(), overrides.begin(), overrides.end());
-  SimulationConfig c = LoadSimulationConfig(path, all);
   auto refuse = [&](const std::string& why) {
     throw ConfigError(path + ": the closed-loop check of an excitation " + why);
   };
   const int n = limits.NumJoints();
+  const std::string model = LoadYamlFile(path, overrides)["plant"].String("model", "");
+  if (model != "serial_chain")  // before the design's trajectory meets another plant's axes
+    refuse("needs plant.model serial_chain with " + std::to_string(n) + " joints (those of " +
+           limits.Description().name + "); got " + model);
+  SimulationConfig c = LoadSimulationConfig(path, all);
   if (c.plant->Name() != "serial_chain" || c.plant->NumDof() != n)
     refuse("needs plant.model serial_chain with " + std::to_string(n) + " joints (those of " +
            limits.Description().name + "); got " + c.plant->Name() + " with " +

@@ -1,10 +1,12 @@
 // `adaptune excite` (cli/excite.cc): the Panda design beats the paper's coefficients and keeps
 // every limit on the 1 kHz check grid, re-checked here from the written CSV table (skipped when
 // the shared data are absent); a synthetic baseline always; the coefficients file loads as a
-// `type: fourier` trajectory that reproduces the table; bad input exits 2 naming the field and
-// writes nothing.
+// `type: fourier` trajectory that reproduces the table; the closed-loop check (the Panda plant
+// tracking the design) keeps every limit, and a limit above closed_loop.max_usage exits 1 naming
+// it; bad input exits 2 naming the field and writes nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -69,6 +71,44 @@ std::pair<double, double> Conditions(const std::string& out) {
   return {baseline, optimised};
 }
 
+// The usage table [%] printed after `header`: per joint, the baseline's pos vel acc tau (when
+// there is a baseline) then the design's.
+std::vector<std::vector<double>> UsageRows(const std::string& out, const std::string& header,
+                                           int joints) {
+  const auto pos = out.find(header);
+  EXPECT_NE(pos, std::string::npos) << out;
+  std::istringstream in(out.substr(pos));
+  std::string line;
+  while (std::getline(in, line) && line.find("joint ") == std::string::npos) {
+  }
+  std::vector<std::vector<double>> rows;
+  for (int j = 0; j < joints && std::getline(in, line); ++j) {
+    std::istringstream cells(line);
+    double index = 0;
+    cells >> index;
+    EXPECT_EQ(index, j + 1) << line;
+    rows.emplace_back();
+    for (double v; cells >> v;) rows.back().push_back(v);
+  }
+  return rows;
+}
+
+// Every closed-loop usage is at most `limit` % and the largest above `floor` % (the check
+// measured a moving arm).
+void ExpectClosedLoopWithin(const std::string& out, double limit, double floor, int columns) {
+  const auto rows = UsageRows(out, "closed-loop check:", 7);
+  ASSERT_EQ(rows.size(), 7u) << out;
+  double largest = 0.0;
+  for (const auto& row : rows) {
+    ASSERT_EQ(static_cast<int>(row.size()), columns) << out;
+    for (double v : row) {
+      EXPECT_LE(v, limit) << out;
+      largest = std::max(largest, v);
+    }
+  }
+  EXPECT_GT(largest, floor) << out;
+}
+
 TEST(ExciteCliTest, PandaBeatsThePaperCoefficientsWithinEveryLimit) {
   const fs::path data = fs::path(ADAPTUNE_SHARED_DATA_DIR) / "franka-panda-gaz2019";
   if (!fs::exists(data / "gen_params.txt")) GTEST_SKIP() << "shared data not found at " << data;
@@ -84,6 +124,12 @@ TEST(ExciteCliTest, PandaBeatsThePaperCoefficientsWithinEveryLimit) {
   EXPECT_LT(optimised, baseline) << r.out;
   EXPECT_NE(r.out.find("--expect-improvement: cond below the baseline's"), std::string::npos);
   CheckOutputs(dir / "traj.csv", dir / "coef.yaml", 2101);
+  // The shipped spec's closed-loop check: the Panda plant under adaptive Slotine-Li tracking the
+  // design and the paper's trajectory keeps every datasheet limit.
+  ExpectClosedLoopWithin(r.out, 100.0, 80.0, 8);
+  // Constraint refinement: on the 1 kHz check grid the design keeps the 95 % margins.
+  for (const auto& row : UsageRows(r.out, "limit usage [%] on the check grid", 7))
+    for (size_t k = 4; k < row.size(); ++k) EXPECT_LE(row[k], 95.0) << r.out;
 }
 
 // A spec on the Panda DH table with a small synthetic baseline (no shared data needed).
@@ -112,6 +158,36 @@ TEST(ExciteCliTest, SyntheticBaselineIsBeatenAndOutputsReloadAsFourier) {
   const auto [baseline, optimised] = Conditions(r.out);
   EXPECT_LT(optimised, baseline) << r.out;
   CheckOutputs(dir / "traj.csv", dir / "coef.yaml", 501);
+}
+
+// The closed-loop check on the synthetic spec: the Panda of panda_slotine_li_excitation.yaml
+// (estimates at the plant's values) tracks the design within every limit (exit 0, files
+// written); with a max_usage below what the loop uses, the limits it exceeds are named, exit 1,
+// and nothing is written.
+TEST(ExciteCliTest, ClosedLoopCheckNamesAnExceededLimitAndExitsOne) {
+  const fs::path dir = TestDir();
+  const std::string csv = (dir / "traj.csv").string(), coef = (dir / "coef.yaml").string();
+  WriteText(dir / "spec.yaml",
+            SyntheticSpec("closed_loop:\n  config: " + Example("panda_slotine_li_excitation.yaml") +
+                          "\n  set: [\"controller.initial_estimates.fraction=1\"]\n"));
+  const std::vector<std::string> args = {
+      "excite", (dir / "spec.yaml").string(), "-o", csv, "--coefficients", coef};
+  const CliResult ok = RunCli(args);
+  ASSERT_EQ(ok.code, 0) << ok.out << ok.err;
+  ExpectClosedLoopWithin(ok.out, 100.0, 10.0, 8);
+  EXPECT_TRUE(fs::exists(csv) && fs::exists(coef));
+  EXPECT_NE(ReadText(coef).find("in the closed loop"), std::string::npos);
+  fs::remove(csv);
+  fs::remove(coef);
+
+  std::vector<std::string> tight = args;
+  tight.insert(tight.end(), {"--set", "closed_loop.max_usage=0.05"});
+  const CliResult r = RunCli(tight);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("closed-loop check: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" limit(s) exceeded (allowed 5 %): joint "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" at t = "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(csv) || fs::exists(coef));
 }
 
 TEST(ExciteCliTest, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
@@ -144,6 +220,18 @@ TEST(ExciteCliTest, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
        {"--set", "chain.dh=/nonexistent/arm.yaml"},
        "cannot read /nonexistent/arm.yaml: no such file"},
       {"sample_rate_hz: -1\n", {}, "duplicate"},  // the spec already has it: a YAML error
+      {"closed_loop: {config: " + Example("w1_rt_sim.yaml") + "}\n",
+       {},
+       "the closed-loop check of an excitation needs plant.model serial_chain with 7 joints"},
+      {"closed_loop: {config: /nonexistent/loop.yaml}\n",
+       {},
+       "cannot read /nonexistent/loop.yaml: no such file"},
+      {"closed_loop: {config: " + Example("panda_pd.yaml") + ", max_usage: 0}\n",
+       {},
+       "closed_loop.max_usage = 0; expected > 0"},
+      {"constraint_refinement: {rounds: -1}\n",
+       {},
+       "constraint_refinement.rounds = -1; expected >= 0"},
   };
   for (const Case& c : cases) {
     const CliResult r = run(c.extra, c.more);

@@ -169,6 +169,55 @@ TEST(ExcitationTest, DesignBeatsASyntheticBaselineWithinEveryLimit) {
   EXPECT_TRUE(s.IsSolutionUsable());
 }
 
+// The largest usage / margin on `instants` (every joint and limit).
+double MaxRatio(const SerialChain& chain, const BaseParameters& base, const ExcitationOptions& o,
+                const FourierOptions& f, const std::vector<double>& instants) {
+  const ExcitationMetrics m =
+      EvaluateExcitation(chain, base, FourierTrajectory(f), instants, {}, o.scaling);
+  double r = 0.0;
+  for (const auto& u : m.usage)
+    r = std::max({r, u.position / o.position_margin, u.velocity / o.velocity_margin,
+                  u.acceleration / o.acceleration_margin, u.torque / o.torque_margin});
+  return r;
+}
+
+// Constraint refinement: at 2 Hz design instants the design overshoots a margin between them
+// (measured on the 100 Hz grid); with refinement the exceeding peaks become constraint instants
+// and the re-solved design keeps every margin on that grid (within the constraint tolerance),
+// still below the baseline's condition number; its first round starts from the unrefined design.
+TEST(ExcitationTest, RefinementKeepsTheMarginsBetweenTheInstants) {
+  const SerialChain chain = Panda();
+  const BaseParameters base = ComputeBaseParameters(chain);
+  ExcitationOptions o = QuickPandaOptions();
+  o.sample_rate_hz = 2.0;  // about 7 instants per period of the top harmonic
+  o.optimizer.max_evaluations = 1000;
+  const FourierOptions baseline = SmallPandaTrajectory(chain, 3, 0.05, 3);
+  const std::vector<double> fine = SampleInstants(o.duration_s, 100.0);
+  const ExcitationSummary plain = DesignExcitation(chain, base, o, &baseline);
+  ASSERT_TRUE(plain.IsSolutionUsable()) << plain.BriefReport();
+  EXPECT_GT(MaxRatio(chain, base, o, plain.coefficients, fine), 1.0 + 1e-4);
+  EXPECT_TRUE(plain.refinements.empty());
+  EXPECT_EQ(plain.total_evaluations, plain.optimizer.num_evaluations);
+
+  o.refine_rounds = 4;
+  o.refine_rate_hz = 100.0;
+  o.refine_evaluations = 300;
+  const ExcitationSummary refined = DesignExcitation(chain, base, o, &baseline);
+  ASSERT_TRUE(refined.IsSolutionUsable()) << refined.BriefReport();
+  ASSERT_FALSE(refined.refinements.empty());
+  EXPECT_FALSE(refined.constraint_instants.empty());
+  const double ratio = MaxRatio(chain, base, o, refined.coefficients, fine);
+  EXPECT_LE(ratio, 1.0 + o.optimizer.constraint_tol);
+  EXPECT_NEAR(refined.refined_max_usage_ratio, ratio, 1e-12);
+  EXPECT_LT(refined.optimised.condition_number, refined.baseline.condition_number);
+  int evaluations = plain.optimizer.num_evaluations;
+  for (const auto& r : refined.refinements) evaluations += r.num_evaluations;
+  EXPECT_EQ(refined.total_evaluations, evaluations);
+  // The first solve is the unrefined one: the same start, the same first round.
+  EXPECT_NEAR(refined.refinements[0].max_usage_ratio,
+              MaxRatio(chain, base, o, plain.coefficients, fine), 1e-12);
+}
+
 TEST(ExcitationTest, DesignIsDeterministicAndLogDetObjectiveWorks) {
   const SerialChain chain = Panda();
   const BaseParameters base = ComputeBaseParameters(chain);
@@ -225,6 +274,15 @@ TEST(ExcitationTest, BadOptionsNameFieldValueAndRule) {
   o = {};
   o.optimizer.max_evaluations = 0;
   EXPECT_NE(InvalidWhy(o, 7).find("excitation.optimizer: "), std::string::npos);
+  o = {};
+  o.refine_rounds = -1;
+  EXPECT_EQ(InvalidWhy(o, 7), "excitation.refine_rounds = -1; expected >= 0");
+  o = {};
+  o.refine_evaluations = 0;
+  EXPECT_EQ(InvalidWhy(o, 7), "excitation.refine_evaluations = 0; expected >= 1");
+  o = {};
+  o.refine_initial_step = 0.0;
+  EXPECT_EQ(InvalidWhy(o, 7), "excitation.refine_initial_step = 0; expected > 0 and finite");
 
   const SerialChain chain = OneJoint();
   const BaseParameters base = ComputeBaseParameters(chain);
