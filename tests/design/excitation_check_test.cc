@@ -80,8 +80,8 @@ TEST(ExcitationCheckTest, ExactEstimatesReproduceTheTrajectorysUsage) {
   }
   EXPECT_LT(worst[0], 1e-3);
   EXPECT_LT(worst[1], 5e-3);
-  EXPECT_LT(worst[2], 5e-2);
-  EXPECT_LT(worst[3], 5e-2);
+  EXPECT_LT(worst[2], 2e-2);
+  EXPECT_LT(worst[3], 1e-3);
   RecordProperty("worst_position", std::to_string(worst[0]));
   RecordProperty("worst_velocity", std::to_string(worst[1]));
   RecordProperty("worst_acceleration", std::to_string(worst[2]));
