@@ -94,15 +94,15 @@ SimulationConfig LoadClosedLoopConfig(const std::string& path, const FourierOpti
     throw ConfigError(path + ": the closed-loop check of an excitation " + why);
   };
   const int n = limits.NumJoints();
-  const std::string model = LoadYamlFile(path, overrides)["plant"].String("model", "");
-  if (model != "serial_chain")  // before the design's trajectory meets another plant's axes
+  auto need_chain = [&](const std::string& got) {
     refuse("needs plant.model serial_chain with " + std::to_string(n) + " joints (those of " +
-           limits.Description().name + "); got " + model);
+           limits.Description().name + "); got " + got);
+  };
+  const std::string model = LoadYamlFile(path, overrides)["plant"].String("model", "");
+  if (model != "serial_chain") need_chain(model);  // before the trajectory meets its axes
   SimulationConfig c = LoadSimulationConfig(path, all);
   if (c.plant->Name() != "serial_chain" || c.plant->NumDof() != n)
-    refuse("needs plant.model serial_chain with " + std::to_string(n) + " joints (those of " +
-           limits.Description().name + "); got " + c.plant->Name() + " with " +
-           std::to_string(c.plant->NumDof()) + " coordinates");
+    need_chain(c.plant->Name() + " with " + std::to_string(c.plant->NumDof()) + " coordinates");
   if (c.plant->NumStates() != 2 * n)
     refuse("reads the plant state (q, q') from the feedback; this plant has " +
            std::to_string(c.plant->NumStates()) + " states (actuator lags or LuGre bristles)");
@@ -111,8 +111,8 @@ SimulationConfig LoadClosedLoopConfig(const std::string& path, const FourierOpti
   if (!o.sensors.empty() || o.velocity_from_difference ||
       c.observer.type != ObserverConfig::Type::kNone)
     refuse(
-        "feeds the true plant state back; remove sensors, velocity_from_difference and the "
-        "observer");
+        "feeds the true plant state back; remove plant.sensors, sampling.velocity: difference "
+        "and the observer");
   if (o.initial_state.empty()) {  // on the trajectory at t = 0
     std::vector<double> q(static_cast<size_t>(n)), qd(q), qdd(q);
     c.trajectory->Evaluate(0.0, q.data(), qd.data(), qdd.data());
