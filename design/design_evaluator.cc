@@ -12,6 +12,7 @@
 
 #include "design/design_gradient.h"
 #include "design/design_result_codec.h"
+#include "design/pole_sensitivity.h"
 #include "design/rfpt_design.h"
 
 namespace adaptune {
@@ -118,7 +119,8 @@ std::string DesignEvaluator::GradientNote() const {
     return "gradient: finite differences (exact gradients not available: " + plan_.unsupported +
            ")";
   return "gradient: exact (forward-mode automatic differentiation of the scenarios; pole "
-         "constraints by central differences of the linearisation)";
+         "constraints by eigenvalue sensitivities of the linearisation, central differences where "
+         "an active eigenvalue is near-repeated)";
 }
 
 std::vector<double> DesignEvaluator::ToCoordinates(const std::vector<double>& values) const {
@@ -281,17 +283,77 @@ std::vector<PoleCheck> DesignEvaluator::PoleChecks() const {
   return checks;
 }
 
-std::vector<double> DesignEvaluator::PoleConstraintValues(const std::vector<double>& values) const {
-  std::vector<PoleCheck> checks = PoleChecks();
-  std::vector<double> c;
+std::vector<double> DesignEvaluator::PoleCheckRows(const SimulationConfig& base,
+                                                   const std::vector<double>& values,
+                                                   const std::vector<double>& coordinates,
+                                                   int check, const std::vector<double>& lo,
+                                                   const std::vector<double>& hi,
+                                                   bool* fell_back) const {
+  const int nv = static_cast<int>(problem_.variables.size());
+  PoleCheck pc = PoleChecks()[static_cast<std::size_t>(check)];
+  const PoleConstraint& spec = problem_.constraints.poles[pc.constraint];
+  // Eigenvalue sensitivities: dA / d value_j through the law's parameters theta (the variables'
+  // paths, design/design_gradient.h), then d lambda = w^H dA v / w^H v of the active eigenvalues.
+  *fell_back = true;
+  PoleFigureDerivatives f;
   try {
-    const SimulationConfig base = BuildConfig(problem_, values, nullptr);
-    for (PoleCheck& pc : checks) RunPoleCheck(base, &pc);
-  } catch (const std::invalid_argument&) {
-    for (PoleCheck& pc : checks) pc.ok = false;
+    const GainSensitivity g = ControllerSensitivity(plan_, base, values);
+    LinearisationOptions lo_options = spec.options;
+    lo_options.t_s = pc.t_s;
+    lo_options.a_star = base.controller_model_parameters;
+    for (double& a : lo_options.a_star) a *= spec.a_star_fraction;
+    const Linearisation lin = LineariseWithGainDerivatives(base, lo_options, g.d, nv);
+    if (static_cast<int>(lin.A_gain_derivatives.size()) == nv) {
+      // The poles' kinds only for the adaptation fraction (the continuation in the gain is the
+      // costly part of the analysis).
+      PoleAnalysis analysis;
+      if (spec.max_adaptation_fraction > 0) analysis = AnalysePoles(lin);
+      f = DifferentiatePoleFigures(lin, spec.max_adaptation_fraction > 0 ? &analysis : nullptr);
+      *fell_back = !f.ok;
+    }
+  } catch (const std::exception&) {
+    *fell_back = true;  // the linearisation fails here: differences, as the values see it
   }
-  AppendPoleConstraints(checks, &c);
-  return c;
+  std::vector<double> rows;
+  if (!*fell_back) {
+    const std::vector<double> chain = ChainFactors(values);
+    auto row = [&](const std::vector<double>& d, double factor) {
+      for (int j = 0; j < nv; ++j) rows.push_back(factor * d[j] * chain[j]);
+    };
+    if (spec.max_abs_rad_s > 0) row(f.d_max_abs, 1.0 / spec.max_abs_rad_s);
+    if (spec.min_damping >= 0) row(f.d_min_damping, -1.0);
+    if (spec.max_adaptation_fraction > 0)
+      row(f.d_adaptation_fraction,
+          std::isfinite(f.adaptation_fraction) ? 1.0 / spec.max_adaptation_fraction : 0.0);
+    if (spec.stable) row(f.d_max_real, 1.0);
+    return rows;
+  }
+  // Central differences of this check between lo and hi (the check's constraints at each).
+  auto values_at = [&](const std::vector<double>& x) {
+    PoleCheck c = pc;
+    std::vector<double> v;
+    try {
+      RunPoleCheck(BuildConfig(problem_, FromCoordinates(x), nullptr), &c);
+    } catch (const std::invalid_argument&) {
+      c.ok = false;
+    }
+    AppendCheckConstraints(c, &v);
+    return v;
+  };
+  std::vector<std::vector<double>> lower(nv), upper(nv);
+  for (int j = 0; j < nv; ++j) {
+    std::vector<double> x = coordinates;
+    x[j] = lo[j];
+    lower[j] = values_at(x);
+    x[j] = hi[j];
+    upper[j] = values_at(x);
+  }
+  const std::size_t nc = lower.empty() ? 0 : lower[0].size();
+  rows.assign(nc * nv, 0.0);
+  for (std::size_t i = 0; i < nc; ++i)
+    for (int j = 0; j < nv; ++j)
+      if (hi[j] > lo[j]) rows[i * nv + j] = (upper[j][i] - lower[j][i]) / (hi[j] - lo[j]);
+  return rows;
 }
 
 SimulationOptions DesignEvaluator::ScenarioOptions(const SimulationConfig& c) const {
@@ -347,22 +409,20 @@ void DesignEvaluator::RunPoleCheck(const SimulationConfig& c, PoleCheck* out) co
 
 void DesignEvaluator::AppendPoleConstraints(const std::vector<PoleCheck>& poles,
                                             std::vector<double>* c) const {
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < problem_.constraints.poles.size(); ++i) {
-    const PoleConstraint& spec = problem_.constraints.poles[i];
-    for (std::size_t j = 0; j < spec.at_s.size(); ++j, ++k) {
-      const PoleCheck& pc = poles[k];
-      const bool ok = pc.ok;
-      if (spec.max_abs_rad_s > 0)
-        c->push_back(ok ? pc.max_abs_rad_s / spec.max_abs_rad_s - 1.0 : 1.0);
-      if (spec.min_damping >= 0) c->push_back(ok ? spec.min_damping - pc.min_damping : 1.0);
-      if (spec.max_adaptation_fraction > 0)
-        c->push_back(ok && std::isfinite(pc.adaptation_fraction)
-                         ? pc.adaptation_fraction / spec.max_adaptation_fraction - 1.0
-                         : 1.0);
-      if (spec.stable) c->push_back(ok ? pc.max_real_rad_s : 1.0);
-    }
-  }
+  // PoleChecks' order: per constraint, per frozen time.
+  for (const PoleCheck& pc : poles) AppendCheckConstraints(pc, c);
+}
+
+void DesignEvaluator::AppendCheckConstraints(const PoleCheck& pc, std::vector<double>* c) const {
+  const PoleConstraint& spec = problem_.constraints.poles[pc.constraint];
+  const bool ok = pc.ok;
+  if (spec.max_abs_rad_s > 0) c->push_back(ok ? pc.max_abs_rad_s / spec.max_abs_rad_s - 1.0 : 1.0);
+  if (spec.min_damping >= 0) c->push_back(ok ? spec.min_damping - pc.min_damping : 1.0);
+  if (spec.max_adaptation_fraction > 0)
+    c->push_back(ok && std::isfinite(pc.adaptation_fraction)
+                     ? pc.adaptation_fraction / spec.max_adaptation_fraction - 1.0
+                     : 1.0);
+  if (spec.stable) c->push_back(ok ? pc.max_real_rad_s : 1.0);
 }
 
 void DesignEvaluator::Finish(DesignPointResult* r) const {
@@ -442,12 +502,12 @@ void DesignEvaluator::DerivativesBatch(const std::vector<std::vector<double>>& c
   const int np = static_cast<int>(coordinates.size());
   const int ns = static_cast<int>(problem_.scenarios.size());
   const int nv = static_cast<int>(problem_.variables.size());
-  const bool poles = !problem_.constraints.poles.empty();
-  // Per point: the scenarios on Jets, then (with pole constraints) the pole constraints at
-  // x - h e_j and x + h e_j per variable (central differences of the cheap linearisation).
-  const int per_point = ns + (poles ? 2 * nv : 0);
+  const int nchecks = static_cast<int>(PoleChecks().size());
+  // Per point: the scenarios on Jets, then the pole checks' rows (eigenvalue sensitivities).
+  const int per_point = ns + nchecks;
   std::vector<std::vector<double>> values(np);
   std::vector<std::vector<std::unique_ptr<SimulationConfig>>> sims(np);
+  std::vector<std::unique_ptr<SimulationConfig>> bases(np);
   std::vector<std::string> errors(np);
   std::vector<std::vector<double>> lo(np), hi(np);  // the difference points' coordinates
   for (int p = 0; p < np; ++p) {
@@ -456,6 +516,8 @@ void DesignEvaluator::DerivativesBatch(const std::vector<std::vector<double>>& c
       for (int s = 0; s < ns; ++s)
         sims[p].push_back(std::make_unique<SimulationConfig>(
             BuildConfig(problem_, values[p], &problem_.scenarios[s])));
+      if (nchecks > 0)
+        bases[p] = std::make_unique<SimulationConfig>(BuildConfig(problem_, values[p], nullptr));
     } catch (const std::invalid_argument& e) {
       errors[p] = e.what();
     }
@@ -468,7 +530,8 @@ void DesignEvaluator::DerivativesBatch(const std::vector<std::vector<double>>& c
     }
   }
   std::vector<ScenarioDerivatives> scen(static_cast<std::size_t>(np) * ns);
-  std::vector<std::vector<double>> pole_values(static_cast<std::size_t>(np) * 2 * nv);
+  std::vector<std::vector<double>> pole_rows(static_cast<std::size_t>(np) * nchecks);
+  std::vector<char> fell_back(static_cast<std::size_t>(np) * nchecks, 0);
   BatchTasks tasks;
   tasks.count = np * per_point;
   tasks.run = [&](int task) {
@@ -480,15 +543,18 @@ void DesignEvaluator::DerivativesBatch(const std::vector<std::vector<double>>& c
                                                ControllerSensitivity(plan_, c, values[p]));
       return;
     }
-    const int j = (k - ns) / 2;
-    std::vector<double> x = coordinates[p];
-    x[j] = (k - ns) % 2 == 0 ? lo[p][j] : hi[p][j];
-    pole_values[p * 2 * nv + (k - ns)] = PoleConstraintValues(FromCoordinates(x));
+    bool fb = false;
+    pole_rows[p * nchecks + (k - ns)] =
+        PoleCheckRows(*bases[p], values[p], coordinates[p], k - ns, lo[p], hi[p], &fb);
+    fell_back[p * nchecks + (k - ns)] = fb ? 1 : 0;
   };
   tasks.save = [&](int task, BatchWriter* w) {
     const int p = task / per_point, k = task % per_point;
     if (!errors[p].empty()) return;
-    if (k >= ns) return w->Put(pole_values[p * 2 * nv + (k - ns)]);
+    if (k >= ns) {
+      w->Put(fell_back[p * nchecks + (k - ns)] != 0);
+      return w->Put(pole_rows[p * nchecks + (k - ns)]);
+    }
     const ScenarioDerivatives& d = scen[p * ns + k];
     w->Put(d.ok);
     w->Put(d.value);
@@ -500,7 +566,12 @@ void DesignEvaluator::DerivativesBatch(const std::vector<std::vector<double>>& c
   tasks.load = [&](int task, BatchReader* in) {
     const int p = task / per_point, k = task % per_point;
     if (!errors[p].empty()) return;
-    if (k >= ns) return in->Get(&pole_values[p * 2 * nv + (k - ns)]);
+    if (k >= ns) {
+      bool fb = false;
+      in->Get(&fb);
+      fell_back[p * nchecks + (k - ns)] = fb ? 1 : 0;
+      return in->Get(&pole_rows[p * nchecks + (k - ns)]);
+    }
     ScenarioDerivatives& d = scen[p * ns + k];
     in->Get(&d.ok);
     in->Get(&d.value);
@@ -519,25 +590,32 @@ void DesignEvaluator::DerivativesBatch(const std::vector<std::vector<double>>& c
       (*out)[p].ok = false;
       continue;
     }
+    for (int q = 0; q < nchecks; ++q) {
+      ++pole_row_checks_;
+      pole_fallbacks_ += fell_back[p * nchecks + q];
+    }
     const std::vector<ScenarioDerivatives> s(scen.begin() + p * ns, scen.begin() + (p + 1) * ns);
-    const std::vector<std::vector<double>> pv(pole_values.begin() + p * 2 * nv,
-                                              pole_values.begin() + (p + 1) * 2 * nv);
-    (*out)[p] = AssembleDerivatives(values[p], s, pv, lo[p], hi[p]);
+    const std::vector<std::vector<double>> rows(pole_rows.begin() + p * nchecks,
+                                                pole_rows.begin() + (p + 1) * nchecks);
+    (*out)[p] = AssembleDerivatives(values[p], s, rows);
   }
+}
+
+std::vector<double> DesignEvaluator::ChainFactors(const std::vector<double>& values) const {
+  std::vector<double> chain(values.size(), 1.0);
+  for (std::size_t j = 0; j < values.size(); ++j)
+    if (problem_.variables[j].log_scale) chain[j] = values[j] * std::log(10.0);
+  return chain;
 }
 
 Derivatives DesignEvaluator::AssembleDerivatives(
     const std::vector<double>& values, const std::vector<ScenarioDerivatives>& scen,
-    const std::vector<std::vector<double>>& pole_values, const std::vector<double>& lo,
-    const std::vector<double>& hi) const {
+    const std::vector<std::vector<double>>& pole_rows) const {
   const DesignProblem& pb = problem_;
   const int nv = static_cast<int>(pb.variables.size());
   const bool epigraph = pb.objective.epigraph;
   const int n = nv + (epigraph ? 1 : 0);
-  // d value / d coordinate: 1, or value ln 10 on a log scale.
-  std::vector<double> chain(nv, 1.0);
-  for (int j = 0; j < nv; ++j)
-    if (pb.variables[j].log_scale) chain[j] = values[j] * std::log(10.0);
+  const std::vector<double> chain = ChainFactors(values);
   // A scenario's value and gradient in coordinates (a diverged run scores a constant).
   auto scenario_value = [&](std::size_t s) {
     return scen[s].ok ? scen[s].value : pb.objective.diverged_value;
@@ -573,16 +651,12 @@ Derivatives DesignEvaluator::AssembleDerivatives(
     d.constraints.insert(d.constraints.end(), r.begin(), r.end());
   };
   if (pb.constraints.all_stable) row(std::vector<double>(n, 0.0));  // piecewise constant
-  if (!pb.constraints.poles.empty()) {
-    const std::size_t nc = pole_values.empty() ? 0 : pole_values[0].size();
-    for (std::size_t i = 0; i < nc; ++i) {
+  for (const std::vector<double>& rows : pole_rows)  // per check: its constraints x variables
+    for (std::size_t i = 0; i + nv <= rows.size(); i += nv) {
       std::vector<double> r(n, 0.0);
-      for (int j = 0; j < nv; ++j)
-        if (hi[j] > lo[j])
-          r[j] = (pole_values[2 * j + 1][i] - pole_values[2 * j][i]) / (hi[j] - lo[j]);
+      std::copy(rows.begin() + i, rows.begin() + i + nv, r.begin());
       row(r);
     }
-  }
   for (int in : peak_inputs_) {
     // The scenario of the largest peak (a subgradient of the max over scenarios and time).
     std::size_t at = 0;

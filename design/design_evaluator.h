@@ -109,10 +109,15 @@ class DesignEvaluator {
   // not when they are not available; "" when it does not ask.
   std::string GradientNote() const;
   // The optimiser's evaluate_derivatives: points in optimiser coordinates. The scenario values'
-  // gradients are exact (forward-mode Jets); the pole constraints' rows are central differences
-  // of the linearisation (step fd_step_rel x the coordinate range); stability rows are zero.
+  // gradients are exact (forward-mode Jets); the pole constraints' rows are eigenvalue
+  // sensitivities of the linearisation (design/pole_sensitivity.h), or central differences of
+  // the pole check (step fd_step_rel x the coordinate range) where an active eigenvalue is
+  // (near-)repeated or the linearisation fails; stability rows are zero.
   void DerivativesBatch(const std::vector<std::vector<double>>& coordinates,
                         std::vector<Derivatives>* out) const;
+  // Pole checks whose rows DerivativesBatch took by central differences, and all it took, so far.
+  int NumPoleDifferenceFallbacks() const { return pole_fallbacks_; }
+  int NumPoleRowChecks() const { return pole_row_checks_; }
 
  private:
   void Finish(DesignPointResult* r) const;
@@ -122,23 +127,32 @@ class DesignEvaluator {
   std::vector<PoleCheck> PoleChecks() const;  // one unevaluated check per constraint and time
   void RunPoleCheck(const SimulationConfig& base, PoleCheck* pc) const;
   void AppendPoleConstraints(const std::vector<PoleCheck>& poles, std::vector<double>* c) const;
-  // The pole constraints' values at `values` (1 where a linearisation fails).
-  std::vector<double> PoleConstraintValues(const std::vector<double>& values) const;
+  // One check's constraint values (1 where its linearisation failed).
+  void AppendCheckConstraints(const PoleCheck& pc, std::vector<double>* c) const;
+  // One pole check's rows of the optimiser's Jacobian at a point (values, coordinates; `base` its
+  // config), row-major (the check's constraints) x (variables): eigenvalue sensitivities, or
+  // central differences between the coordinates lo and hi (per variable) when they do not apply
+  // (*fell_back then true).
+  std::vector<double> PoleCheckRows(const SimulationConfig& base, const std::vector<double>& values,
+                                    const std::vector<double>& coordinates, int check,
+                                    const std::vector<double>& lo, const std::vector<double>& hi,
+                                    bool* fell_back) const;
+  // d value / d coordinate per variable: 1, or value ln 10 on a log scale.
+  std::vector<double> ChainFactors(const std::vector<double>& values) const;
   // The optimiser's derivatives at one point from its scenarios' derivatives and the pole
-  // constraints at the difference points lo, hi (coordinates per variable).
+  // checks' rows (PoleCheckRows, in check order).
   Derivatives AssembleDerivatives(const std::vector<double>& values,
                                   const std::vector<ScenarioDerivatives>& scenarios,
-                                  const std::vector<std::vector<double>>& pole_values,
-                                  const std::vector<double>& lo,
-                                  const std::vector<double>& hi) const;
+                                  const std::vector<std::vector<double>>& pole_rows) const;
   ExactGradientPlan plan_;
   // DesignLoopObserver(config.observer, Ts) as `simulate` runs it, cached by its inputs.
   std::shared_ptr<const LoopObserverDesign> ObserverFor(const SimulationConfig& config) const;
   DesignProblem problem_;
   std::shared_ptr<BatchExecutor> executor_;
   std::vector<std::string> constraint_names_;
-  std::vector<int> peak_inputs_;         // inputs with a peak-command limit
-  mutable double epigraph_scale_ = 1.0;  // J(x0), set by MakeOptimizationProblem
+  std::vector<int> peak_inputs_;                          // inputs with a peak-command limit
+  mutable double epigraph_scale_ = 1.0;                   // J(x0), set by MakeOptimizationProblem
+  mutable int pole_fallbacks_ = 0, pole_row_checks_ = 0;  // DerivativesBatch's pole checks
   mutable std::mutex observer_mutex_;
   mutable std::map<std::string, std::shared_ptr<const LoopObserverDesign>> observers_;
 };

@@ -7,7 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
+#include "design/gain_dual.h"
 #include "models/plant_registry.h"
 #include "models/regressor_registry.h"
 #include "models/serial_chain_controller.h"
@@ -32,12 +34,28 @@ struct Setup {
   double t = 0.0;
 };
 
+// The law's parameters as scalars G: double (Setup::law), or GainDual for the derivatives along
+// directions of the gains (LineariseWithGainDerivatives).
+template <typename G>
+struct LawParameters {
+  const G* Kd = nullptr;
+  const G* Lambda = nullptr;
+  const G* gamma_inv = nullptr;
+  const G* a_hat0 = nullptr;  // the frozen estimates (no a_hat states) or z*'s (kAdaptive)
+};
+LawParameters<double> Parameters(const Setup& s) {
+  return {s.law.gains.Kd.data(), s.law.gains.Lambda.data(), s.law.gamma_inv.data(),
+          s.law.a_hat0.data()};
+}
+
 // The control law the linearisation differentiates, for a static regressor R (models/
 // regressors.h) or a serial chain's run-time model (models/serial_chain_controller.h):
 //   Axes(), Params(), Name(), Friction(), Info(), DesignInertia(a, working point),
-//   Apply<T>(law options, q, q', q_d, q_d', q_d'', a_hat, tau, a_hat'), MakeController(options).
+//   Apply<T, G>(law parameters, adapt, q, q', q_d, q_d', q_d'', a_hat, tau, a_hat'),
+//   MakeController(options); kStaticAxes: the axes when known at compile time, else -1.
 template <class R>
 struct RegressorLaw {
+  static constexpr int kStaticAxes = R::kAxes;
   int Axes() const { return R::kAxes; }
   int Params() const { return R::kParams; }
   std::string Name() const { return R::Name(); }
@@ -50,11 +68,11 @@ struct RegressorLaw {
                                     const std::vector<double>& wp) const {
     return adaptune::DesignInertia(R::Name(), a, wp);
   }
-  template <typename T>
-  void Apply(const SlotineLiOptions& law, const T* q, const T* qd, const T* qdes, const T* qddes,
-             const T* qdddes, const T* a_hat, T* tau, T* adot) const {
-    SlotineLiLaw<R, T>(q, qd, qdes, qddes, qdddes, a_hat, law.gains.Kd.data(),
-                       law.gains.Lambda.data(), law.gamma_inv.data(), law.adapt, tau, adot);
+  template <typename T, typename G>
+  void Apply(const LawParameters<G>& g, bool adapt, const T* q, const T* qd, const T* qdes,
+             const T* qddes, const T* qdddes, const T* a_hat, T* tau, T* adot) const {
+    SlotineLiLaw<R, T, G>(q, qd, qdes, qddes, qdddes, a_hat, g.Kd, g.Lambda, g.gamma_inv, adapt,
+                          tau, adot);
   }
   std::unique_ptr<Controller> MakeController(const SlotineLiOptions& law) const {
     return MakeSlotineLi(law, "controller");
@@ -62,6 +80,7 @@ struct RegressorLaw {
 };
 
 struct SerialChainLaw {
+  static constexpr int kStaticAxes = -1;
   std::shared_ptr<const SerialChainControllerModel> model;
   int Axes() const { return model->NumAxes(); }
   int Params() const { return model->NumParams(); }
@@ -72,20 +91,24 @@ struct SerialChainLaw {
                                     const std::vector<double>& wp) const {
     return model->DesignInertia(a, wp);
   }
-  template <typename T>
-  void Apply(const SlotineLiOptions& law, const T* q, const T* qd, const T* qdes, const T* qddes,
-             const T* qdddes, const T* a_hat, T* tau, T* adot) const {
-    SerialChainSlotineLiLaw<T>(*model, q, qd, qdes, qddes, qdddes, a_hat, law.gains.Kd.data(),
-                               law.gains.Lambda.data(), law.gamma_inv.data(), law.adapt, tau, adot);
+  // Gains as doubles only (the chain's law is not templated on them).
+  template <typename T, typename G>
+  void Apply(const LawParameters<G>& g, bool adapt, const T* q, const T* qd, const T* qdes,
+             const T* qddes, const T* qdddes, const T* a_hat, T* tau, T* adot) const {
+    static_assert(std::is_same_v<G, double>, "the serial chain's law takes double gains");
+    SerialChainSlotineLiLaw<T>(*model, q, qd, qdes, qddes, qdddes, a_hat, g.Kd, g.Lambda,
+                               g.gamma_inv, adapt, tau, adot);
   }
   std::unique_ptr<Controller> MakeController(const SlotineLiOptions& law) const {
     return MakeSerialChainSlotineLi(law, model, "controller");
   }
 };
 
-// The closed loop z' = f(z) for the concrete plant type P and the law, any scalar T.
-template <class P, class Law, typename T>
-void PlantLoop(const P& plant, const Law& law, const Setup& s, const T* z, T* zdot, T* tau_out) {
+// The closed loop z' = f(z) for the concrete plant type P and the law, any scalar T, the law's
+// parameters g as G.
+template <class P, class Law, typename T, typename G>
+void PlantLoop(const P& plant, const Law& law, const Setup& s, const LawParameters<G>& g,
+               const T* z, T* zdot, T* tau_out) {
   constexpr int n = P::kDof;
   const int na = law.Axes(), m = law.Params();
   if (P::kInputs != na)
@@ -99,9 +122,9 @@ void PlantLoop(const P& plant, const Law& law, const Setup& s, const T* z, T* zd
     qddes[i] = T(s.qd_des[i]);
     qdddes[i] = T(s.qdd_des[i]);
   }
-  for (int j = 0; j < m; ++j) a_fixed[j] = T(s.law.a_hat0[j]);
+  for (int j = 0; j < m; ++j) a_fixed[j] = T(g.a_hat0[j]);
   const T* a_hat = s.estimate_states ? z + nx : a_fixed.data();
-  law.Apply(s.law, qc.data(), qcd.data(), qdes.data(), qddes.data(), qdddes.data(), a_hat,
+  law.Apply(g, s.law.adapt, qc.data(), qcd.data(), qdes.data(), qddes.data(), qdddes.data(), a_hat,
             tau.data(), adot.data());
   std::vector<T> p(s.p.begin(), s.p.end());
   plant.DerivativesT(T(s.t), z, tau.data(), p.data(), zdot);
@@ -112,8 +135,9 @@ void PlantLoop(const P& plant, const Law& law, const Setup& s, const T* z, T* zd
 }
 
 // The design model  I_i qc_i'' = tau_i  per axis under the law; z = [qc, qc', a_hat].
-template <class Law, typename T>
-void DesignLoop(const Law& law, const Setup& s, const T* z, T* zdot, T* tau_out) {
+template <class Law, typename T, typename G>
+void DesignLoop(const Law& law, const Setup& s, const LawParameters<G>& g, const T* z, T* zdot,
+                T* tau_out) {
   const int na = law.Axes(), m = law.Params();
   std::vector<T> qdes(na), qddes(na), qdddes(na), tau(na), adot(m), a_fixed(m);
   for (int i = 0; i < na; ++i) {
@@ -121,9 +145,9 @@ void DesignLoop(const Law& law, const Setup& s, const T* z, T* zdot, T* tau_out)
     qddes[i] = T(s.qd_des[i]);
     qdddes[i] = T(s.qdd_des[i]);
   }
-  for (int j = 0; j < m; ++j) a_fixed[j] = T(s.law.a_hat0[j]);
+  for (int j = 0; j < m; ++j) a_fixed[j] = T(g.a_hat0[j]);
   const T* a_hat = s.estimate_states ? z + 2 * na : a_fixed.data();
-  law.Apply(s.law, z, z + na, qdes.data(), qddes.data(), qdddes.data(), a_hat, tau.data(),
+  law.Apply(g, s.law.adapt, z, z + na, qdes.data(), qddes.data(), qdddes.data(), a_hat, tau.data(),
             adot.data());
   for (int i = 0; i < na; ++i) {
     zdot[i] = z[na + i];
@@ -133,6 +157,37 @@ void DesignLoop(const Law& law, const Setup& s, const T* z, T* zdot, T* tau_out)
     for (int j = 0; j < m; ++j) zdot[2 * na + j] = adot[j];
   if (tau_out)
     for (int i = 0; i < na; ++i) tau_out[i] = tau[i];
+}
+
+// The linearisation point's lag and LuGre states and the command tau* there, for any scalar T
+// (double; GainDual for their motion with the gains). On entry z holds the positions, rates and
+// estimates, the lag and LuGre states zero.
+template <class P, class Law, typename T>
+void PlantEquilibrium(const P& plant, const Law& law, const Setup& s, const LawParameters<T>& g,
+                      std::vector<T>* z_io, T* tau_star) {
+  std::vector<T>& z = *z_io;
+  const int n = plant.NumDof();
+  std::vector<T> zdot(z.size());
+  PlantLoop<P, Law, T, T>(plant, law, s, g, z.data(), zdot.data(), tau_star);
+  // Lags at their equilibrium y = tau(z*), y' = 0 (tau does not depend on lag states).
+  for (int i = 0; i < plant.NumInputs(); ++i) {
+    const int so = plant.LagStateOffset(i);
+    if (so < 0) continue;
+    z[so] = tau_star[i];
+    z[so + 1] = T(0.0);
+  }
+  // LuGre z_j at dz_j/dt = 0; dz_j/dt is affine in z_j and independent of the other z.
+  std::vector<T> z1 = z, zdot1(z.size());
+  for (int j = 0; j < n; ++j)
+    if (plant.LuGreStateOffset(j) >= 0) z1[plant.LuGreStateOffset(j)] = T(1.0);
+  PlantLoop<P, Law, T, T>(plant, law, s, g, z.data(), zdot.data(), nullptr);
+  PlantLoop<P, Law, T, T>(plant, law, s, g, z1.data(), zdot1.data(), nullptr);
+  for (int j = 0; j < n; ++j) {
+    const int zo = plant.LuGreStateOffset(j);
+    if (zo < 0) continue;
+    const T slope = zdot1[zo] - zdot[zo];
+    z[zo] = slope != T(0.0) ? T(-zdot[zo] / slope) : T(0.0);
+  }
 }
 
 // The plant the linearisation uses: the config's, or a copy without friction and/or lags.
@@ -214,10 +269,87 @@ bool LinearisationOptions::IsValid(std::string* why) const {
 
 namespace {
 
-// The linearisation for one control law (RegressorLaw or SerialChainLaw).
+using DualJet = ceres::Jet<GainDual, kMaxStates>;
+
+// d A / d directions of theta (LineariseWithGainDerivatives), kGainDualDirections at a time: the
+// law's parameters as GainDuals seeded with d_theta, the linearisation point z* (from z_start, as
+// LineariseWith builds it) moving with them, and the closed loop on Jet<GainDual> seeded with the
+// states; fj[r].v[k].v[w] = d A(r, k) / d direction w. Empty for a law without templated gains.
+template <class Law>
+std::vector<Eigen::MatrixXd> GainDerivatives(const SimulationConfig& c,
+                                             const LinearisationOptions& o, const Law& law,
+                                             const Setup& s, const std::vector<double>& z_start,
+                                             const std::vector<double>& d_theta, int count) {
+  if constexpr (Law::kStaticAxes < 0) {
+    return {};
+  } else {
+    const int na = law.Axes(), m = law.Params(), nz = static_cast<int>(z_start.size());
+    const SlotineLiOptions& so = c.controller_options;
+    const int theta_size = static_cast<int>(so.gains.Kd.size() + so.gains.Lambda.size() +
+                                            so.gamma_inv.size() + so.a_hat0.size());
+    if (static_cast<int>(so.gains.Kd.size()) != na || static_cast<int>(so.a_hat0.size()) != m ||
+        count < 0 || static_cast<int>(d_theta.size()) != theta_size * count)
+      Fail("gain derivatives: d_theta has " + std::to_string(d_theta.size()) +
+           " entries; expected " + std::to_string(theta_size) + " x " + std::to_string(count));
+    // Which of theta the linearised law sees (LineariseWith's estimates): Kd and Lambda always,
+    // Gamma^-1 when it has an entry per estimate, a_hat(0) only in pd mode from a pd config.
+    const bool gamma_from_theta = static_cast<int>(so.gamma_inv.size()) == m;
+    const bool a_hat_from_theta = o.mode == LinearisationOptions::kPd &&
+                                  o.pd_friction_compensation < 0 && c.controller_type == "pd";
+    std::vector<Eigen::MatrixXd> dA(static_cast<std::size_t>(count), Eigen::MatrixXd::Zero(nz, nz));
+    for (int first = 0; first < count; first += kGainDualDirections) {
+      const int width = std::min(kGainDualDirections, count - first);
+      auto dual = [&](double value, int row) {
+        GainDual d(value);
+        if (row >= 0)
+          for (int w = 0; w < width; ++w) d.v[w] = d_theta[row * count + first + w];
+        return d;
+      };
+      std::vector<GainDual> Kd, Lambda, gamma, a_hat0;
+      for (int i = 0; i < na; ++i) {
+        Kd.push_back(dual(s.law.gains.Kd[i], i));
+        Lambda.push_back(dual(s.law.gains.Lambda[i], na + i));
+      }
+      for (int j = 0; j < m; ++j) {
+        gamma.push_back(dual(s.law.gamma_inv[j], gamma_from_theta ? 2 * na + j : -1));
+        a_hat0.push_back(dual(s.law.a_hat0[j], a_hat_from_theta ? 2 * na + m + j : -1));
+      }
+      const LawParameters<GainDual> g{Kd.data(), Lambda.data(), gamma.data(), a_hat0.data()};
+      std::vector<GainDual> z(z_start.begin(), z_start.end());
+      std::vector<DualJet> zj(nz), fj(nz);
+      auto seed = [&] {
+        for (int k = 0; k < nz; ++k) zj[k] = DualJet(z[k], k);
+      };
+      if (o.design_model_plant) {
+        seed();
+        DesignLoop<Law, DualJet, GainDual>(law, s, g, zj.data(), fj.data(), nullptr);
+      } else {
+        VisitPlant(*s.plant, [&](const auto& concrete) {
+          using P = std::decay_t<decltype(concrete)>;
+          // Only the plants the law can drive (LineariseWith has checked the sizes).
+          if constexpr (P::kInputs == Law::kStaticAxes) {
+            std::vector<GainDual> tau(static_cast<std::size_t>(na));
+            PlantEquilibrium<P, Law, GainDual>(concrete, law, s, g, &z, tau.data());
+            seed();
+            PlantLoop<P, Law, DualJet, GainDual>(concrete, law, s, g, zj.data(), fj.data(),
+                                                 nullptr);
+          }
+        });
+      }
+      for (int w = 0; w < width; ++w)
+        for (int r = 0; r < nz; ++r)
+          for (int k = 0; k < nz; ++k) dA[first + w](r, k) = fj[r].v[k].v[w];
+    }
+    return dA;
+  }
+}
+
+// The linearisation for one control law (RegressorLaw or SerialChainLaw); with d_theta also the
+// derivatives of A along `count` directions of the law's parameters.
 template <class Law>
 Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOptions& o,
-                            const Law& law) {
+                            const Law& law, const std::vector<double>* d_theta = nullptr,
+                            int count = 0) {
   const int na = law.Axes(), m = law.Params();
   Setup s;
   s.t = o.t_s;
@@ -262,7 +394,7 @@ Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOption
   lin.mode = o.mode;
   lin.controller_model = law.Name();
   const ParameterList a_info = law.Info();
-  std::vector<double> z;
+  std::vector<double> z, z_start;  // z*, and z* before the lag and LuGre equilibria
   lin.tau_star.assign(na, 0.0);
 
   if (o.design_model_plant) {
@@ -285,7 +417,8 @@ Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOption
     z = s.q_des;
     z.insert(z.end(), s.qd_des.begin(), s.qd_des.end());
     if (s.estimate_states) z.insert(z.end(), s.law.a_hat0.begin(), s.law.a_hat0.end());
-    DesignLoop<Law, double>(law, s, z.data(), std::vector<double>(z.size()).data(),
+    z_start = z;
+    DesignLoop<Law, double>(law, s, Parameters(s), z.data(), std::vector<double>(z.size()).data(),
                             lin.tau_star.data());
   } else {
     ResolvePlant(c, o, &s);
@@ -312,29 +445,10 @@ Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOption
       z[n + j] = xv[j];
     }
     if (s.estimate_states) z.insert(z.end(), s.law.a_hat0.begin(), s.law.a_hat0.end());
+    z_start = z;
     VisitPlant(plant, [&](const auto& concrete) {
       using P = std::decay_t<decltype(concrete)>;
-      std::vector<double> zdot(z.size());
-      PlantLoop<P, Law, double>(concrete, law, s, z.data(), zdot.data(), lin.tau_star.data());
-      // Lags at their equilibrium y = tau(z*), y' = 0 (tau does not depend on lag states).
-      for (int i = 0; i < plant.NumInputs(); ++i) {
-        const int so = concrete.LagStateOffset(i);
-        if (so < 0) continue;
-        z[so] = lin.tau_star[i];
-        z[so + 1] = 0.0;
-      }
-      // LuGre z_j at dz_j/dt = 0; dz_j/dt is affine in z_j and independent of the other z.
-      std::vector<double> z1 = z, zdot1(z.size());
-      for (int j = 0; j < n; ++j)
-        if (concrete.LuGreStateOffset(j) >= 0) z1[concrete.LuGreStateOffset(j)] = 1.0;
-      PlantLoop<P, Law, double>(concrete, law, s, z.data(), zdot.data(), nullptr);
-      PlantLoop<P, Law, double>(concrete, law, s, z1.data(), zdot1.data(), nullptr);
-      for (int j = 0; j < n; ++j) {
-        const int zo = concrete.LuGreStateOffset(j);
-        if (zo < 0) continue;
-        const double slope = zdot1[zo] - zdot[zo];
-        z[zo] = slope != 0.0 ? -zdot[zo] / slope : 0.0;
-      }
+      PlantEquilibrium<P, Law, double>(concrete, law, s, Parameters(s), &z, lin.tau_star.data());
     });
   }
   if (s.estimate_states) {
@@ -356,14 +470,14 @@ Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOption
   // Captures a copy of the setup: the std::function outlives this call.
   auto shared = std::make_shared<Setup>(s);
   if (o.design_model_plant) {
-    DesignLoop<Law, Jet>(law, s, zj.data(), fj.data(), nullptr);
+    DesignLoop<Law, Jet>(law, s, Parameters(s), zj.data(), fj.data(), nullptr);
     lin.f = [shared, law](const double* zz, double* dz) {
-      DesignLoop<Law, double>(law, *shared, zz, dz, nullptr);
+      DesignLoop<Law, double>(law, *shared, Parameters(*shared), zz, dz, nullptr);
     };
   } else {
     VisitPlant(*s.plant, [&](const auto& concrete) {
       using P = std::decay_t<decltype(concrete)>;
-      PlantLoop<P, Law, Jet>(concrete, law, s, zj.data(), fj.data(), nullptr);
+      PlantLoop<P, Law, Jet>(concrete, law, s, Parameters(s), zj.data(), fj.data(), nullptr);
     });
     // The double closed loop from the runtime interfaces (virtual Plant, Controller).
     SlotineLiOptions law_options = s.law;
@@ -431,12 +545,13 @@ Linearisation LineariseWith(const SimulationConfig& c, const LinearisationOption
       }
     }
   }
+  if (d_theta) lin.A_gain_derivatives = GainDerivatives(c, o, law, s, z_start, *d_theta, count);
   return lin;
 }
 
-}  // namespace
-
-Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o) {
+// Linearise's checks, then f(law) for the config's control law.
+template <class F>
+Linearisation WithLaw(const SimulationConfig& c, const LinearisationOptions& o, F&& f) {
   std::string why;
   if (!o.IsValid(&why)) Fail("linearisation options: " + why);
   if (!c.plant || !c.trajectory) Fail("linearisation: config without plant or trajectory");
@@ -446,11 +561,20 @@ Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o
       "cycle's response or on states updated at control instants; a continuous-time Jacobian of "
       "it does not exist (`poles` analyses its sampled-loop map instead: docs/poles.md, "
       "'Discrete-time loops')");
-  if (c.chain_controller_model)
-    return LineariseWith(c, o, SerialChainLaw{c.chain_controller_model});
-  return VisitRegressor(c.controller_options.model, "controller.model", [&](auto regressor) {
-    return LineariseWith(c, o, RegressorLaw<decltype(regressor)>{});
-  });
+  if (c.chain_controller_model) return f(SerialChainLaw{c.chain_controller_model});
+  return VisitRegressor(c.controller_options.model, "controller.model",
+                        [&](auto regressor) { return f(RegressorLaw<decltype(regressor)>{}); });
+}
+
+}  // namespace
+
+Linearisation Linearise(const SimulationConfig& c, const LinearisationOptions& o) {
+  return WithLaw(c, o, [&](const auto& law) { return LineariseWith(c, o, law); });
+}
+
+Linearisation LineariseWithGainDerivatives(const SimulationConfig& c, const LinearisationOptions& o,
+                                           const std::vector<double>& d_theta, int count) {
+  return WithLaw(c, o, [&](const auto& law) { return LineariseWith(c, o, law, &d_theta, count); });
 }
 
 }  // namespace adaptune

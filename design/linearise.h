@@ -85,10 +85,28 @@ struct Linearisation {
   // The double-precision closed loop z' = f(z, t_s) built from the runtime Plant and Controller
   // (independent of the autodiff path; for cross-checks and simulation of the linearised loop).
   std::function<void(const double* z, double* zdot)> f;
+  // LineariseWithGainDerivatives only: d A / d direction j of the law's parameters, one nz x nz
+  // matrix per direction [1/s per unit of the direction]; empty otherwise, and when the law's
+  // gains cannot be differentiated (the serial chain's law).
+  std::vector<Eigen::MatrixXd> A_gain_derivatives;
 };
 
 // Linearises the closed loop of `config` at options.t_s. Throws std::invalid_argument (naming the
 // option) for invalid options or sizes that do not fit the config.
 Linearisation Linearise(const SimulationConfig& config, const LinearisationOptions& options);
+
+// Linearise, and the derivatives of A along `count` directions of the law's parameters
+// theta = [Kd (axes), Lambda (axes), Gamma^-1 (estimates), a_hat(0) (estimates)] of
+// config.controller_options (d_theta row-major theta.size() x count, the layout of
+// design/design_gradient.h's GainSensitivity) into A_gain_derivatives. Exact up to rounding:
+// nested forward-mode Jets (ceres::Jet over the states whose scalar carries the directions,
+// design/gain_dual.h) through the law, the plant and the motion of the linearisation point with
+// the gains (actuator-lag states at tau*, LuGre states). The linearised law sees K_d and Lambda in
+// every mode, Gamma^-1 in adaptive mode and a_hat(0) only in pd mode of a pd config (elsewhere the
+// estimates are a*, which do not move with theta). A itself is the same as Linearise's. Throws as
+// Linearise, and std::invalid_argument when d_theta does not have theta.size() x count entries.
+Linearisation LineariseWithGainDerivatives(const SimulationConfig& config,
+                                           const LinearisationOptions& options,
+                                           const std::vector<double>& d_theta, int count);
 
 }  // namespace adaptune
