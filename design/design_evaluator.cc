@@ -149,6 +149,18 @@ DesignPointResult DesignEvaluator::EvaluateValues(const std::vector<double>& val
 
 std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
     const std::vector<std::vector<double>>& points) const {
+  return EvaluatePoints(points, true);
+}
+
+bool DesignEvaluator::ConstraintsReadPoleKinds() const {
+  for (const PoleConstraint& pc : problem_.constraints.poles)
+    if (pc.max_adaptation_fraction > 0) return true;
+  return false;
+}
+
+std::vector<DesignPointResult> DesignEvaluator::EvaluatePoints(
+    const std::vector<std::vector<double>>& points, bool pole_kinds) const {
+  const bool kinds_by_branch = pole_kinds || ConstraintsReadPoleKinds();
   const int np = static_cast<int>(points.size());
   const int ns = static_cast<int>(problem_.scenarios.size());
   std::vector<DesignPointResult> results(np);
@@ -246,7 +258,7 @@ std::vector<DesignPointResult> DesignEvaluator::EvaluateValues(
       sr.value += sr.effort_value;
       if (!sum.IsUsable() || !std::isfinite(sr.value)) sr.value = ob.diverged_value;
     } else {
-      RunPoleCheck(*bases[p], &r.poles[k - ns]);
+      RunPoleCheck(*bases[p], &r.poles[k - ns], kinds_by_branch);
     }
   };
   // Slots of points that could not be built stay as they are on every process.
@@ -333,7 +345,8 @@ std::vector<double> DesignEvaluator::PoleCheckRows(const SimulationConfig& base,
     PoleCheck c = pc;
     std::vector<double> v;
     try {
-      RunPoleCheck(BuildConfig(problem_, FromCoordinates(x), nullptr), &c);
+      RunPoleCheck(BuildConfig(problem_, FromCoordinates(x), nullptr), &c,
+                   ConstraintsReadPoleKinds());
     } catch (const std::invalid_argument&) {
       c.ok = false;
     }
@@ -373,7 +386,8 @@ SimulationOptions DesignEvaluator::ScenarioOptions(const SimulationConfig& c) co
   return o;
 }
 
-void DesignEvaluator::RunPoleCheck(const SimulationConfig& c, PoleCheck* out) const {
+void DesignEvaluator::RunPoleCheck(const SimulationConfig& c, PoleCheck* out,
+                                   bool kinds_by_branch) const {
   PoleCheck& pc = *out;
   const PoleConstraint& spec = problem_.constraints.poles[pc.constraint];
   LinearisationOptions lo = spec.options;
@@ -381,7 +395,9 @@ void DesignEvaluator::RunPoleCheck(const SimulationConfig& c, PoleCheck* out) co
   lo.a_star = c.controller_model_parameters;
   for (double& a : lo.a_star) a *= spec.a_star_fraction;
   try {
-    pc.analysis = AnalysePoles(Linearise(c, lo));
+    PoleAnalysisOptions options;
+    options.kinds_by_branch = kinds_by_branch;
+    pc.analysis = AnalysePoles(Linearise(c, lo), options);
     pc.ok = true;
   } catch (const std::exception& e) {
     pc.error = e.what();
@@ -476,7 +492,9 @@ void DesignEvaluator::EvaluateBatch(const std::vector<std::vector<double>>& coor
                                     std::vector<Evaluation>* out) const {
   std::vector<std::vector<double>> values;
   for (const auto& x : coordinates) values.push_back(FromCoordinates(x));
-  const std::vector<DesignPointResult> results = EvaluateValues(values);
+  // The optimiser reads only the constraint values: the poles' kinds (for the reports) only where
+  // a constraint needs them.
+  const std::vector<DesignPointResult> results = EvaluatePoints(values, false);
   const bool epigraph = problem_.objective.epigraph;
   const std::size_t n = problem_.variables.size();
   out->assign(results.size(), Evaluation{});

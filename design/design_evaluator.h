@@ -85,7 +85,7 @@ class DesignEvaluator {
   std::vector<double> ToCoordinates(const std::vector<double>& values) const;
   std::vector<double> FromCoordinates(const std::vector<double>& coordinates) const;
 
-  // Evaluates points given in physical values.
+  // Evaluates points given in physical values (the pole checks with their full analysis).
   std::vector<DesignPointResult> EvaluateValues(
       const std::vector<std::vector<double>>& values) const;
   DesignPointResult EvaluateValues(const std::vector<double>& values) const;
@@ -125,7 +125,14 @@ class DesignEvaluator {
   // decimation, inter-sample metrics).
   SimulationOptions ScenarioOptions(const SimulationConfig& c) const;
   std::vector<PoleCheck> PoleChecks() const;  // one unevaluated check per constraint and time
-  void RunPoleCheck(const SimulationConfig& base, PoleCheck* pc) const;
+  // kinds_by_branch: the poles' kinds as AnalysePoles gives them by default; false: by
+  // participation (the figures other than the adaptation fraction are the same).
+  void RunPoleCheck(const SimulationConfig& base, PoleCheck* pc, bool kinds_by_branch = true) const;
+  // EvaluateValues, with the pole checks' kinds by branch only when `pole_kinds` (else only where
+  // a constraint bounds the adaptation fraction, which reads them).
+  std::vector<DesignPointResult> EvaluatePoints(const std::vector<std::vector<double>>& values,
+                                                bool pole_kinds) const;
+  bool ConstraintsReadPoleKinds() const;
   void AppendPoleConstraints(const std::vector<PoleCheck>& poles, std::vector<double>* c) const;
   // One check's constraint values (1 where its linearisation failed).
   void AppendCheckConstraints(const PoleCheck& pc, std::vector<double>* c) const;

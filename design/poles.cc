@@ -238,7 +238,8 @@ PoleAnalysis AnalysePoles(const Linearisation& lin, const PoleAnalysisOptions& o
   // Adaptive loops: kinds by continuation in the adaptation gain (participation mixes control
   // and estimate coordinates once adaptation couples them, so it labels almost every pole
   // "control" there).
-  const bool by_branch = lin.mode == LinearisationOptions::kAdaptive && lin.num_estimates > 0 &&
+  const bool by_branch = options.kinds_by_branch && lin.mode == LinearisationOptions::kAdaptive &&
+                         lin.num_estimates > 0 &&
                          static_cast<Eigen::Index>(lin.state_kinds.size()) == nz;
   const std::vector<StateKind> branch =
       by_branch ? BranchKinds(lin, B, B.inverse(), kinds, lambda) : std::vector<StateKind>();

@@ -17,6 +17,10 @@ struct PoleAnalysisOptions {
   // f_s >= without_observer_factor * f_max without (thesis §4.6: 2-4x and 10x) [-]; > 0.
   double with_observer_factor = 4.0;
   double without_observer_factor = 10.0;
+  // true (default): an adaptive loop's kinds by continuation in the adaptation gain (Pole::kind);
+  // false: by participation alone, without the continuation and its dozens of eigensolves. The
+  // eigenvalues, their order and every figure except kind, share and note are the same either way.
+  bool kinds_by_branch = true;
   bool IsValid(std::string* why) const;
 };
 

@@ -4,7 +4,7 @@
 // the nested automatic derivatives of A against central differences of the linearisation (W1 with
 // the motor lag, whose states move with the gains), the optimiser's pole rows on the W1 problem
 // against central differences of the pole analysis, and the fall-back to differences at a
-// repeated eigenvalue.
+// repeated eigenvalue; the optimiser's evaluations without the pole kinds.
 #include "design/pole_sensitivity.h"
 
 #include <gtest/gtest.h>
@@ -223,6 +223,35 @@ TEST(PoleSensitivity, W1PoleRowsMatchCentralDifferencesOfThePoleAnalysis) {
   }
   EXPECT_EQ(ev.NumPoleRowChecks(), 8);
   EXPECT_EQ(ev.NumPoleDifferenceFallbacks(), 0);
+}
+
+// The optimiser's evaluations skip the continuation that classifies an adaptive loop's poles by
+// branch (no W1 constraint reads the kinds): the eigenvalues, their order and the constraint
+// values are bit for bit those of the full analysis.
+TEST(PoleSensitivity, OptimiserEvaluationsWithoutBranchKindsGiveTheSameConstraints) {
+  const DesignProblem problem = LoadDesignProblem(Examples() + "design_rt_robot_w1.yaml");
+  DesignEvaluator ev(problem);
+  const std::vector<double> values = {12.0, 1.2, 5.0, 1000.0};
+  const SimulationConfig c = BuildConfig(problem, values, nullptr);
+  LinearisationOptions o;
+  o.t_s = 0.5;
+  o.include_actuator_states = false;
+  const Linearisation lin = Linearise(c, o);
+  PoleAnalysisOptions quick;
+  quick.kinds_by_branch = false;
+  const PoleAnalysis full = AnalysePoles(lin), fast = AnalysePoles(lin, quick);
+  ASSERT_EQ(full.poles.size(), fast.poles.size());
+  for (std::size_t k = 0; k < full.poles.size(); ++k) {
+    EXPECT_EQ(full.poles[k].re, fast.poles[k].re) << k;
+    EXPECT_EQ(full.poles[k].im, fast.poles[k].im) << k;
+    EXPECT_EQ(full.poles[k].damping_ratio, fast.poles[k].damping_ratio) << k;
+  }
+  const OptimizationProblem op = ev.MakeOptimizationProblem();
+  std::vector<Evaluation> e;
+  op.evaluate_batch({ev.ToCoordinates(values)}, &e);
+  const DesignPointResult r = ev.EvaluateValues(values);
+  for (std::size_t i = 0; i < r.constraints.size(); ++i)
+    EXPECT_EQ(e.at(0).constraints[i], r.constraints[i]) << ev.ConstraintNames()[i];
 }
 
 }  // namespace
