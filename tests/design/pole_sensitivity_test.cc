@@ -247,9 +247,11 @@ TEST(PoleSensitivity, OptimiserEvaluationsWithoutBranchKindsGiveTheSameConstrain
     EXPECT_EQ(full.poles[k].damping_ratio, fast.poles[k].damping_ratio) << k;
   }
   const OptimizationProblem op = ev.MakeOptimizationProblem();
+  const std::vector<double> x = ev.ToCoordinates(values);
   std::vector<Evaluation> e;
-  op.evaluate_batch({ev.ToCoordinates(values)}, &e);
-  const DesignPointResult r = ev.EvaluateValues(values);
+  op.evaluate_batch({x}, &e);
+  const DesignPointResult r = ev.EvaluateValues(ev.FromCoordinates(x));  // the same point
+  ASSERT_EQ(r.constraints.size(), 5u);
   for (std::size_t i = 0; i < r.constraints.size(); ++i)
     EXPECT_EQ(e.at(0).constraints[i], r.constraints[i]) << ev.ConstraintNames()[i];
 }
