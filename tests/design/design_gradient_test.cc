@@ -213,7 +213,7 @@ TEST(ExactGradient, BadGradientOptionNamesFieldAndChoices) {
   }
 }
 
-// The optimiser's derivatives (epigraph rows, pole rows by central differences, chain rule of
+// The optimiser's derivatives (epigraph rows, pole rows by eigenvalue sensitivities, chain rule of
 // the log-scaled variables) against central differences of the optimiser's own evaluations.
 TEST(ExactGradient, OptimizerDerivativesMatchDifferencesOfTheEvaluations) {
   const DesignProblem problem = Load("design_rt_robot_w1.yaml", {"optimizer.gradient=exact"});
