@@ -15,12 +15,14 @@
 
 #include "cli/app.h"
 #include "cli/checks.h"
+#include "cli/core/pipeline_schema.h"
 #include "cli/design.h"
 #include "cli/emit.h"
 #include "cli/identify.h"
 #include "cli/poles.h"
 #include "cli/simulate.h"
 #include "data/atomic_write.h"
+#include "data/config_schema.h"
 #include "data/plot/html_report.h"
 #include "data/sha256.h"
 #include "data/sim_config.h"
@@ -195,31 +197,31 @@ PipelineSpec LoadPipeline(const PipelineOptions& o) {
   SplitOverrides(o.overrides, &file_overrides, &step_overrides);
   const Field root = LoadYamlFile(o.pipeline, file_overrides);
   if (!root.IsMap()) root.Fail("a map with the steps simulate, identify, design, emit, poles");
-  root.CheckKeys({"description", "simulate", "identify", "design", "emit", "poles"});
+  const PipelineSchema& file_schema = PipelineFileSchema();
+  schema::Validate(root, file_schema.root);  // keys, types, ranges and choices of the whole file
   PipelineSpec s;
   s.source = o.pipeline;
   const std::string dir = fs::path(o.pipeline).parent_path().string();
   s.description = root.String("description", "");
 
-  const auto step = [&](const std::string& name, const std::set<std::string>& keys) -> Field {
+  const auto step = [&](const std::string& name, const schema::Section& section) -> Field {
     const Field f = root[name];
     if (!f.IsDefined()) return f;
-    if (!f.IsMap()) f.Fail("a map (keys: " + Join({keys.begin(), keys.end()}) + ")");
-    f.CheckKeys(keys);
+    schema::CheckKeys(f, section);
     StepSpec& st = s.Step(name);
     st.enabled = true;
     st.overrides = SetEntries(f["set"]);
     return f;
   };
 
-  const Field sim = step("simulate", {"config", "set", "log_format"});
+  const Field sim = step("simulate", file_schema.simulate);
   if (s.simulate.enabled) {
     s.simulate.file = ResolveFile(sim["config"], dir);
     s.log_format = sim.String("log_format", "csv");
     if (s.log_format != "csv" && s.log_format != "mat") sim["log_format"].Fail("csv or mat");
   }
 
-  const Field id = step("identify", {"spec", "set", "log_field", "expect", "rtol"});
+  const Field id = step("identify", file_schema.identify);
   if (s.identify.enabled) {
     s.identify.file = ResolveFile(id["spec"], dir);
     if (id["log_field"].IsDefined()) {
@@ -233,7 +235,7 @@ PipelineSpec LoadPipeline(const PipelineOptions& o) {
     if (id["rtol"].IsDefined() && !(s.rtol >= 0.0)) id["rtol"].Fail(">= 0");
   }
 
-  const Field de = step("design", {"problem", "set", "fitted_parameters", "expect_objective_max"});
+  const Field de = step("design", file_schema.design);
   if (s.design.enabled) {
     s.design.file = ResolveFile(de["problem"], dir);
     const Field fp = de["fitted_parameters"];
@@ -270,7 +272,7 @@ PipelineSpec LoadPipeline(const PipelineOptions& o) {
     }
   };
 
-  const Field em = step("emit", {"formats", "name", "config", "set"});
+  const Field em = step("emit", file_schema.emit);
   if (s.emit.enabled) {
     controller_input(em, s.emit);
     if (em["formats"].IsDefined()) s.formats = em["formats"].AsStrings();
@@ -284,7 +286,7 @@ PipelineSpec LoadPipeline(const PipelineOptions& o) {
     s.emit_name = em.String("name", s.emit_name);
   }
 
-  const Field po = step("poles", {"at_s", "mode", "design_model", "sampled", "config", "set"});
+  const Field po = step("poles", file_schema.poles);
   if (s.poles.enabled) {
     controller_input(po, s.poles);
     if (!po["at_s"].IsDefined()) po.FailMessage("at_s (the frozen times [s]) is required");
@@ -744,7 +746,7 @@ std::string Brief(const StepRecord& r) {
 // index.html: the step table, then per step its commands, report text and figures, and links to
 // every file written.
 plot::ReportPage HtmlPage(const PipelineSpec& s, const std::vector<StepRecord>& records,
-                            int exit_code) {
+                          int exit_code) {
   plot::ReportPage page;
   page.title = "adaptune pipeline " + s.source;
   page.tool = std::string("adaptune ") + ADAPTUNE_VERSION;

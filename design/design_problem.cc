@@ -1,17 +1,22 @@
 #include "design/design_problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <set>
 #include <sstream>
 
+#include "data/config_schema.h"
+#include "design/design_problem_schema.h"
 #include "design/design_scenarios.h"
 #include "design/optimizer_config.h"
 #include "design/rfpt_design.h"
 
 namespace adaptune {
 namespace {
+
+const DesignSchema& S() { return DesignProblemSchema(); }
 
 std::string FlowText(const YAML::Node& value) {
   YAML::Emitter e;
@@ -67,7 +72,7 @@ void ApplyAll(YAML::Node node, const std::vector<std::string>& assignments) {
 // `node` (which is updated).
 DesignScenario ParseScenario(const Field& f, YAML::Node node, const std::string& fallback_name) {
   if (!f.IsMap()) f.Fail("a map {name, set, scale, weight}");
-  f.CheckKeys({"name", "set", "scale", "weight", "corners", "samples"});  // (generators: above)
+  schema::CheckKeys(f, S().scenario);
   DesignScenario s;
   s.name = f.String("name", fallback_name);
   s.weight = f.Double("weight", 1.0);
@@ -167,7 +172,7 @@ std::string Percent(double v) {
 // `node`: the scenarios it stands for.
 std::vector<DesignScenario> ExpandGenerator(const Field& f, const YAML::Node& node,
                                             const std::string& base_source) {
-  f.CheckKeys({"name", "corners", "samples", "weight"});
+  f.CheckKeys({"name", "corners", "samples", "weight"});  // a generator: no set or scale
   const bool corners = f["corners"].IsDefined();
   if (corners == f["samples"].IsDefined())
     f.FailMessage("a generator has either corners or samples, not both");
@@ -188,7 +193,7 @@ std::vector<DesignScenario> ExpandGenerator(const Field& f, const YAML::Node& no
   if (corners) {
     const Field g = f["corners"];
     if (!g.IsMap()) g.Fail("a map {parameters, percent, mode}");
-    g.CheckKeys({"parameters", "percent", "mode"});
+    schema::CheckKeys(g, S().corners);
     const auto targets = GeneratorTargets(g["parameters"], c);
     const double pct = g["percent"].AsDouble();
     if (!(pct > 0 && pct < 100)) g["percent"].Fail("a percentage in (0, 100)");
@@ -216,7 +221,7 @@ std::vector<DesignScenario> ExpandGenerator(const Field& f, const YAML::Node& no
   }
   const Field g = f["samples"];
   if (!g.IsMap()) g.Fail("a map {from, parameters, count, seed, center}");
-  g.CheckKeys({"from", "parameters", "count", "seed", "center"});
+  schema::CheckKeys(g, S().samples);
   const int count = g.Int("count", 0);
   if (count < 1 || static_cast<std::size_t>(count) > kMaxDesignScenarios)
     g["count"].Fail("within [1, " + std::to_string(kMaxDesignScenarios) + "] samples");
@@ -296,6 +301,7 @@ std::vector<DesignScenario> ExpandGenerator(const Field& f, const YAML::Node& no
 std::vector<DesignScenario> ExpandEntry(const Field& f, YAML::Node node,
                                         const std::string& fallback_name,
                                         const std::string& base_source) {
+  schema::Validate(f, S().scenario);
   if (f.IsMap() && (f["corners"].IsDefined() || f["samples"].IsDefined())) {
     std::vector<DesignScenario> out = ExpandGenerator(f, node, base_source);
     for (const auto& s : out)  // checked here so that the message names the generator entry
@@ -337,7 +343,7 @@ std::vector<DesignScenario> ParseScenarios(const Field& f, const YAML::Node& bas
         out.push_back(std::move(s));
     if (out.size() > kMaxDesignScenarios) TooManyScenarios(f, f.Size());
   } else if (f.IsMap()) {
-    f.CheckKeys({"product"});
+    schema::CheckKeys(f, S().product);
     const Field p = f["product"];
     if (!p.IsSequence() || p.Size() == 0) p.Fail("a non-empty list of factor lists");
     // Cartesian product, the last factor varying fastest; names joined by '/'.
@@ -397,7 +403,7 @@ void ParseContraction(const Field& f, const SimulationConfig& base, const YAML::
                       ContractionConstraint* out) {
   if (!f.IsDefined()) return;
   if (!f.IsMap()) f.Fail("a map {max_abs, window_s}");
-  f.CheckKeys({"max_abs", "window_s"});
+  schema::CheckKeys(f, S().contraction);
   try {
     out->channels = ContractionChannels(base, base_node);
   } catch (const std::invalid_argument& e) {
@@ -493,8 +499,9 @@ SimulationConfig BuildConfig(const DesignProblem& problem, const std::vector<dou
 }
 
 DesignProblem ParseDesignProblem(const Field& root) {
-  root.CheckKeys(
-      {"description", "base", "scenarios", "variables", "objective", "constraints", "optimizer"});
+  // The whole document against the schema first (the base and the scenario entries are checked
+  // as they are read: the simulate schema, the scenario entry's).
+  schema::Validate(root, S().root);
   DesignProblem p;
   p.source = root.File();
   const std::string dir = std::filesystem::path(p.source).parent_path().string();
@@ -505,7 +512,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   const bool from_file = bf.IsScalar() || (bf.IsMap() && bf["config"].IsDefined());
   if (from_file) {
     const Field ff = bf.IsScalar() ? bf : bf["config"];
-    if (bf.IsMap()) bf.CheckKeys({"config", "set"});
+    if (bf.IsMap()) schema::Validate(bf, S().base_file);
     std::string path = ff.AsString();
     if (!std::filesystem::path(path).is_absolute() && !dir.empty())
       path = (std::filesystem::path(dir) / path).string();
@@ -569,7 +576,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   for (std::size_t i = 0; i < vf.Size(); ++i) {
     const Field f = vf.At(i);
     if (!f.IsMap()) f.Fail("a map {name, path, complement_path, lower, upper, x0, scale}");
-    f.CheckKeys({"name", "path", "complement_path", "lower", "upper", "x0", "scale"});
+    schema::CheckKeys(f, S().variable);
     DesignVariable v;
     v.paths = StringOrList(f["path"]);
     v.name = f.String("name", v.paths[0]);
@@ -637,7 +644,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   // --- objective ---------------------------------------------------------------------------
   const Field of = root["objective"];
   if (!of.IsMap()) of.Fail("a map {terms, aggregate, epigraph, window_s, effort, diverged_value}");
-  of.CheckKeys({"terms", "aggregate", "epigraph", "window_s", "effort", "diverged_value"});
+  schema::CheckKeys(of, S().objective);
   DesignObjective& ob = p.objective;
   const std::string agg = of.String("aggregate", "worst_case");
   if (agg == "worst_case")
@@ -663,7 +670,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   for (std::size_t i = 0; i < tf.Size(); ++i) {
     const Field t = tf.At(i);
     if (!t.IsMap()) t.Fail("a map {output, metric, over, at, scale, weight}");
-    t.CheckKeys({"output", "metric", "over", "at", "scale", "weight"});
+    schema::CheckKeys(t, S().term);
     ObjectiveTerm term;
     term.output = t["output"].AsString();
     bool known = false;
@@ -692,7 +699,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
   }
   const Field ef = of["effort"];
   if (ef.IsDefined()) {
-    ef.CheckKeys({"weight", "scale"});
+    schema::CheckKeys(ef, S().effort);
     ob.effort_weight = ef.Double("weight", 0.0);
     if (!(ob.effort_weight >= 0)) ef["weight"].Fail(">= 0");
     ob.effort_scale = ef["scale"].AsDoubles();
@@ -706,7 +713,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
 
   // --- constraints -------------------------------------------------------------------------
   const Field cf = root["constraints"];
-  cf.CheckKeys({"all_stable", "poles", "peak_command", "contraction"});
+  schema::CheckKeys(cf, S().constraints);
   p.constraints.all_stable = cf.Bool("all_stable", true);
   if (cf["peak_command"].IsDefined()) {
     std::vector<double> lim = cf["peak_command"].AsDoubles();
@@ -725,9 +732,7 @@ DesignProblem ParseDesignProblem(const Field& root) {
     for (std::size_t i = 0; i < pf.Size(); ++i) {
       const Field f = pf.At(i);
       if (!f.IsMap()) f.Fail("a map {at_s, mode, ...}");
-      f.CheckKeys({"at_s", "mode", "plant_without_coulomb", "include_actuator_states",
-                   "design_model_plant", "a_star_fraction", "max_abs_rad_s", "min_damping",
-                   "max_adaptation_fraction", "stable"});
+      schema::CheckKeys(f, S().pole);
       PoleConstraint pc;
       pc.at_s = f["at_s"].AsDoubles();
       if (pc.at_s.empty()) f["at_s"].Fail("a non-empty list of times [s]");
@@ -760,18 +765,13 @@ DesignProblem ParseDesignProblem(const Field& root) {
   // --- optimizer ---------------------------------------------------------------------------
   const Field zf = root["optimizer"];
   OptimizerOptions& o = p.optimizer;
-  ReadOptimizerOptions(zf,
-                       {"bobyqa", "cobyla", "sbplx", "neldermead", "slsqp", "mma", "lbfgs",
-                        "direct-l", "crs2", "isres", "mlsl", "ipopt"},
-                       "one of bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs, direct-l, "
-                       "crs2, isres, mlsl, ipopt",
-                       {"local_algorithm", "penalty_weight", "gradient", "threads"}, &o);
+  const std::vector<std::string>& algorithms = S().optimizer.Find("algorithm")->choices;
+  ReadOptimizerOptions(zf, {algorithms.begin(), algorithms.end()}, "one of " + Join(algorithms),
+                       S().optimizer.Keys(), &o);
   o.local_algorithm = zf.String("local_algorithm", o.local_algorithm);
-  static const std::set<std::string> kLocal = {"bobyqa", "cobyla", "sbplx", "neldermead",
-                                               "slsqp",  "mma",    "lbfgs"};
-  if (!kLocal.count(o.local_algorithm))
-    zf["local_algorithm"].Fail(
-        "a local algorithm: bobyqa, cobyla, sbplx, neldermead, slsqp, mma, lbfgs");
+  const std::vector<std::string>& local = S().optimizer.Find("local_algorithm")->choices;
+  if (std::find(local.begin(), local.end(), o.local_algorithm) == local.end())
+    zf["local_algorithm"].Fail("a local algorithm: " + Join(local));
   o.penalty_weight = zf.Double("penalty_weight", o.penalty_weight);
   if (!(o.penalty_weight >= 0)) zf["penalty_weight"].Fail(">= 0");
   p.threads = zf.Int("threads", p.threads);

@@ -1,15 +1,54 @@
 #include "design/optimizer_config.h"
 
 #include <cstdint>
+#include <sstream>
 
 namespace adaptune {
+namespace {
+
+std::string DefaultText(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<schema::FieldDef> OptimizerOptionFields(const OptimizerOptions& d) {
+  using namespace schema;  // NOLINT: the declarations read as a table
+  return {
+      Integer("max_evaluations", "evaluations in total over all starts")
+          .Default(DefaultText(d.max_evaluations))
+          .AtLeast(1),
+      // (No declared range: the reader's message says what 0 means.)
+      Number("max_time_s", "s", "wall-clock budget (>= 0; 0 = no limit)")
+          .Default(DefaultText(d.max_time_s)),
+      Number("x_tol_rel", "", "relative step tolerance")
+          .Default(DefaultText(d.x_tol_rel))
+          .AtLeast(0),
+      Number("f_tol_rel", "", "relative objective tolerance")
+          .Default(DefaultText(d.f_tol_rel))
+          .AtLeast(0),
+      Integer("num_starts", "starts: x0, then points drawn uniformly within the bounds from seed")
+          .Default(DefaultText(d.num_starts))
+          .AtLeast(1),
+      Integer("seed", "random seed (starts, stochastic algorithms)").Default("1").AtLeast(0),
+      Number("constraint_tol", "", "a point is feasible when every constraint c_i <= this")
+          .Default(DefaultText(d.constraint_tol))
+          .AtLeast(0),
+      Number("fd_step_rel", "", "relative finite-difference step of the gradient-based algorithms")
+          .Default(DefaultText(d.fd_step_rel))
+          .Above(0),
+      Flag("fd_central", "central (instead of forward) finite differences")
+          .Default(d.fd_central ? "true" : "false"),
+  };
+}
 
 void ReadOptimizerOptions(const Field& f, const std::set<std::string>& algorithms,
                           const std::string& algorithm_rule,
                           const std::set<std::string>& extra_keys, OptimizerOptions* o) {
-  std::set<std::string> keys = {"algorithm",   "max_evaluations", "max_time_s", "x_tol_rel",
-                                "f_tol_rel",   "num_starts",      "seed",       "constraint_tol",
-                                "fd_step_rel", "fd_central"};
+  std::set<std::string> keys = {"algorithm"};
+  for (const auto& field : OptimizerOptionFields(*o)) keys.insert(field.key);
   keys.insert(extra_keys.begin(), extra_keys.end());
   f.CheckKeys(keys);
   o->algorithm = f.String("algorithm", o->algorithm);

@@ -5,11 +5,18 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
+#include "data/config_schema.h"
 #include "data/yaml_reader.h"
 #include "design/optimizer.h"
 
 namespace adaptune {
+
+// The schema fields (data/config_schema.h) of the options ReadOptimizerOptions reads besides
+// `algorithm` (whose choices differ by caller), with `defaults`' values as the documented
+// defaults. A caller's schema section lists these; ReadOptimizerOptions takes its keys from them.
+std::vector<schema::FieldDef> OptimizerOptionFields(const OptimizerOptions& defaults);
 
 // Reads algorithm, max_evaluations, max_time_s, x_tol_rel, f_tol_rel, num_starts, seed,
 // constraint_tol, fd_step_rel and fd_central of `f` into `o` (absent fields keep o's values; seed

@@ -2,7 +2,9 @@
 
 #include <stdexcept>
 
+#include "cli/core/pipeline_schema.h"
 #include "data/sim_config_schema.h"
+#include "design/design_problem_schema.h"
 
 namespace adaptune {
 
@@ -13,6 +15,19 @@ const std::vector<ConfigSchemaEntry>& ConfigSchemas() {
        "every file against (`adaptune schema simulate --format markdown`; do not edit by hand). "
        "docs/config.md explains the sections with examples.",
        &SimulateConfigSchema().root},
+      {"design", "adaptune design problem",
+       "The fields of a design problem file (`adaptune design PROBLEM.yaml`), generated from the "
+       "schema the reader checks every problem against (`adaptune schema design --format "
+       "markdown`; do not edit by hand). The base simulate config has the fields of "
+       "[simulate.md](simulate.md). docs/design.md explains the problem with examples.",
+       &DesignProblemSchema().root},
+      {"pipeline", "adaptune pipeline file",
+       "The fields of a pipeline file (`adaptune pipeline PIPELINE.yaml`), generated from the "
+       "schema the reader checks every file against (`adaptune schema pipeline --format "
+       "markdown`; do not edit by hand). Each step's input file has its own schema "
+       "([simulate.md](simulate.md), [design.md](design.md)). docs/pipeline.md explains the "
+       "steps with an example.",
+       &PipelineFileSchema().root},
   };
   return entries;
 }

@@ -179,7 +179,8 @@ TEST(DesignProblem, BadInputNamesFileLineAndRule) {
                              "x0: 4}\n"),
                    "variables[2].x0 = 4; expected x0 within [lower, upper] = [0.5, 3]");
   // A bad aggregate.
-  ExpectThrowsWith(RtProblem("", "aggregate: worst"), "expected worst_case or weighted_mean");
+  ExpectThrowsWith(RtProblem("", "aggregate: worst"),
+                   "aggregate = worst; expected one of worst_case, weighted_mean");
 }
 
 TEST(DesignProblem, BaseErrorsNameTheirOwnFileAndLine) {

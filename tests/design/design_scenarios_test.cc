@@ -255,7 +255,7 @@ TEST(GeneratedScenarios, BadEntriesAreReportedWithTheRule) {
   e = ProblemError("scenarios:\n  - {samples: {from: missing.json, parameters: [P1], count: 2}}\n");
   EXPECT_NE(e.find("missing.json: no such file"), std::string::npos) << e;
   e = ProblemError("scenarios:\n  - {corners: {parameters: [P1], percent: 150}}\n");
-  EXPECT_NE(e.find("percent = 150; expected a percentage in (0, 100)"), std::string::npos) << e;
+  EXPECT_NE(e.find("percent = 150; expected within (0, 100) %"), std::string::npos) << e;
   e = ProblemError(
       "scenarios:\n  - {corners: {parameters: [P1], percent: 5}, samples: {from: x.json}}\n");
   EXPECT_NE(e.find("either corners or samples"), std::string::npos) << e;
