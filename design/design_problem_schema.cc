@@ -25,6 +25,12 @@ FieldDef Forms(std::string key, const Section& section, std::string doc) {
   return f;
 }
 
+// An integer field that counts something: the count's name is its unit ("samples").
+FieldDef Counted(FieldDef f, std::string what) {
+  f.unit = std::move(what);
+  return f;
+}
+
 const char* kInputUnit = "N or N m (the input's)";
 const char* kTargets =
     "the parameters perturbed: a list of plant parameter names (plant.parameters.NAME) or a map "
@@ -63,9 +69,10 @@ DesignSchema::DesignSchema() {
                "an identify report JSON or fitted-parameter YAML (relative to the problem file)")
               .Required(),
           Any("parameters", kTargets).Required(),
-          Integer("count", "number of draws")
-              .Required()
-              .Within(1, static_cast<double>(kMaxDesignScenarios)),
+          Counted(Integer("count", "number of draws")
+                      .Required()
+                      .Within(1, static_cast<double>(kMaxDesignScenarios)),
+                  "samples"),
           Integer("seed", "random seed").Default("1").AtLeast(0),
           Text("center",
                "fit (draws around the fitted values) or base (the draws' deviations from the fit "

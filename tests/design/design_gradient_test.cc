@@ -209,7 +209,7 @@ TEST(ExactGradient, BadGradientOptionNamesFieldAndChoices) {
     const std::string what = e.what();
     EXPECT_NE(what.find("optimizer.gradient"), std::string::npos) << what;
     EXPECT_NE(what.find("adjoint"), std::string::npos) << what;
-    EXPECT_NE(what.find("exact or finite_difference"), std::string::npos) << what;
+    EXPECT_NE(what.find("expected one of finite_difference, exact"), std::string::npos) << what;
   }
 }
 
