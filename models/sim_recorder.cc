@@ -1,5 +1,6 @@
 #include "models/sim_recorder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -9,14 +10,6 @@ void EvaluateDisturbances(const std::vector<DisturbanceSpec>& specs, double t, i
                           double* d) {
   for (int i = 0; i < num_inputs; ++i) d[i] = 0.0;
   for (const auto& ds : specs) d[ds.input] += ds.Evaluate(t);
-}
-
-void Accumulator::Add(double e) {
-  const double a = std::abs(e);
-  if (a > max_abs) max_abs = a;
-  sum_abs += a;
-  sum_sq += e * e;
-  ++n;
 }
 
 ErrorMetrics Accumulator::Get() const {
@@ -85,6 +78,23 @@ SimulationRecorder::SimulationRecorder(const Plant& plant, const std::vector<dou
   const double step = o.mode == ControlMode::kSampled ? o.sample_period_s : o.step_s;
   const auto expected = static_cast<std::size_t>(o.duration_s / step / o.log_every) + 2;
   for (auto& col : log.columns) col.reserve(expected);
+  column_.resize(log.columns.size());
+}
+
+namespace {
+constexpr std::size_t kRowBlock = 512;  // rows added to the columns at a time
+}  // namespace
+
+void SimulationRecorder::GrowRows() {
+  auto& cols = sum_->log.columns;
+  // Within the reserved capacity first (no reallocation), then in blocks.
+  const std::size_t capacity = cols.empty() ? 0 : cols[0].capacity();
+  sized_rows_ = capacity > sized_rows_ ? std::min(capacity, sized_rows_ + kRowBlock)
+                                       : sized_rows_ + kRowBlock;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    cols[c].resize(sized_rows_);
+    column_[c] = cols[c].data();
+  }
 }
 
 void SimulationRecorder::AddChannel(std::string name, std::string unit) {
@@ -93,15 +103,57 @@ void SimulationRecorder::AddChannel(std::string name, std::string unit) {
 }
 
 bool SimulationRecorder::StateOk(const std::vector<double>& v) const {
-  for (double s : v)
-    if (!std::isfinite(s) || std::abs(s) > o_.state_bound) return false;
-  return true;
+  const double bound = o_.state_bound;
+  bool ok = true;
+  for (double s : v) ok &= std::isfinite(s) & !(std::abs(s) > bound);
+  return ok;
+}
+
+bool SimulationRecorder::SignalsFinite() const {
+  bool finite = true;
+  for (const auto* v : {s_.tau, s_.xc, s_.xd, s_.diagnostics})
+    for (double value : *v) finite &= std::isfinite(value);
+  return finite;
+}
+
+bool SimulationRecorder::WriteRow(double t) {
+  if (rows_ == sized_rows_) GrowRows();
+  const std::vector<double>& qd_task = *s_.q_task;
+  const auto& outs = plant_.Outputs();
+  double* const* col = column_.data();
+  const std::size_t r = rows_;
+  std::size_t c = 0;
+  bool finite = true;
+  auto put = [&](double value) { col[c++][r] = value; };
+  auto put_checked = [&](double value) {
+    col[c++][r] = value;
+    finite &= std::isfinite(value);
+  };
+  put(t);
+  for (int i = 0; i < na_; ++i) put(qd_task[i]);
+  for (int j = 0; j < ny_; ++j) put(y_[j]);
+  for (int j = 0; j < ny_; ++j) put(y_[j] - qd_task[outs[j].axis]);
+  for (double value : *s_.tau) put_checked(value);
+  if (has_dist_) {
+    EvaluateDisturbances(o_.disturbances, t, nu_, dist_.data());
+    for (int i = 0; i < nu_; ++i)
+      if (dist_on_[i]) put(dist_[i]);
+  }
+  if (has_sensors_)
+    for (int j = 0; j < n_; ++j) put((*s_.qm)[j]);
+  for (const auto* v : {s_.xc, s_.xd, s_.diagnostics})
+    for (double value : *v) put_checked(value);
+  if (s_.observer)
+    for (int i = 0; i < s_.observer->NumAxes(); ++i) {
+      put(s_.observer->Fed(i)(0));
+      put(s_.observer->Fed(i)(1));
+    }
+  return finite;
 }
 
 bool SimulationRecorder::Record(double t) {
   const std::vector<double>& x = *s_.x;
   const std::vector<double>& qd_task = *s_.q_task;
-  const std::vector<double>& tau = *s_.tau;
   const auto& outs = plant_.Outputs();
   plant_.EvalOutputs(x.data(), p_.data(), y_.data());
   bool ok = StateOk(x);
@@ -121,31 +173,18 @@ bool SimulationRecorder::Record(double t) {
       if (in_window) fine_window_[j].Add(e);
     }
   }
-  for (int i = 0; i < nu_ && finite; ++i) finite = std::isfinite(tau[i]);
-  for (const auto* v : {s_.xc, s_.xd, s_.diagnostics})
-    for (std::size_t j = 0; j < v->size() && finite; ++j) finite = std::isfinite((*v)[j]);
-  if (finite && (sample_index_++ % o_.log_every == 0 || !ok)) {
-    auto& cols = sum_->log.columns;
-    std::size_t c = 0;
-    cols[c++].push_back(t);
-    for (int i = 0; i < na_; ++i) cols[c++].push_back(qd_task[i]);
-    for (int j = 0; j < ny_; ++j) cols[c++].push_back(y_[j]);
-    for (int j = 0; j < ny_; ++j) cols[c++].push_back(y_[j] - qd_task[outs[j].axis]);
-    for (int i = 0; i < nu_; ++i) cols[c++].push_back(tau[i]);
-    if (has_dist_) {
-      EvaluateDisturbances(o_.disturbances, t, nu_, dist_.data());
-      for (int i = 0; i < nu_; ++i)
-        if (dist_on_[i]) cols[c++].push_back(dist_[i]);
-    }
-    if (has_sensors_)
-      for (int j = 0; j < n_; ++j) cols[c++].push_back((*s_.qm)[j]);
-    for (const auto* v : {s_.xc, s_.xd, s_.diagnostics})
-      for (double value : *v) cols[c++].push_back(value);
-    if (s_.observer)
-      for (int i = 0; i < s_.observer->NumAxes(); ++i) {
-        cols[c++].push_back(s_.observer->Fed(i)(0));
-        cols[c++].push_back(s_.observer->Fed(i)(1));
+  // The log holds every log_every-th sample whose errors and signals are all finite (counted
+  // over those samples), and the sample at divergence. The row is written into its slot and
+  // kept when the signals turn out finite.
+  if (finite) {
+    if (!ok || sample_index_ % o_.log_every == 0) {
+      if (WriteRow(t)) {
+        ++rows_;
+        ++sample_index_;
       }
+    } else if (SignalsFinite()) {
+      ++sample_index_;
+    }
   }
   if (!ok) DivergenceMessage(t);
   return ok;
@@ -172,10 +211,6 @@ void SimulationRecorder::DivergenceMessage(double t) {
   sum_->message = os.str();
 }
 
-bool SimulationRecorder::InWindow(double t) const {
-  return window_ && t >= o_.window_start_s - 1e-12 && t <= o_.window_end_s + 1e-12;
-}
-
 void SimulationRecorder::RecordBetween(double t, const double* x, const double* q_task) {
   const auto& outs = plant_.Outputs();
   plant_.EvalOutputs(x, p_.data(), y_between_.data());
@@ -189,6 +224,7 @@ void SimulationRecorder::RecordBetween(double t, const double* x, const double* 
 }
 
 void SimulationRecorder::Finish() {
+  for (auto& col : sum_->log.columns) col.resize(rows_);
   const auto& outs = plant_.Outputs();
   for (int j = 0; j < ny_; ++j)
     sum_->metrics.push_back({outs[j].name, outs[j].unit, acc_whole_[j].Get(), acc_window_[j].Get(),

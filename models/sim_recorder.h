@@ -5,6 +5,8 @@
 // <coordinate>_obs, <coordinate>_dot_obs per observed coordinate.
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "models/controller.h"
@@ -22,7 +24,13 @@ void EvaluateDisturbances(const std::vector<DisturbanceSpec>& specs, double t, i
 struct Accumulator {
   double max_abs = 0, sum_abs = 0, sum_sq = 0;
   int n = 0;
-  void Add(double e);
+  void Add(double e) {
+    const double a = std::abs(e);
+    if (a > max_abs) max_abs = a;
+    sum_abs += a;
+    sum_sq += e * e;
+    ++n;
+  }
   ErrorMetrics Get() const;
 };
 
@@ -54,12 +62,20 @@ class SimulationRecorder {
   void RecordBetween(double t, const double* x, const double* q_task);
   // True when every entry of v is finite and within the state bound.
   bool StateOk(const std::vector<double>& v) const;
-  // Writes the per-output metrics into the summary.
+  // Writes the per-output metrics into the summary and trims the log to the recorded rows.
   void Finish();
 
  private:
   void AddChannel(std::string name, std::string unit);
   void DivergenceMessage(double t);
+  // True when the command and the controller's signals of the sample are all finite.
+  bool SignalsFinite() const;
+  // Writes the sample at t into the log's row slot rows_ (the slot is taken only when the row
+  // is kept); returns SignalsFinite().
+  bool WriteRow(double t);
+  // Makes room for row rows_: the columns grow by a block of rows, zero-filled while the block
+  // is about to be written.
+  void GrowRows();
 
   const Plant& plant_;
   const std::vector<double>& p_;
@@ -70,13 +86,18 @@ class SimulationRecorder {
   bool has_dist_, has_sensors_, window_;
   std::vector<bool> dist_on_;
   std::vector<double> y_, dist_;
-  bool InWindow(double t) const;
+  bool InWindow(double t) const {
+    return window_ && t >= o_.window_start_s - 1e-12 && t <= o_.window_end_s + 1e-12;
+  }
 
   std::vector<Accumulator> acc_whole_, acc_window_;
   bool fine_ = false;                                  // inter-sample metrics on
   std::vector<Accumulator> fine_whole_, fine_window_;  // control instants + points between
   std::vector<double> y_between_;
   int sample_index_ = 0;
+  std::vector<double*> column_;  // the log's columns' storage (GrowRows)
+  std::size_t rows_ = 0;         // rows recorded
+  std::size_t sized_rows_ = 0;   // the columns' current size (>= rows_; Finish trims)
 };
 
 }  // namespace adaptune

@@ -32,6 +32,22 @@ namespace {
   throw std::invalid_argument(os.str());
 }
 
+// t_k = ControlInstantTime(k, T_s) with the period's constants computed once.
+class ControlClock {
+ public:
+  explicit ControlClock(double sample_period_s)
+      : period_(sample_period_s),
+        rate_(std::round(1.0 / sample_period_s)),
+        integral_rate_(std::abs(1.0 / sample_period_s - rate_) < 1e-9 * (1.0 / sample_period_s)) {}
+  double operator()(long k) const {
+    return integral_rate_ ? static_cast<double>(k) / rate_ : static_cast<double>(k) * period_;
+  }
+
+ private:
+  double period_, rate_;
+  bool integral_rate_;
+};
+
 // Checks that plant, controller, trajectory, parameters and options fit together; returns the
 // plant parameters to simulate with.
 std::vector<double> CheckProblem(const Plant& plant, const SimulationProblem& pr,
@@ -191,8 +207,8 @@ class ClosedLoop {
       qm_[j] = qv;
       qdm_[j] = qdv;
     }
-    qf_ = qm_;
-    qdf_ = qdm_;
+    std::copy(qm_.begin(), qm_.end(), qf_.begin());
+    std::copy(qdm_.begin(), qdm_.end(), qdf_.begin());
     observer_.Correct(k, qm_, qf_, qdf_);
   }
   // Control: the command tau_k (saturated) and x_c'(t_k); the discrete state advances.
@@ -249,7 +265,7 @@ class ClosedLoop {
   void RunSampled(SimulationRecorder& recorder) {
     const double Ts = o_.sample_period_s;
     const long N = std::lround(o_.duration_s / Ts);
-    auto time_at = [&](long k) { return ControlInstantTime(k, Ts); };
+    const ControlClock time_at(Ts);
     integrate::Rk4 rk4(nx_);
     std::vector<Accumulator> fb_pos(n_), fb_vel(n_);
     for (long k = 0;; ++k) {
@@ -391,10 +407,7 @@ class ClosedLoop {
 }  // namespace
 
 double ControlInstantTime(long k, double sample_period_s) {
-  const double rate = 1.0 / sample_period_s;
-  const bool integral_rate = std::abs(rate - std::round(rate)) < 1e-9 * rate;
-  return integral_rate ? static_cast<double>(k) / std::round(rate)
-                       : static_cast<double>(k) * sample_period_s;
+  return ControlClock(sample_period_s)(k);
 }
 
 struct ControlCycle::Impl {

@@ -1,8 +1,10 @@
 #include "models/trajectory.h"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <utility>
 
@@ -152,18 +154,47 @@ class Circle final : public Trajectory {
 // Sine
 
 // Per-axis sine/cosine; (5.18) is one configuration (XyTable518SineOptions).
+// The same double, bit for bit (0 and -0 differ).
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
 class Sine final : public Trajectory {
  public:
-  Sine(const SineOptions& o, double duration_s) : o_(o), duration_s_(duration_s) {}
+  Sine(const SineOptions& o, double duration_s) : o_(o), duration_s_(duration_s) {
+    // Axes with the same frequency and phase share the angle, so its sine and cosine are
+    // evaluated once (the first kShared axes).
+    for (std::size_t i = 0; i < o_.axes.size(); ++i) {
+      const SineAxis& a = o_.axes[i];
+      omega_.push_back(2.0 * M_PI * a.frequency_hz);
+      int same = -1;
+      for (std::size_t j = 0; j < i && j < kShared && same < 0; ++j)
+        if (SameBits(o_.axes[j].frequency_hz, a.frequency_hz) &&
+            SameBits(o_.axes[j].phase_rad, a.phase_rad))
+          same = static_cast<int>(j);
+      same_angle_.push_back(same);
+    }
+  }
   int NumAxes() const override { return static_cast<int>(o_.axes.size()); }
   double Duration() const override { return duration_s_; }
   void Evaluate(double t, double* q, double* qd, double* qdd) const override {
+    double sines[kShared], cosines[kShared];
     for (size_t i = 0; i < o_.axes.size(); ++i) {
       const SineAxis& a = o_.axes[i];
-      const double w = 2.0 * M_PI * a.frequency_hz;
-      const double theta = w * t + a.phase_rad;
-      const double s = std::sin(theta);
-      const double c = std::cos(theta);
+      const double w = omega_[i];
+      double s, c;
+      if (same_angle_[i] >= 0) {
+        s = sines[same_angle_[i]];
+        c = cosines[same_angle_[i]];
+      } else {
+        const double theta = w * t + a.phase_rad;
+        s = std::sin(theta);
+        c = std::cos(theta);
+      }
+      if (i < kShared) {
+        sines[i] = s;
+        cosines[i] = c;
+      }
       if (a.waveform == Waveform::kSine) {
         q[i] = a.offset + a.amplitude * s;
         qd[i] = a.amplitude * w * c;
@@ -188,8 +219,11 @@ class Sine final : public Trajectory {
   }
 
  private:
+  static constexpr std::size_t kShared = 16;
   SineOptions o_;
   double duration_s_;
+  std::vector<double> omega_;    // 2 pi frequency_hz per axis [rad/s]
+  std::vector<int> same_angle_;  // an earlier axis (< kShared) with the same angle, or -1
 };
 
 // ---------------------------------------------------------------------------------------------
