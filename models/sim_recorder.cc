@@ -82,7 +82,7 @@ SimulationRecorder::SimulationRecorder(const Plant& plant, const std::vector<dou
 }
 
 namespace {
-constexpr std::size_t kRowBlock = 512;  // rows added to the columns at a time
+constexpr std::size_t kRowBlock = 64;  // rows added to the columns at a time
 }  // namespace
 
 void SimulationRecorder::GrowRows() {
@@ -103,10 +103,9 @@ void SimulationRecorder::AddChannel(std::string name, std::string unit) {
 }
 
 bool SimulationRecorder::StateOk(const std::vector<double>& v) const {
-  const double bound = o_.state_bound;
-  bool ok = true;
-  for (double s : v) ok &= std::isfinite(s) & !(std::abs(s) > bound);
-  return ok;
+  for (double s : v)
+    if (!std::isfinite(s) || std::abs(s) > o_.state_bound) return false;
+  return true;
 }
 
 bool SimulationRecorder::SignalsFinite() const {
