@@ -216,6 +216,28 @@ TEST(SimulatorW1Test, MotorLag10RadPerSecondDivergesWithFiniteLog) {
       ASSERT_FALSE(std::isnan(v)) << "NaN in log channel " << sum.log.names[c];
 }
 
+TEST(SimulatorLogTest, EveryColumnHoldsOneValuePerRecordedRow) {
+  // The columns grow in blocks while the run records; a full run, a thinned one and one that
+  // stops early at a divergence all end with every column as long as t, t on the control grid.
+  auto check = [](const SimulationSummary& sum, std::size_t rows, double dt) {
+    const auto t = Column(sum.log, "t");
+    ASSERT_EQ(t.size(), rows);
+    for (std::size_t c = 0; c < sum.log.columns.size(); ++c)
+      EXPECT_EQ(sum.log.columns[c].size(), rows) << sum.log.names[c];
+    for (std::size_t k = 0; k < rows; ++k) ASSERT_NEAR(t[k], k * dt, 1e-12) << "row " << k;
+  };
+  check(MakeW1(true).Run(), 1401, 1e-3);
+  W1Loop thinned = MakeW1(true);
+  thinned.options.log_every = 7;
+  check(thinned.Run(), 201, 7e-3);
+  const SimulationSummary diverged = MakeW1(true, 10.0).Run();
+  ASSERT_EQ(diverged.status, SimulationStatus::kDiverged);
+  const std::size_t rows = Column(diverged.log, "t").size();
+  EXPECT_LT(rows, 1401u);
+  EXPECT_GT(rows, 64u);
+  check(diverged, rows, 1e-3);
+}
+
 TEST(SimulatorW1Test, PdWithMotorLag10RadPerSecondOscillationGrowsDuringHold) {
   // Thesis §3.6: with omega_m = 10 rad/s PD is unstable too, but its oscillation grows slowly
   // (no |e| > 1e3 within the run). After the motion ends at 1 s a stable loop settles; here the

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <ostream>
@@ -246,6 +247,30 @@ TEST(SineTrajectoryTest, PerAxisValues) {
   EXPECT_EQ(s.q[2], 3.0);  // frequency 0: constant offset + amplitude sin(0)
   EXPECT_EQ(s.qd[2], 0.0);
   EXPECT_EQ(s.qdd[2], 0.0);
+}
+
+TEST(SineTrajectoryTest, AxesWithTheSameAngleMatchTheirSeparateEvaluation) {
+  // Axes 0, 2 and 3 share frequency and phase (their sin/cos are evaluated once), axis 4 differs
+  // only by the sign of a zero phase; each axis must equal the same axis evaluated alone, bit
+  // for bit.
+  SineOptions o;
+  o.axes = {{0.5, 2.0, 0.3, 0.25, Waveform::kSine},
+            {-1.0, 0.3, 0.7, 0.0, Waveform::kCosine},
+            {0.0, -1.5, 0.3, 0.25, Waveform::kCosine},
+            {1.0, 0.5, 0.3, 0.25, Waveform::kSine},
+            {0.0, 1.0, 0.7, -0.0, Waveform::kSine}};
+  const auto traj = SineTrajectory(o);
+  for (double t : {0.0, 0.37, 1.0, 4.2, 9.99}) {
+    const Sample all = At(*traj, t);
+    for (std::size_t i = 0; i < o.axes.size(); ++i) {
+      SineOptions one;
+      one.axes = {o.axes[i]};
+      const Sample alone = At(*SineTrajectory(one), t);
+      EXPECT_EQ(std::memcmp(&all.q[i], &alone.q[0], sizeof(double)), 0) << "q" << i << " t " << t;
+      EXPECT_EQ(std::memcmp(&all.qd[i], &alone.qd[0], sizeof(double)), 0) << i << " t " << t;
+      EXPECT_EQ(std::memcmp(&all.qdd[i], &alone.qdd[0], sizeof(double)), 0) << i << " t " << t;
+    }
+  }
 }
 
 TEST(SineTrajectoryTest, InvalidOptions) {
