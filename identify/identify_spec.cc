@@ -12,11 +12,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "data/chain_plant_config.h"
 #include "data/logged_run.h"
 #include "data/sha256.h"
 #include "data/sim_config_schema.h"
 #include "identify/identify_spec_schema.h"
 #include "models/plant.h"
+#include "models/serial_chain_plant.h"
 
 namespace adaptune {
 namespace {
@@ -238,6 +240,54 @@ nlohmann::json SigmaCovarianceJson(SigmaCovariance covariance, const HacOptions&
            std::isnan(hac.bandwidth) ? nlohmann::json("auto") : nlohmann::json(hac.bandwidth)}};
 }
 
+// A channel map sorted into the order of `names` (a plant's inputs or coordinates).
+std::vector<std::pair<std::string, ScaledChannel>> InPlantOrder(
+    std::vector<std::pair<std::string, ScaledChannel>> map, const std::vector<std::string>& names) {
+  auto index = [&](const std::string& n) { return std::find(names.begin(), names.end(), n); };
+  std::stable_sort(map.begin(), map.end(),
+                   [&](const auto& a, const auto& b) { return index(a.first) < index(b.first); });
+  return map;
+}
+
+// `oe.pd: {Kp, Kd}` of excitation joint_pd: one gain per input, or one for every input.
+void ReadJointPd(const Field& f, bool joint_pd, int inputs, OeSpec* oe) {
+  if (!joint_pd) {
+    if (f.IsDefined()) f.Fail("absent unless excitation: joint_pd");
+    return;
+  }
+  if (!f.IsDefined()) f.Fail("the PD gains {Kp, Kd} of excitation joint_pd");
+  schema::CheckKeys(f, IdentifySpecSchema().oe_pd);
+  for (const char* key : {"Kp", "Kd"}) {
+    const Field g = f[key];
+    if (!g.IsDefined()) g.Fail("one gain >= 0 per input (" + std::to_string(inputs) + "), or one");
+    std::vector<double> v = g.AsDoubles();
+    if (v.size() == 1) v.assign(static_cast<std::size_t>(inputs), v[0]);
+    if (static_cast<int>(v.size()) != inputs)
+      g.Fail(std::to_string(inputs) + " gains (one per input), or one for every input");
+    for (double x : v)
+      if (!(x >= 0.0) || !std::isfinite(x)) g.Fail("gains >= 0 and finite");
+    (std::string(key) == "Kp" ? oe->pd_kp : oe->pd_kd) = v;
+  }
+}
+
+// `oe.channels.reference` (and `reference_rate`) of excitation joint_pd: a channel per plant
+// coordinate, in coordinate order.
+void ReadJointReferences(const Field& cf, const Plant& plant, OeSpec* oe) {
+  std::vector<std::string> coordinates;
+  for (const auto& c : plant.Coordinates()) coordinates.push_back(c.name);
+  const std::string rule =
+      "a map {coordinate: channel or {channel, scale}} over every coordinate (" +
+      JoinNames(coordinates) + ")";
+  auto read = [&](const Field& f) {
+    auto map = InPlantOrder(ReadChannelMap(f, coordinates, "coordinate"), coordinates);
+    if (map.size() != coordinates.size()) f.Fail(rule);
+    return map;
+  };
+  if (!cf["reference"].IsDefined()) cf["reference"].Fail(rule + " for joint_pd");
+  oe->joint_reference = read(cf["reference"]);
+  if (cf["reference_rate"].IsDefined()) oe->joint_reference_rate = read(cf["reference_rate"]);
+}
+
 OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   schema::CheckKeys(f, IdentifySpecSchema().oe);
   if (!f.IsMap()) f.Fail("a map {plant, initial, excitation, channels, estimate, ...}");
@@ -248,12 +298,31 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   if (!pf.IsMap()) pf.Fail("a map {model, parameters, friction, actuators}");
   schema::CheckKeys(pf, IdentifySpecSchema().oe_plant);
   oe.plant_model = pf["model"].AsString();
-  try {
-    oe.plant_options = DefaultPlantOptions(oe.plant_model);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(pf["model"].Where() + ": " + e.what());
+  const bool is_chain = oe.plant_model == "serial_chain";
+  const std::string base_dir = std::filesystem::path(spec.source).parent_path().string();
+  ChainPlantConfig chain;
+  if (is_chain) {
+    chain = ParseChainPlant(pf, base_dir);
+    oe.plant_options = SerialChainPlantOptions(*chain.chain);
+    oe.chain_file = chain.chain->Description().source.empty() ? pf["chain"].AsString()
+                                                              : chain.chain->Description().source;
+  } else {
+    try {
+      oe.plant_options = DefaultPlantOptions(oe.plant_model);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(pf["model"].Where() + ": " + e.what() +
+                        ", or serial_chain (with oe.plant.chain: PATH)");
+    }
   }
-  const std::unique_ptr<Plant> probe = MakePlant(oe.plant_model, oe.plant_options);
+  auto make_plant = [&]() -> std::unique_ptr<Plant> {
+    if (!is_chain) return MakePlant(oe.plant_model, oe.plant_options);
+    try {
+      return MakeSerialChainPlant(chain.chain, oe.plant_options, pf["chain"].Path());
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(pf["chain"].Where() + ": " + e.what());
+    }
+  };
+  const std::unique_ptr<Plant> probe = make_plant();
   if (pf["friction"].IsDefined()) {
     const Field ff = pf["friction"];
     if (!ff.IsMap()) ff.Fail("a map from coordinate name (" + NameList(probe->Coordinates()) + ")");
@@ -320,8 +389,14 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
       }
     }
   }
-  const std::unique_ptr<Plant> plant = MakePlant(oe.plant_model, oe.plant_options);
+  oe.plant = make_plant();
+  const Plant* plant = oe.plant.get();
   const ParameterList& params = plant->Parameters();
+  if (is_chain && pf["parameters_file"].IsDefined()) {  // base parameters + friction
+    const std::vector<double> v = ChainParametersFromFile(pf["parameters_file"], base_dir, chain,
+                                                          *plant, plant->NominalParameters());
+    for (std::size_t i = 0; i < params.size(); ++i) oe.parameter_values[params[i].name] = v[i];
+  }
   const Field vf = pf["parameters"];
   if (vf.IsDefined()) {
     if (!vf.IsMap()) vf.Fail("a map {NAME: value} over " + ParameterNames(params));
@@ -352,14 +427,23 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
     oe.excitation = OeExcitation::kOpenLoop;
   else if (ex == "emps_cascade")
     oe.excitation = OeExcitation::kEmpsCascade;
+  else if (ex == "joint_pd")
+    oe.excitation = OeExcitation::kJointPd;
   else
-    f["excitation"].Fail("open_loop or emps_cascade");
-  const bool closed = oe.excitation == OeExcitation::kEmpsCascade;
-  if (closed && plant->NumInputs() != 1)
+    f["excitation"].Fail("open_loop, emps_cascade or joint_pd");
+  const bool cascade = oe.excitation == OeExcitation::kEmpsCascade;
+  const bool joint_pd = oe.excitation == OeExcitation::kJointPd;
+  const bool closed = cascade || joint_pd;
+  if (cascade && plant->NumInputs() != 1)
     f["excitation"].Fail("open_loop (emps_cascade drives a single-input plant; " + oe.plant_model +
                          " has " + std::to_string(plant->NumInputs()) + ")");
+  if (joint_pd && plant->NumInputs() != plant->NumDof())
+    f["excitation"].Fail("open_loop or emps_cascade (joint_pd needs one input per coordinate; " +
+                         oe.plant_model + " has " + std::to_string(plant->NumInputs()) +
+                         " inputs and " + std::to_string(plant->NumDof()) + " coordinates)");
+  ReadJointPd(f["pd"], joint_pd, plant->NumInputs(), &oe);
   const Field gf = f["cascade"];
-  if (gf.IsDefined() && !closed) gf.Fail("absent unless excitation: emps_cascade");
+  if (gf.IsDefined() && !cascade) gf.Fail("absent unless excitation: emps_cascade");
   schema::CheckKeys(gf, IdentifySpecSchema().cascade);
   ReadGain(gf["kp"], &oe.kp, &oe.kp_scalar);
   ReadGain(gf["kv"], &oe.kv, &oe.kv_scalar);
@@ -378,17 +462,23 @@ OeSpec ParseOe(const Field& f, const IdentifySpec& spec) {
   if (!cf["outputs"].IsDefined())
     cf["outputs"].Fail("a map {plant output: channel} (outputs: " + JoinNames(output_names) + ")");
   oe.outputs = ReadChannelMap(cf["outputs"], output_names, "output");
+  if (!joint_pd && cf["reference_rate"].IsDefined())
+    cf["reference_rate"].Fail("absent unless excitation: joint_pd");
   if (closed) {
     if (cf["inputs"].IsDefined())
-      cf["inputs"].Fail("absent with excitation: emps_cascade (the controller makes the input)");
-    if (!cf["reference"].IsDefined())
-      cf["reference"].Fail("the position reference channel (EMPS: qg) for emps_cascade");
-    oe.reference = ReadScaledChannel(cf["reference"]);
-    oe.command = ReadChannelMap(cf["command"], input_names, "input");
+      cf["inputs"].Fail("absent with excitation: " + ex + " (the controller makes the input)");
+    if (cascade) {
+      if (!cf["reference"].IsDefined())
+        cf["reference"].Fail("the position reference channel (EMPS: qg) for emps_cascade");
+      oe.reference = ReadScaledChannel(cf["reference"]);
+    } else {
+      ReadJointReferences(cf, *plant, &oe);
+    }
+    oe.command = InPlantOrder(ReadChannelMap(cf["command"], input_names, "input"), input_names);
   } else {
     for (const char* key : {"reference", "command"})
-      if (cf[key].IsDefined()) cf[key].Fail("absent unless excitation: emps_cascade");
-    oe.inputs = ReadChannelMap(cf["inputs"], input_names, "input");
+      if (cf[key].IsDefined()) cf[key].Fail("absent unless excitation: emps_cascade or joint_pd");
+    oe.inputs = InPlantOrder(ReadChannelMap(cf["inputs"], input_names, "input"), input_names);
     if (oe.inputs.size() != input_names.size())
       cf["inputs"].Fail("a channel for every plant input (" + JoinNames(input_names) + ")");
   }
@@ -602,6 +692,9 @@ OutputErrorProblem OeProblemSkeleton(const OeSpec& oe,
   pr.estimate = oe.estimate;
   for (const auto& [name, c] : oe.outputs) pr.outputs.push_back(name);
   pr.excitation = oe.excitation;
+  pr.plant = oe.plant;
+  pr.pd.kp = oe.pd_kp;
+  pr.pd.kd = oe.pd_kd;
   return pr;
 }
 
@@ -678,6 +771,30 @@ OutputErrorRun MakeOeRun(const IdentifySpec& spec, const RunSpec& rs, const Logg
     cascade->gtau = Gain(run, oe.gtau, oe.gtau_scalar, "gtau", def.gtau);
     cascade->saturation_V = oe.saturation_V;
     cascade->sample_period_s = dt;
+  }
+  if (oe.excitation == OeExcitation::kJointPd) {
+    for (std::size_t i = 0; i < oe.joint_reference.size(); ++i) {
+      const auto& [name, c] = oe.joint_reference[i];
+      const std::string field = "oe.channels.reference." + name;
+      if (!oe.joint_reference_rate.empty()) {
+        r.reference.push_back(Slice(run, c, k0, k1, field));
+        r.reference_rate.push_back(Slice(run, oe.joint_reference_rate[i].second, k0, k1,
+                                         "oe.channels.reference_rate." + name));
+        continue;
+      }
+      // The rate by central differences on the grid (one-sided at the ends of the file).
+      const std::vector<double> all = Slice(run, c, 0, n, field);
+      r.reference.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(k0),
+                               all.begin() + static_cast<std::ptrdiff_t>(k1));
+      std::vector<double> rate;
+      for (std::size_t k = k0; k < k1; ++k) {
+        const std::size_t a = k > 0 ? k - 1 : 0, b = std::min(n - 1, k + 1);
+        rate.push_back((all[b] - all[a]) / (static_cast<double>(b - a) * dt));
+      }
+      r.reference_rate.push_back(std::move(rate));
+    }
+    for (const auto& [name, c] : oe.command)
+      r.command.push_back(Slice(run, c, k0, k1, "oe.channels.command." + name));
   }
   r.initial_state.assign(static_cast<std::size_t>(plant.NumStates()), 0.0);
   const auto& states = plant.StateNames();
@@ -784,7 +901,7 @@ IdentificationResult RunOutputErrorIdentification(const IdentifySpec& spec) {
 
   // Starting values: the plant's nominal values < the idim fit < oe.plant.parameters.
   std::map<std::string, double> values;
-  const std::unique_ptr<Plant> plant = MakePlant(oe.plant_model, oe.plant_options);
+  const Plant* plant = oe.plant.get();
   res.oe_problem_plant = plant->Describe();
   if (oe.initial_from_idim) {
     auto t = Clock::now();
@@ -1056,6 +1173,7 @@ std::string OeReportJson(const IdentifySpec& spec, const IdentificationResult& r
   j["spec"] = spec.source;
   j["description"] = spec.description;
   j["plant"] = oe.plant_model;
+  if (!oe.chain_file.empty()) j["plant_chain"] = oe.chain_file;
   j["plant_description"] = res.oe_problem_plant;
   j["excitation"] = OeExcitationName(oe.excitation);
   j["initial"] = oe.initial_from_idim ? "idim" : "given";
@@ -1111,6 +1229,14 @@ std::string OeReportJson(const IdentifySpec& spec, const IdentificationResult& r
   if (oe.excitation == OeExcitation::kEmpsCascade) {
     ch["reference"] = ScaledChannelJson(oe.reference);
     for (const auto& [n, c] : oe.command) ch["command"][n] = ScaledChannelJson(c);
+  }
+  if (oe.excitation == OeExcitation::kJointPd) {
+    for (const auto& [n, c] : oe.joint_reference) ch["reference"][n] = ScaledChannelJson(c);
+    for (const auto& [n, c] : oe.joint_reference_rate)
+      ch["reference_rate"][n] = ScaledChannelJson(c);
+    if (oe.joint_reference_rate.empty()) ch["reference_rate"] = "central differences";
+    for (const auto& [n, c] : oe.command) ch["command"][n] = ScaledChannelJson(c);
+    j["pd"] = {{"Kp", oe.pd_kp}, {"Kd", oe.pd_kd}};
   }
   j["channels"] = ch;
   const OutputErrorOptions& o = oe.options;

@@ -9,6 +9,7 @@
 
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,7 +54,10 @@ struct InitialStateSource {
 
 // The `oe:` section: the output-error problem built from the spec's runs (docs/identify.md).
 struct OeSpec {
-  std::string plant_model;                         // oe.plant.model (MakePlant name)
+  std::string plant_model;  // oe.plant.model (a MakePlant name, or serial_chain)
+  std::string chain_file;   // serial_chain: oe.plant.chain, resolved
+  // The simulated plant, built from plant_model and plant_options (a serial chain from its file).
+  std::shared_ptr<const Plant> plant;
   PlantOptions plant_options;                      // friction and actuators
   std::map<std::string, double> parameter_values;  // oe.plant.parameters [unit]
   bool initial_from_idim = false;                  // oe.initial: idim | given
@@ -68,6 +72,10 @@ struct OeSpec {
   std::vector<std::pair<std::string, ScaledChannel>> outputs;  // plant output -> channel
   std::vector<std::pair<std::string, ScaledChannel>> inputs;   // open loop: plant input -> channel
   ScaledChannel reference;                                     // emps_cascade: qr [m]
+  // joint_pd: the reference of every plant coordinate, and optionally its rate (absent: central
+  // differences of the reference on the run's grid), in coordinate order.
+  std::vector<std::pair<std::string, ScaledChannel>> joint_reference, joint_reference_rate;
+  std::vector<double> pd_kp, pd_kd;  // joint_pd gains, one per input (oe.pd.Kp, oe.pd.Kd)
   std::vector<std::pair<std::string, ScaledChannel>> command;  // emps_cascade, optional
   double sample_period_s = 0.0;                   // [s]; 0 = the median spacing of the time channel
   std::vector<InitialStateSource> initial_state;  // states not listed start at 0

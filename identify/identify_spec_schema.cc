@@ -216,15 +216,45 @@ IdentifySchema::IdentifySchema() {
   for (const char* key : {"kind", "smooth_sign_width", "Fc", "Fv", "Fc_neg", "Fv_neg", "Fs", "vs",
                           "sigma0", "sigma1"})
     oe_friction.fields.push_back(*sim.friction.Find(key));
+  oe_plant_chain = {
+      "oe.plant (model: serial_chain)",
+      "A serial arm from a URDF or modified-DH YAML file (docs/serial_chain.md); its parameters "
+      "are the standard inertial parameters m_j, mcx_j, ..., Izz_j and the friction fv_j, fc_j, "
+      "fo_j.",
+      {
+          *sim.plant_chain.Find("chain"),
+          *sim.plant_chain.Find("gravity_m_s2"),
+          *sim.plant_chain.Find("base_parameters"),
+          Text("parameters_file",
+               "a fitted-parameter file of the chain's idim fit (`adaptune identify -o`): its base "
+               "parameters and friction, mapped to the standard parameters nearest the "
+               "description's (fixed values and starting values; oe.plant.parameters override)"),
+      }};
+  std::vector<std::string> oe_models = PlantNames();
+  oe_models.push_back("serial_chain");
   oe_plant = {"oe.plant",
               "The plant simulated in the fit.",
               {
-                  Choice("model", PlantNames(), "plant model").Required(),
+                  Choice("model", oe_models, "plant model").Required(),
                   MapOfValues("parameters", "parameter name", Type::kNumber, "the parameter's",
                               "fixed parameter values"),
                   MapOf("friction", "coordinate name", oe_friction, "friction per coordinate"),
                   MapOf("actuators", "input name", sim.actuator, "actuator dynamics per input"),
-              }};
+              },
+              "model",
+              "",
+              {{"serial_chain", &oe_plant_chain}},
+              true};
+  oe_pd = {"oe.pd",
+           "The PD law of excitation joint_pd, u_i = Kp_i (r_i - q_i) + Kd_i (r'_i - q'_i), "
+           "sampled at the run's samples and held (docs/output_error.md). The simulator's "
+           "pd controller {Kd, Lambda} of a serial chain is Kp = Kd Lambda.",
+           {Numbers("Kp", "input unit per coordinate unit (N m/rad for a revolute joint)",
+                    "position gain per input, or one for every input")
+                .Required(),
+            Numbers("Kd", "input unit per coordinate rate unit (N m s/rad)",
+                    "velocity gain per input, or one for every input")
+                .Required()}};
   cascade = {
       "oe.cascade",
       "The EMPS drive's cascade (excitation: emps_cascade).",
@@ -240,9 +270,14 @@ IdentifySchema::IdentifySchema() {
                          .Required(),
                      MapOfValues("inputs", "plant input", Type::kAny, "",
                                  "a channel or {channel, scale} per plant input (open_loop)"),
-                     Any("reference", "the position reference channel (emps_cascade)"),
+                     Any("reference",
+                         "the position reference channel (emps_cascade), or a map {coordinate: "
+                         "channel} over every coordinate (joint_pd)"),
+                     MapOfValues("reference_rate", "coordinate", Type::kAny, "",
+                                 "the reference's rate per coordinate (joint_pd; default: central "
+                                 "differences of the reference)"),
                      MapOfValues("command", "plant input", Type::kAny, "",
-                                 "the logged command per input (emps_cascade)"),
+                                 "the logged command per input (emps_cascade, joint_pd)"),
                  }};
   oe_estimate = {"oe.estimate (per parameter)",
                  "A parameter to fit: start and bounds.",
@@ -293,10 +328,12 @@ IdentifySchema::IdentifySchema() {
           Sub("plant", oe_plant, "the simulated plant").Required(),
           Choice("initial", {"idim", "given"}, "start from the idim fit, or from the given values")
               .Default("given"),
-          Choice("excitation", {"open_loop", "emps_cascade"},
-                 "logged inputs, or the EMPS cascade driven by the logged reference")
+          Choice("excitation", {"open_loop", "emps_cascade", "joint_pd"},
+                 "logged inputs, the EMPS cascade driven by the logged reference, or a PD law per "
+                 "joint tracking the logged reference (arms)")
               .Default("open_loop"),
           Sub("cascade", cascade, "the cascade's gains (emps_cascade)"),
+          Sub("pd", oe_pd, "the PD gains (joint_pd)"),
           Sub("channels", oe_channels, "channels").Required(),
           Number("sample_period_s", "s", "0 = the median spacing of the time channel")
               .Default("0")

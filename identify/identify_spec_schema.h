@@ -11,7 +11,8 @@ struct IdentifySchema {
   schema::Section root, model, serial_chain, base_parameters, feasible;
   schema::Section run, text_file, channels, axis, preprocessing, lowpass, force_lowpass, trim;
   schema::Section idim, residual_analysis, parameter;
-  schema::Section oe, oe_plant, oe_friction, cascade, oe_channels, oe_estimate, oe_options;
+  schema::Section oe, oe_plant, oe_plant_chain, oe_friction, cascade, oe_pd, oe_channels,
+      oe_estimate, oe_options;
   IdentifySchema();
 };
 

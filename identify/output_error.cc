@@ -43,7 +43,7 @@ std::string Join(const std::vector<std::string>& names) {
 
 // The checked, index-resolved problem shared by the cost functions and the reports.
 struct Prepared {
-  std::unique_ptr<Plant> plant;
+  std::shared_ptr<const Plant> plant;
   std::vector<double> base;  // full plant parameter vector (fixed values, starting values)
   std::vector<int> free;     // plant parameter index of each estimated parameter
   std::vector<double> scale, lower, upper;  // per free parameter [unit]; theta = p / scale
@@ -62,7 +62,10 @@ Prepared Prepare(const OutputErrorProblem& pr, const OutputErrorOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) Throw("output error options: " + why);
   Prepared P;
-  P.plant = MakePlant(pr.plant_model, pr.plant_options, "plant_model");
+  if (pr.plant)
+    P.plant = pr.plant;
+  else
+    P.plant = MakePlant(pr.plant_model, pr.plant_options, "plant_model");
   const Plant& plant = *P.plant;
   const ParameterList& params = plant.Parameters();
   P.base = plant.NominalParameters();
@@ -109,12 +112,21 @@ Prepared Prepare(const OutputErrorProblem& pr, const OutputErrorOptions& o) {
             "; expected one of " + Join(output_names));
     P.outputs.push_back(static_cast<int>(it - output_names.begin()));
   }
-  const bool closed = pr.excitation == OeExcitation::kEmpsCascade;
-  if (closed) {
+  const bool cascade = pr.excitation == OeExcitation::kEmpsCascade;
+  const bool joint_pd = pr.excitation == OeExcitation::kJointPd;
+  const bool closed = cascade || joint_pd;
+  if (cascade) {
     if (!pr.cascade.IsValid(&why)) Throw(why);
     if (plant.NumInputs() != 1)
       Throw("excitation = emps_cascade needs a single-input plant; " + plant.Name() + " has " +
             std::to_string(plant.NumInputs()));
+  }
+  if (joint_pd) {
+    if (plant.NumInputs() != plant.NumDof())
+      Throw("excitation = joint_pd needs one input per coordinate; " + plant.Name() + " has " +
+            std::to_string(plant.NumInputs()) + " inputs and " + std::to_string(plant.NumDof()) +
+            " coordinates");
+    if (!pr.pd.IsValid(plant.NumInputs(), &why)) Throw(why);
   }
   if (pr.runs.empty()) Throw("runs: empty; expected at least one logged run");
   const int nu = plant.NumInputs(), nx = plant.NumStates();
@@ -146,7 +158,10 @@ Prepared Prepare(const OutputErrorProblem& pr, const OutputErrorOptions& o) {
       }
     };
     check_channels(run.measured, "measured", pr.outputs.size());
-    if (closed) {
+    if (joint_pd) {
+      check_channels(run.reference, "reference", static_cast<std::size_t>(nu));
+      check_channels(run.reference_rate, "reference_rate", static_cast<std::size_t>(nu));
+    } else if (cascade) {
       check_channels(run.reference, "reference", 1);
       if (std::abs(pr.cascade.sample_period_s - run.sample_period_s) > 1e-9 * run.sample_period_s)
         Throw(f + ".sample_period_s = " + Num(run.sample_period_s) +
@@ -220,7 +235,8 @@ bool SimulateRun(const PlantT& plant, const Prepared& P, const OutputErrorProble
   const int nx = plant.NumStates(), nu = plant.NumInputs();
   const int ny = static_cast<int>(P.outputs.size());
   const std::size_t N = run.measured[0].size();
-  const bool closed = pr.excitation == OeExcitation::kEmpsCascade;
+  const bool cascade_loop = pr.excitation == OeExcitation::kEmpsCascade;
+  const bool pd_loop = pr.excitation == OeExcitation::kJointPd;
   const double sw = std::sqrt(run.weight);
   const double swc = sw * std::sqrt(o.command_weight);
   std::vector<T> x(x0, x0 + nx), u(nu, T(0)), y(plant.NumOutputs());
@@ -241,10 +257,16 @@ bool SimulateRun(const PlantT& plant, const Prepared& P, const OutputErrorProble
       }
     }
     plant.model().EvalOutputs(x.data(), x.data() + n, p, y.data());
-    if (closed) {
-      T qc[n], qcd[n];
+    if (cascade_loop || pd_loop) {
+      T qc[n] = {}, qcd[n] = {};
       plant.model().Feedback(x.data(), x.data() + n, FeedbackOptions{}, qc, qcd);
-      u[0] = cascade.Update(T(run.reference[0][k]), qc[0]);
+      if (cascade_loop) {
+        u[0] = cascade.Update(T(run.reference[0][k]), qc[0]);
+      } else {
+        for (int i = 0; i < std::min(nu, n); ++i)  // nu == n (checked in Prepare)
+          u[i] = pr.pd.kp[i] * (run.reference[i][k] - qc[i]) +
+                 pr.pd.kd[i] * (run.reference_rate[i][k] - qcd[i]);
+      }
     } else {
       for (int i = 0; i < nu; ++i) u[i] = T(run.inputs[i][k]);
     }
@@ -476,8 +498,29 @@ const char* OeExcitationName(OeExcitation excitation) {
       return "open_loop";
     case OeExcitation::kEmpsCascade:
       return "emps_cascade";
+    case OeExcitation::kJointPd:
+      return "joint_pd";
   }
   return "?";
+}
+
+bool JointPdOptions::IsValid(int inputs, std::string* why) const {
+  for (const auto* gains : {&kp, &kd}) {
+    const std::string field = gains == &kp ? "pd.kp" : "pd.kd";
+    std::ostringstream os;
+    if (static_cast<int>(gains->size()) != inputs) {
+      os << field << ": " << gains->size() << " values; expected " << inputs << " (one per input)";
+    } else {
+      for (std::size_t i = 0; i < gains->size() && os.tellp() == 0; ++i)
+        if (!((*gains)[i] >= 0) || !std::isfinite((*gains)[i]))
+          os << field << "[" << i << "] = " << (*gains)[i] << "; expected >= 0 and finite";
+    }
+    if (os.tellp() > 0) {
+      if (why) *why = os.str();
+      return false;
+    }
+  }
+  return true;
 }
 
 bool OutputErrorOptions::IsValid(std::string* why) const {

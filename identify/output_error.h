@@ -14,6 +14,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,9 +30,24 @@ enum class OeExcitation {
   kOpenLoop,     // the logged plant inputs, held over each sample period (ZOH)
   kEmpsCascade,  // the EMPS cascade P/P controller (models/emps_cascade_controller.h) on the
                  // simulated position, driven by the logged reference
+  kJointPd,      // a PD law per input on the simulated coordinates, driven by the logged
+                 // reference and its rate (JointPdOptions): for arms, whose open loop drifts off
 };
 
-// "open_loop", "emps_cascade".
+// The kJointPd law, one gain per plant input i acting on coordinate i (a serial chain: torque
+// tau_i on joint i), sampled at the run's sample instants and held over each period:
+//     u_i(t_k) = kp_i (r_i(t_k) - q_i(t_k)) + kd_i (r'_i(t_k) - q'_i(t_k)).
+// The simulator's `controller: {type: pd, model: serial_chain, gains: {Kd, Lambda}}` is this law
+// with kp = Kd Lambda, kd = Kd.
+struct JointPdOptions {
+  std::vector<double> kp;  // [input unit / coordinate unit], >= 0, one per input
+  std::vector<double> kd;  // [input unit / coordinate velocity unit], >= 0, one per input
+  // True if both have `inputs` finite values >= 0; otherwise false with e.g.
+  // "pd.kp: 1 values; expected 2 (one per input)" in *why (if non-null).
+  bool IsValid(int inputs, std::string* why) const;
+};
+
+// "open_loop", "emps_cascade", "joint_pd".
 const char* OeExcitationName(OeExcitation excitation);
 
 // One plant parameter to estimate.
@@ -51,8 +67,11 @@ struct OutputErrorRun {
   double sample_period_s = 1e-3;  // [s], > 0
   // Open loop: inputs[i][k] = plant input i at sample k [input unit], held over [t_k, t_k+1).
   std::vector<std::vector<double>> inputs;
-  // kEmpsCascade: reference[0][k] = the position reference qr(k) [m].
+  // kEmpsCascade: reference[0][k] = the position reference qr(k) [m]. kJointPd: reference[i][k]
+  // = the reference of coordinate i [coordinate unit], one per input.
   std::vector<std::vector<double>> reference;
+  // kJointPd: reference_rate[i][k] = the reference's rate [coordinate unit / s], one per input.
+  std::vector<std::vector<double>> reference_rate;
   // measured[j][k]: the output OutputErrorProblem::outputs[j] at sample k [output unit].
   std::vector<std::vector<double>> measured;
   // Closed loop, optional: the logged controller command per plant input [input unit] (the
@@ -72,12 +91,16 @@ struct OutputErrorRun {
 struct OutputErrorProblem {
   std::string plant_model;     // MakePlant name, e.g. "emps", "xy_table_flexible"
   PlantOptions plant_options;  // friction and actuator structure (empty = the model's defaults)
+  // A plant built by the caller (a serial chain: MakeSerialChainPlant); when set, it is the
+  // simulated plant and plant_model, plant_options are not used.
+  std::shared_ptr<const Plant> plant;
   // Values of plant parameters [unit] overriding the nominal ones (fixed and starting values).
   std::map<std::string, double> parameter_values;
   std::vector<OutputErrorParameter> estimate;  // the free parameters (>= 1); the rest are fixed
   std::vector<std::string> outputs;  // plant output names matched (Plant::Outputs()), e.g. {"q"}
   OeExcitation excitation = OeExcitation::kOpenLoop;
   EmpsCascadeOptions cascade;        // kEmpsCascade: the logged controller's gains and saturation
+  JointPdOptions pd;                 // kJointPd: the gains
   std::vector<OutputErrorRun> runs;  // >= 1; one parameter set is fitted to all jointly
 };
 
