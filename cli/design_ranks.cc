@@ -27,7 +27,13 @@ void DesignRanks::RethrowFirstError(const std::exception_ptr& error) const {
   if (mpi_) mpi_->session.RethrowFirstError(error);
   if (error) std::rethrow_exception(error);
 }
+
+void DesignRanks::Barrier() const {
+  if (mpi_) mpi_->session.Barrier();
+}
 #else
+void DesignRanks::Barrier() const {}
+
 struct DesignRanks::Mpi {};
 
 void DesignRanks::RethrowFirstError(const std::exception_ptr& error) const {

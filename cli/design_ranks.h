@@ -26,6 +26,8 @@ class DesignRanks {
   // of the lowest failing one (mpi/mpi_executor.h, MpiSession::RethrowFirstError); a single
   // process rethrows its own.
   void RethrowFirstError(const std::exception_ptr& error) const;
+  // Waits for every process (nothing for a single process). Collective.
+  void Barrier() const;
 
  private:
   struct Mpi;

@@ -149,6 +149,10 @@ void MpiSession::RethrowFirstError(const std::exception_ptr& error) const {
       kind, "rank " + std::to_string(first) + " of " + std::to_string(size_) + ": " + what));
 }
 
+void MpiSession::Barrier() const {
+  if (active_) Check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
+}
+
 MpiBatchExecutor::MpiBatchExecutor(const MpiSession& session, int threads)
     : rank_(session.rank()), size_(session.size()), threads_(threads) {
   if (!session.active()) throw std::logic_error("MpiBatchExecutor: no active MPI session");

@@ -34,6 +34,8 @@ class MpiSession {
   // exception of the same kind, std::invalid_argument, SolverModuleError or std::runtime_error,
   // with the message prefixed "rank R of N: " on the others). Collective.
   void RethrowFirstError(const std::exception_ptr& error) const;
+  // Waits until every rank has called it (MPI_Barrier). Collective.
+  void Barrier() const;
   bool active() const { return active_; }
   int rank() const { return rank_; }
   int size() const { return size_; }
