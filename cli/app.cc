@@ -107,6 +107,15 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (pipeline_cmd->parsed()) return RunPipeline(pipeline, out, err);
     if (excite_cmd->parsed()) return RunExcite(excite, out, err);
     if (schema_cmd->parsed()) return RunSchema(schema_options, out, err);
+  } catch (const std::exception&) {
+    return ReportError(std::current_exception(), err);
+  }
+  return kExitBadInput;
+}
+
+int ReportError(const std::exception_ptr& error, std::ostream& err) {
+  try {
+    std::rethrow_exception(error);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
@@ -117,7 +126,6 @@ int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     err << "error: " << e.what() << "\n";
     return kExitFailure;
   }
-  return kExitBadInput;
 }
 
 }  // namespace adaptune::cli

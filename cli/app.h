@@ -1,6 +1,7 @@
 // The adaptune command line: parses argv, runs the subcommand, returns the exit code.
 #pragma once
 
+#include <exception>
 #include <ostream>
 
 namespace adaptune::cli {
@@ -18,5 +19,9 @@ enum ExitCode : int {
 };
 
 int Run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+
+// The message ("error: ...") and exit code of an exception that ends a subcommand: bad input 2,
+// solver module 4, anything else 1. Rethrows what is not a std::exception.
+int ReportError(const std::exception_ptr& error, std::ostream& err);
 
 }  // namespace adaptune::cli

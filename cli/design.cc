@@ -221,22 +221,6 @@ void SetupDesign(CLI::App& app, DesignOptions& o) {
 
 namespace {
 
-// The message and exit code of a setup error, as cli/app.cc reports an exception.
-int ReportSetupError(const std::exception_ptr& error, std::ostream& err) {
-  try {
-    std::rethrow_exception(error);
-  } catch (const std::invalid_argument& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const SolverModuleError& e) {
-    err << "error: setup: " << e.what() << "\n";
-    return kExitSetup;
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitFailure;
-  }
-}
-
 // Every process of the run: reads the problem, then runs the optimiser in step with the others
 // (one process without MPI). Rank 0 alone checks and writes the outputs and prints; `out` and `err`
 // are silent streams on the other ranks.
@@ -266,7 +250,7 @@ int RunDesignOnRanks(const DesignOptions& o, const DesignRanks& ranks, std::ostr
     // Every process fails here together. Rank 0 reports it before any process exits: the MPI
     // launcher ends the whole job at the first non-zero exit, which could cut rank 0 off before
     // it printed the message.
-    const int code = ReportSetupError(std::current_exception(), err);
+    const int code = ReportError(std::current_exception(), err);
     ranks.Barrier();
     return code;
   }
